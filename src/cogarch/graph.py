@@ -1,0 +1,217 @@
+"""SERKET-style message passing between modules (Nakamura et al. 2018; design.md "graph").
+
+A :class:`Module` owns its latent variables and exposes named input and output ports. A
+:class:`Graph` joins an output port to input ports by named edges; each edge carries a typed
+:class:`Message`. A schedule lists which modules update, in which order, for how many rounds
+(the paper's Algorithm 1 is one schedule). Modules never call each other: a module sees only the
+messages on its input edges, so any module can be replaced by another with the same ports.
+
+The graph is validated before it runs (unknown modules or ports, kinds that do not match, required
+inputs without an edge) and every message is checked against its port's declared shape when it is
+sent, so a wiring mistake fails with an error that names the edge, not deep inside a sampler.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: The message kinds a port may declare.
+KINDS = frozenset({"categorical", "counts", "weights"})
+
+
+@dataclass(frozen=True)
+class Port:
+    """A named input or output of a module.
+
+    ``shape`` gives the expected array shape; ``None`` in a position means "any size" (e.g. the
+    number of documents). ``required`` inputs must have an edge before the graph may run; an
+    optional input that has not yet received a message is simply absent from the inbox (e.g. the
+    top-down prior of Eq. 10 before the first top update).
+    """
+
+    name: str
+    kind: str
+    shape: tuple[int | None, ...]
+    required: bool = True
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(
+                f"port {self.name!r}: unknown kind {self.kind!r}; use one of {sorted(KINDS)}"
+            )
+
+    def check(self, data: np.ndarray, where: str) -> None:
+        """Raise ``ValueError`` if ``data`` does not fit this port's shape or kind."""
+        if data.ndim != len(self.shape) or any(
+            want is not None and want != got
+            for want, got in zip(self.shape, data.shape, strict=True)
+        ):
+            raise ValueError(f"{where}: shape {data.shape} does not match port shape {self.shape}")
+        if not np.all(np.isfinite(data)):
+            raise ValueError(f"{where}: message contains NaN or infinite values")
+        if self.kind != "weights" and np.any(data < 0):
+            raise ValueError(f"{where}: {self.kind} message has negative entries")
+
+
+@dataclass(frozen=True)
+class Message:
+    """What travels along an edge: its name, kind, array, source and target ``module.port``."""
+
+    name: str
+    kind: str
+    data: np.ndarray
+    source: str
+    target: str
+
+
+class Module(ABC):
+    """A probabilistic module with named ports.
+
+    Subclasses set ``name``, ``inputs`` and ``outputs`` and implement :meth:`update`, which reads
+    the messages that have arrived (keyed by input port name) and returns the arrays to send,
+    keyed by output port name.
+    """
+
+    name: str
+    inputs: Mapping[str, Port]
+    outputs: Mapping[str, Port]
+
+    @abstractmethod
+    def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
+        """Update the module's latent variables from ``inbox``; return its outgoing messages."""
+
+
+@dataclass(frozen=True)
+class Edge:
+    """A named edge from ``source`` (``module.port``) to ``target`` (``module.port``)."""
+
+    name: str
+    source: str
+    target: str
+
+
+def _split(endpoint: str) -> tuple[str, str]:
+    module, sep, port = endpoint.partition(".")
+    if not sep or not module or not port:
+        raise ValueError(f"endpoint {endpoint!r} must be written 'module.port'")
+    return module, port
+
+
+@dataclass
+class Graph:
+    """Modules joined by named edges, run by a schedule.
+
+    >>> g = Graph()                                          # doctest: +SKIP
+    >>> g.add(lower_o); g.add(top)                           # doctest: +SKIP
+    >>> g.connect("P1O", "object.posterior", "top.object")   # doctest: +SKIP
+    >>> g.run(["object", "top"], rounds=5)                   # doctest: +SKIP
+    """
+
+    modules: dict[str, Module] = field(default_factory=dict)
+    edges: dict[str, Edge] = field(default_factory=dict)
+    _mailbox: dict[str, Message] = field(default_factory=dict, repr=False)
+
+    def add(self, module: Module) -> None:
+        """Add a module; its name must be new."""
+        if module.name in self.modules:
+            raise ValueError(f"a module named {module.name!r} is already in the graph")
+        self.modules[module.name] = module
+
+    def connect(self, name: str, source: str, target: str) -> None:
+        """Join output port ``source`` to input port ``target`` by an edge called ``name``."""
+        if name in self.edges:
+            raise ValueError(f"an edge named {name!r} is already in the graph")
+        if any(edge.target == target for edge in self.edges.values()):
+            raise ValueError(f"input {target!r} already has an edge")
+        self.edges[name] = Edge(name, source, target)
+
+    def _port(self, endpoint: str, side: str) -> Port:
+        module_name, port_name = _split(endpoint)
+        if module_name not in self.modules:
+            raise ValueError(f"unknown module {module_name!r} in {endpoint!r}")
+        ports = getattr(self.modules[module_name], side)
+        if port_name not in ports:
+            raise ValueError(
+                f"module {module_name!r} has no {side[:-1]} port {port_name!r}; "
+                f"it has {sorted(ports)}"
+            )
+        return ports[port_name]
+
+    def validate(self, schedule: Sequence[str]) -> None:
+        """Check the wiring and the schedule; raise ``ValueError`` naming the first problem."""
+        for edge in self.edges.values():
+            out, inp = self._port(edge.source, "outputs"), self._port(edge.target, "inputs")
+            if out.kind != inp.kind:
+                raise ValueError(
+                    f"edge {edge.name!r}: {edge.source} sends {out.kind!r} "
+                    f"but {edge.target} expects {inp.kind!r}"
+                )
+            if len(out.shape) != len(inp.shape) or any(
+                a is not None and b is not None and a != b
+                for a, b in zip(out.shape, inp.shape, strict=True)
+            ):
+                raise ValueError(
+                    f"edge {edge.name!r}: shape {out.shape} of {edge.source} does not match "
+                    f"shape {inp.shape} of {edge.target}"
+                )
+        wired = {edge.target for edge in self.edges.values()}
+        for module in self.modules.values():
+            for port in module.inputs.values():
+                endpoint = f"{module.name}.{port.name}"
+                if port.required and endpoint not in wired:
+                    raise ValueError(f"required input {endpoint!r} has no edge")
+        for name in schedule:
+            if name not in self.modules:
+                raise ValueError(f"schedule names unknown module {name!r}")
+
+    def run(self, schedule: Sequence[str], rounds: int = 1) -> None:
+        """Validate, then update the modules in ``schedule`` order, ``rounds`` times.
+
+        After each module update its outputs are sent along every edge leaving it; the target
+        module reads the newest message on each of its inputs when it next updates.
+        """
+        if rounds < 1:
+            raise ValueError(f"rounds must be >= 1, got {rounds}")
+        self.validate(schedule)
+        for _ in range(rounds):
+            for name in schedule:
+                self.step(name)
+
+    def step(self, name: str) -> None:
+        """Update one module from its inbox and deliver what it sends."""
+        module = self.modules[name]
+        inbox = {
+            _split(edge.target)[1]: self._mailbox[edge.name]
+            for edge in self.edges.values()
+            if _split(edge.target)[0] == name and edge.name in self._mailbox
+        }
+        missing = [p.name for p in module.inputs.values() if p.required and p.name not in inbox]
+        if missing:
+            raise ValueError(f"module {name!r} cannot update: no message yet on {missing}")
+        sent = module.update(inbox)
+        unknown = set(sent) - set(module.outputs)
+        if unknown:
+            raise ValueError(f"module {name!r} sent on unknown output ports {sorted(unknown)}")
+        for edge in self.edges.values():
+            src_module, src_port = _split(edge.source)
+            if src_module != name or src_port not in sent:
+                continue
+            port = module.outputs[src_port]
+            data = np.asarray(sent[src_port])
+            port.check(data, f"edge {edge.name!r} ({edge.source} -> {edge.target})")
+            self._port(edge.target, "inputs").check(data, f"edge {edge.name!r} at {edge.target}")
+            self._mailbox[edge.name] = Message(edge.name, port.kind, data, edge.source, edge.target)
+
+    def message(self, edge: str) -> Message:
+        """The newest message sent along ``edge``."""
+        if edge not in self._mailbox:
+            raise KeyError(f"no message has been sent along edge {edge!r}")
+        return self._mailbox[edge]
+
+    def clear(self) -> None:
+        """Forget every message in transit (e.g. between two independent runs)."""
+        self._mailbox.clear()
