@@ -1,0 +1,1 @@
+"""The simulated world: tabletop scene, perception, human partner, environment."""
