@@ -15,6 +15,7 @@ import os
 import shutil
 import tempfile
 import zipfile
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -31,11 +32,18 @@ def _fsync_file(path: Path) -> None:
 
 
 def save_directory(
-    path: str | os.PathLike[str], kind: str, meta: dict[str, Any], arrays: dict[str, np.ndarray]
+    path: str | os.PathLike[str],
+    kind: str,
+    meta: dict[str, Any],
+    arrays: dict[str, np.ndarray],
+    children: Mapping[str, Callable[[Path], None]] | None = None,
 ) -> Path:
     """Write ``meta`` and ``arrays`` as the model directory ``path``, atomically.
 
-    The previous content of ``path`` (if any) stays intact until the new directory is complete.
+    ``children`` maps a sub-directory name to a function that saves a part model there (e.g. the
+    lower MLDAs of an mMLDA); they are written inside the same temporary directory, so the whole
+    tree appears at once. The previous content of ``path`` stays intact until the new one is
+    complete.
     """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -47,6 +55,8 @@ def save_directory(
             np.savez(handle, **arrays)
         _fsync_file(tmp / _META)
         _fsync_file(tmp / _ARRAYS)
+        for name, save_child in (children or {}).items():
+            save_child(tmp / name)
         _swap_into_place(tmp, target)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)

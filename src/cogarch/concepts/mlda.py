@@ -1,0 +1,411 @@
+"""Multimodal LDA by collapsed Gibbs sampling (Nakamura et al. 2009; paper-notes §3.1–3.3).
+
+Generative model (Eq. A-1's model): ``θ_j ~ Dir(α)``; for each modality m and token i of
+document j, ``z ~ Mult(θ_j)``, ``w ~ Mult(φ^m_z)``; ``φ^m_k ~ Dir(β_m)``. One category variable
+is shared by every modality, so a document's words and its vision predict each other.
+
+The paper's extensions are here too: a document-level prior message ``P(z | upper)`` multiplied
+into every token's conditional (Eq. 10), online learning in which earlier documents keep their
+assignments (paper-notes §4 "Online learning"), and recognition with frozen topic–feature counts
+(Appendix B) that also predicts missing modalities.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint
+from cogarch.concepts.tokens import Tokens, check_histograms, scale_counts, tokenize
+from cogarch.persistence import (
+    as_generator,
+    generator_from_state,
+    generator_state,
+    load_directory,
+    save_directory,
+)
+
+_KIND = "MLDA"
+
+
+def _kernel_seed(rng: np.random.Generator) -> np.ndarray:
+    """A fresh xoshiro256** state for the kernel, drawn from the model's generator."""
+    return rng.integers(1, np.iinfo(np.uint64).max, size=4, dtype=np.uint64, endpoint=True)
+
+
+class MLDA:
+    """Multimodal LDA (paper-notes §3.1) with the Eq. 10 prior message and online learning.
+
+    Parameters
+    ----------
+    n_categories:
+        K, the number of categories.
+    weights:
+        ω_m per modality: each row of modality m is normalised and scaled to ``ω_m`` tokens
+        (largest-remainder rounding). ``None`` uses the counts as they are (integers only).
+    alpha, beta:
+        Dirichlet hyperparameters (α = β = 1, Serket's choice). ``beta`` may be a list, one
+        per modality.
+    n_iter:
+        Gibbs sweeps per learning call (100 in the paper).
+    n_recognition_iter:
+        Gibbs sweeps for :meth:`transform` (20 in the paper, Appendix B).
+    random_state:
+        Seed or generator; the same seed gives identical results.
+    """
+
+    def __init__(
+        self,
+        n_categories: int,
+        weights: Sequence[float] | None = None,
+        alpha: float = 1.0,
+        beta: float | Sequence[float] = 1.0,
+        n_iter: int = 100,
+        random_state: int | np.random.Generator | None = None,
+        n_recognition_iter: int = 20,
+    ) -> None:
+        self.n_categories = n_categories
+        self.weights = weights
+        self.alpha = alpha
+        self.beta = beta
+        self.n_iter = n_iter
+        self.random_state = random_state
+        self.n_recognition_iter = n_recognition_iter
+
+    # ------------------------------------------------------------------ validation & set-up
+    def _check_params(self, n_modalities: int) -> None:
+        if int(self.n_categories) != self.n_categories or self.n_categories < 1:
+            raise ValueError(f"n_categories must be an integer >= 1, got {self.n_categories!r}")
+        if not self.alpha > 0:
+            raise ValueError(f"alpha must be > 0, got {self.alpha!r}")
+        betas = np.broadcast_to(np.asarray(self.beta, dtype=np.float64), (n_modalities,))
+        if np.asarray(self.beta).ndim and np.asarray(self.beta).shape != (n_modalities,):
+            raise ValueError(f"beta has {np.size(self.beta)} values for {n_modalities} modalities")
+        if not np.all(betas > 0):
+            raise ValueError(f"beta must be > 0, got {self.beta!r}")
+        if self.weights is not None:
+            if len(self.weights) != n_modalities:
+                raise ValueError(
+                    f"weights has {len(self.weights)} values for {n_modalities} modalities"
+                )
+            if not all(w is None or w > 0 for w in self.weights):
+                raise ValueError(f"weights must be > 0, got {self.weights!r}")
+        if self.n_iter < 1 or self.n_recognition_iter < 1:
+            raise ValueError("n_iter and n_recognition_iter must be >= 1")
+
+    def _counts(self, X: Sequence[np.ndarray | None]) -> list[np.ndarray | None]:
+        weights = self.weights if self.weights is not None else [None] * len(X)
+        return [None if b is None else scale_counts(b, w) for b, w in zip(X, weights, strict=True)]
+
+    def _check_prior(self, prior: np.ndarray | None, n_docs: int) -> np.ndarray:
+        """The Eq. 10 message as a ``(n_docs, K)`` array (uniform when absent)."""
+        if prior is None:
+            return np.ones((n_docs, self.n_categories))
+        arr = np.asarray(prior, dtype=np.float64)
+        if arr.shape != (n_docs, self.n_categories):
+            raise ValueError(
+                f"prior message has shape {arr.shape}, expected {(n_docs, self.n_categories)}"
+            )
+        if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+            raise ValueError("prior message must be finite and non-negative")
+        if np.any(arr.sum(axis=1) <= 0):
+            raise ValueError("prior message has a row that sums to zero")
+        return arr / arr.sum(axis=1, keepdims=True)
+
+    # ------------------------------------------------------------------ learning
+    def fit(self, X: Sequence[np.ndarray], prior: np.ndarray | None = None) -> MLDA:
+        """Learn from scratch on ``X`` (list of ``(n_docs, dim_m)`` arrays) from a random start."""
+        X_checked, n_docs = check_histograms(X, None, allow_missing=False)
+        self._check_params(len(X_checked))
+        self.dims_ = np.array([b.shape[1] for b in X_checked], dtype=np.int64)
+        self.offsets_ = np.concatenate([[0], np.cumsum(self.dims_)]).astype(np.int64)
+        self.beta_ = np.broadcast_to(
+            np.asarray(self.beta, dtype=np.float64), (len(X_checked),)
+        ).copy()
+        self._rng = as_generator(self.random_state)
+        self._tokens = tokenize(self._counts(X_checked), self.offsets_, 0)
+        self._z = self._rng.integers(0, self.n_categories, size=self._tokens.size).astype(np.int32)
+        self._n_dk = np.zeros((n_docs, self.n_categories), dtype=np.int32)
+        self._n_wk = np.zeros((int(self.offsets_[-1]), self.n_categories), dtype=np.int32)
+        self._n_mk = np.zeros((len(X_checked), self.n_categories), dtype=np.int32)
+        t = self._tokens
+        accumulate_counts(t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, 1)
+        self._first_active_doc = 0
+        self._first_active_token = 0
+        self.log_likelihood_: list[float] = []
+        self._prior = self._check_prior(prior, n_docs)
+        self._sweep(self.n_iter)
+        return self
+
+    def partial_fit(self, X_new: Sequence[np.ndarray], prior: np.ndarray | None = None) -> MLDA:
+        """Online step: freeze every document seen so far and learn the new ones.
+
+        The earlier documents keep their assignments (their counts stay in the model); only the
+        tokens of ``X_new`` are sampled, starting from a sequential initialisation under the
+        current counts. ``theta_`` then covers every document; its earlier rows do not change.
+        """
+        if not hasattr(self, "_tokens"):
+            return self.fit(X_new, prior)
+        X_checked, n_new = check_histograms(X_new, self.dims_, allow_missing=False)
+        n_old = self._n_dk.shape[0]
+        new = tokenize(self._counts(X_checked), self.offsets_, n_old)
+        self._first_active_doc = n_old
+        self._first_active_token = self._tokens.size
+        self._tokens = Tokens(
+            np.concatenate([self._tokens.doc, new.doc]),
+            np.concatenate([self._tokens.feat, new.feat]),
+            np.concatenate([self._tokens.mod, new.mod]),
+        )
+        self._z = np.concatenate([self._z, np.full(new.size, -1, dtype=np.int32)])
+        self._n_dk = np.vstack([self._n_dk, np.zeros((n_new, self.n_categories), np.int32)])
+        self._prior = self._check_prior(prior, n_new)
+        self._sweep(self.n_iter)
+        return self
+
+    def resample(self, prior: np.ndarray | None = None, n_iter: int | None = None) -> MLDA:
+        """Continue sampling the active documents (warm start) under a new prior message.
+
+        This is the lower-MLDA update of Eq. 10 inside a message-passing round: the sampler state
+        is kept, only the message changes.
+        """
+        self._check_fitted()
+        self._prior = self._check_prior(prior, self.n_active_docs_)
+        self._sweep(self.n_iter if n_iter is None else n_iter)
+        return self
+
+    def replace_modality(self, m: int, X_m: np.ndarray) -> MLDA:
+        """Replace modality ``m`` of the active documents by ``X_m`` (warm start).
+
+        Used for Eq. 11's re-weighted words and for the top MLDA's inputs, which change a little
+        every message-passing round. In each (document, feature) cell the first
+        ``min(old, new)`` tokens keep their assignments; surplus old tokens leave the counts and
+        extra new tokens are unassigned, to be initialised sequentially on the next sweep.
+        """
+        self._check_fitted()
+        if not 0 <= m < len(self.dims_):
+            raise ValueError(f"modality index {m} out of range for {len(self.dims_)} modalities")
+        dim = int(self.dims_[m])
+        X_checked, n = check_histograms([X_m], [dim], allow_missing=False)
+        if n != self.n_active_docs_:
+            raise ValueError(f"modality {m} data has {n} documents, expected {self.n_active_docs_}")
+        weight = None if self.weights is None else self.weights[m]
+        new_counts = scale_counts(X_checked[0], weight)
+        a, t, d0 = self._first_active_token, self._tokens, self._first_active_doc
+        idx = np.flatnonzero(t.mod[a:] == m) + a
+        cell = (t.doc[idx].astype(np.int64) - d0) * dim + (t.feat[idx] - self.offsets_[m])
+        order = np.argsort(cell, kind="stable")
+        idx, cell = idx[order], cell[order]
+        rank = np.arange(idx.size) - np.searchsorted(cell, cell)
+        keep_mask = rank < new_counts.ravel()[cell]
+        drop = idx[~keep_mask]
+        accumulate_counts(
+            t.doc[drop], t.feat[drop], t.mod[drop], self._z[drop],
+            self._n_dk, self._n_wk, self._n_mk, -1,
+        )  # fmt: skip
+        kept_counts = np.bincount(cell[keep_mask], minlength=new_counts.size)
+        extra = new_counts - kept_counts.reshape(new_counts.shape)
+        counts: list[np.ndarray | None] = [None] * len(self.dims_)
+        counts[m] = extra
+        added = tokenize(counts, self.offsets_, d0)
+        survivors = np.setdiff1d(np.arange(a, t.size), drop, assume_unique=True)
+        doc = np.concatenate([t.doc[survivors], added.doc])
+        mod = np.concatenate([t.mod[survivors], added.mod])
+        feat = np.concatenate([t.feat[survivors], added.feat])
+        z = np.concatenate([self._z[survivors], np.full(added.size, -1, dtype=np.int32)])
+        order = np.argsort(doc.astype(np.int64) * len(self.dims_) + mod, kind="stable")
+        self._tokens = Tokens(
+            np.concatenate([t.doc[:a], doc[order]]),
+            np.concatenate([t.feat[:a], feat[order]]),
+            np.concatenate([t.mod[:a], mod[order]]),
+        )
+        self._z = np.concatenate([self._z[:a], z[order]])
+        return self
+
+    def _sweep(self, n_sweeps: int) -> None:
+        """Run the kernel over the active tokens, recording ``log p(W, Z)`` after each sweep."""
+        t = self._tokens
+        for _ in range(n_sweeps):
+            gibbs_sweeps(
+                t.doc, t.feat, t.mod, self._z, self._first_active_token, t.size,
+                self._n_dk, self._n_wk, self._n_mk, self.dims_, self.beta_, float(self.alpha),
+                self._prior, self._first_active_doc, 1, True, _kernel_seed(self._rng),
+            )  # fmt: skip
+            self.log_likelihood_.append(
+                log_joint(self._n_dk, self._n_wk, self.offsets_, self.beta_, float(self.alpha))
+            )
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "_tokens"):
+            raise ValueError("this MLDA is not fitted yet; call fit first")
+
+    # ------------------------------------------------------------------ learnt state
+    @property
+    def n_docs_(self) -> int:
+        """Number of documents seen."""
+        self._check_fitted()
+        return int(self._n_dk.shape[0])
+
+    @property
+    def n_active_docs_(self) -> int:
+        """Documents of the latest learning call (the ones still being sampled)."""
+        return self.n_docs_ - self._first_active_doc
+
+    @property
+    def theta_(self) -> np.ndarray:
+        """``θ_jk = (N_jk + α) / (N_j + Kα)`` for every document seen (paper-notes §3.1)."""
+        self._check_fitted()
+        n = self._n_dk.astype(np.float64) + self.alpha
+        return n / n.sum(axis=1, keepdims=True)
+
+    @property
+    def phi_(self) -> list[np.ndarray]:
+        """``φ_mkw = (N_mkw + β_m) / (N_mk + W_m β_m)``, one ``(K, dim_m)`` array per modality."""
+        return [
+            (c + b) / (c.sum(axis=1, keepdims=True) + c.shape[1] * b)
+            for c, b in zip(self.feature_counts_, self.beta_, strict=True)
+        ]
+
+    @property
+    def feature_counts_(self) -> list[np.ndarray]:
+        """``N_mkw``, one ``(K, dim_m)`` integer array per modality (for P3C, §3.4.1)."""
+        self._check_fitted()
+        return [
+            self._n_wk[self.offsets_[m] : self.offsets_[m + 1]].T.astype(np.int64)
+            for m in range(len(self.dims_))
+        ]
+
+    def assignments_(self) -> tuple[Tokens, np.ndarray]:
+        """The token arrays and their category assignments (copies)."""
+        self._check_fitted()
+        t = self._tokens
+        return Tokens(t.doc.copy(), t.feat.copy(), t.mod.copy()), self._z.copy()
+
+    # ------------------------------------------------------------------ recognition
+    def transform(
+        self,
+        X: Sequence[np.ndarray | None],
+        prior: np.ndarray | None = None,
+        n_iter: int | None = None,
+    ) -> np.ndarray:
+        """``P(z | observed modalities)`` for new documents (Appendix B), shape ``(n, K)``.
+
+        The topic–feature counts are frozen; tokens of the observed modalities (``None`` marks a
+        missing one) start from a sequential initialisation and are resampled ``n_iter`` sweeps
+        (``n_recognition_iter`` by default). The estimate averages ``θ`` over the second half of
+        the sweeps, which lowers its variance at no extra cost; a document with no observed
+        token gets the prior.
+        """
+        self._check_fitted()
+        X_checked, n = check_histograms(X, self.dims_, allow_missing=True)
+        if n is None:
+            if prior is None:
+                raise ValueError("every modality is missing and no prior message is given")
+            n = np.shape(prior)[0]
+        prior_arr = self._check_prior(prior, n)
+        sweeps = self.n_recognition_iter if n_iter is None else n_iter
+        if sweeps < 1:
+            raise ValueError(f"n_iter must be >= 1, got {sweeps}")
+        t = tokenize(self._counts(X_checked), self.offsets_, 0)
+        z = np.full(t.size, -1, dtype=np.int32)
+        n_dk = np.zeros((n, self.n_categories), dtype=np.int32)
+        keep_from = sweeps // 2
+        acc = np.zeros((n, self.n_categories))
+        for s in range(sweeps):
+            gibbs_sweeps(
+                t.doc, t.feat, t.mod, z, 0, t.size, n_dk, self._n_wk, self._n_mk,
+                self.dims_, self.beta_, float(self.alpha), prior_arr, 0, 1, False,
+                _kernel_seed(self._rng),
+            )  # fmt: skip
+            if s >= keep_from:
+                acc += n_dk
+        theta = acc / (sweeps - keep_from) + self.alpha
+        theta /= theta.sum(axis=1, keepdims=True)
+        empty = n_dk.sum(axis=1) == 0
+        theta[empty] = prior_arr[empty]
+        return theta
+
+    def predict_modality(
+        self, X: Sequence[np.ndarray | None], m: int, prior: np.ndarray | None = None
+    ) -> np.ndarray:
+        """``P(w^m = v | observed) = Σ_k φ_mkv θ_k`` (Appendix B step 5), shape ``(n, dim_m)``."""
+        self._check_fitted()
+        if not 0 <= m < len(self.dims_):
+            raise ValueError(f"modality index {m} out of range for {len(self.dims_)} modalities")
+        return self.transform(X, prior) @ self.phi_[m]
+
+    # ------------------------------------------------------------------ persistence
+    def _state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+        self._check_fitted()
+        meta = {
+            "params": {
+                "n_categories": int(self.n_categories),
+                "weights": None if self.weights is None else [float(w) for w in self.weights],
+                "alpha": float(self.alpha),
+                "beta": self.beta_.tolist(),
+                "n_iter": int(self.n_iter),
+                "n_recognition_iter": int(self.n_recognition_iter),
+            },
+            "dims": self.dims_.tolist(),
+            "n_docs": self.n_docs_,
+            "first_active_doc": int(self._first_active_doc),
+            "first_active_token": int(self._first_active_token),
+            "log_likelihood": [float(v) for v in self.log_likelihood_],
+            "rng": generator_state(self._rng),
+        }
+        t = self._tokens
+        arrays = {"doc": t.doc, "feat": t.feat, "mod": t.mod, "z": self._z, "prior": self._prior}
+        return meta, arrays
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Save as a model directory (``model.json`` + ``arrays.npz``), atomically."""
+        meta, arrays = self._state()
+        save_directory(path, _KIND, meta, arrays)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> MLDA:
+        """Load a model saved by :meth:`save`; a corrupt or foreign directory raises ``ValueError``."""
+        meta, arrays = load_directory(path, _KIND)
+        try:
+            return cls._from_state(meta, arrays)
+        except (KeyError, TypeError, IndexError) as exc:
+            raise ValueError(f"{path}: corrupt MLDA model ({exc!r})") from exc
+
+    @classmethod
+    def _from_state(cls, meta: dict[str, Any], arrays: dict[str, np.ndarray]) -> MLDA:
+        params = meta["params"]
+        model = cls(**params)
+        model.beta_ = np.asarray(params["beta"], dtype=np.float64)
+        model.dims_ = np.asarray(meta["dims"], dtype=np.int64)
+        model.offsets_ = np.concatenate([[0], np.cumsum(model.dims_)]).astype(np.int64)
+        model._rng = generator_from_state(meta["rng"])
+        tokens = Tokens(
+            arrays["doc"].astype(np.int32),
+            arrays["feat"].astype(np.int32),
+            arrays["mod"].astype(np.int32),
+        )
+        z = arrays["z"].astype(np.int32)
+        n_docs, k = int(meta["n_docs"]), int(params["n_categories"])
+        if z.shape != tokens.doc.shape or tokens.feat.shape != tokens.doc.shape:
+            raise ValueError("token arrays disagree in length")
+        if tokens.size and (
+            tokens.doc.max() >= n_docs
+            or tokens.feat.max() >= model.offsets_[-1]
+            or z.max() >= k
+            or tokens.mod.max() >= len(model.dims_)
+        ):
+            raise ValueError("token arrays out of range")
+        model._tokens, model._z = tokens, z
+        model._n_dk = np.zeros((n_docs, k), dtype=np.int32)
+        model._n_wk = np.zeros((int(model.offsets_[-1]), k), dtype=np.int32)
+        model._n_mk = np.zeros((len(model.dims_), k), dtype=np.int32)
+        accumulate_counts(
+            tokens.doc, tokens.feat, tokens.mod, z, model._n_dk, model._n_wk, model._n_mk, 1
+        )
+        model._first_active_doc = int(meta["first_active_doc"])
+        model._first_active_token = int(meta["first_active_token"])
+        model._prior = np.asarray(arrays["prior"], dtype=np.float64)
+        model.log_likelihood_ = [float(v) for v in meta["log_likelihood"]]
+        return model

@@ -1,0 +1,115 @@
+"""From per-modality histograms to the flat token arrays the Gibbs kernel reads (paper-notes §2).
+
+Serket scales each row of modality m to ``ω_m`` tokens and truncates to int, which loses up to
+``dim_m - 1`` tokens per row. We round by largest remainder instead, so every non-empty row holds
+exactly ``ω_m`` tokens (issue 2).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def check_histograms(
+    X: Sequence[np.ndarray | None], dims: Sequence[int] | None, allow_missing: bool
+) -> tuple[list[np.ndarray | None], int | None]:
+    """Validate a list of per-modality ``(n_docs, dim_m)`` arrays; return them as float arrays.
+
+    The number of documents is ``None`` when every modality is missing (``allow_missing``).
+
+    Raises ``ValueError`` naming the modality for a wrong count of modalities, a wrong shape or
+    dimension, negative, NaN or infinite entries, or disagreeing numbers of documents.
+    """
+    if isinstance(X, np.ndarray) or not isinstance(X, Sequence) or len(X) == 0:
+        raise ValueError("X must be a non-empty list of (n_docs, dim) arrays, one per modality")
+    if dims is not None and len(X) != len(dims):
+        raise ValueError(f"expected {len(dims)} modalities, got {len(X)}")
+    out: list[np.ndarray | None] = []
+    n_docs: int | None = None
+    for m, block in enumerate(X):
+        if block is None:
+            if not allow_missing:
+                raise ValueError(f"modality {m} is missing (None); every modality is needed here")
+            out.append(None)
+            continue
+        arr = np.asarray(block, dtype=np.float64)
+        if arr.ndim != 2:
+            raise ValueError(f"modality {m} must be 2-D (n_docs, dim), got shape {arr.shape}")
+        if dims is not None and arr.shape[1] != dims[m]:
+            raise ValueError(f"modality {m} has dimension {arr.shape[1]}, expected {dims[m]}")
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"modality {m} contains NaN or infinite values")
+        if np.any(arr < 0):
+            raise ValueError(f"modality {m} contains negative values")
+        if n_docs is not None and arr.shape[0] != n_docs:
+            raise ValueError(f"modality {m} has {arr.shape[0]} documents, expected {n_docs}")
+        n_docs = arr.shape[0]
+        out.append(arr)
+    if n_docs is None and not allow_missing:
+        raise ValueError("every modality is missing")
+    return out, n_docs
+
+
+def scale_counts(X: np.ndarray, weight: float | None) -> np.ndarray:
+    """Token counts of each row: ``X`` itself (integers) or normalised to ``weight`` tokens.
+
+    With a weight, row j becomes ``round_LR(weight · X_j / Σ X_j)`` where round_LR is
+    largest-remainder rounding: floors, plus one for the entries with the largest fractional
+    parts until the row sums exactly to ``round(weight)``. All-zero rows stay empty.
+    """
+    if weight is None:
+        rounded = np.rint(X)
+        if not np.allclose(X, rounded):
+            raise ValueError("without modality weights the counts must be integers")
+        return rounded.astype(np.int64)
+    total = int(round(weight))
+    sums = X.sum(axis=1, keepdims=True)
+    target = np.divide(X * total, sums, out=np.zeros_like(X), where=sums > 0)
+    counts = np.floor(target).astype(np.int64)
+    short = np.where(sums[:, 0] > 0, total - counts.sum(axis=1), 0)
+    if np.any(short > 0):
+        order = np.argsort(-(target - counts), axis=1, kind="stable")
+        rank = np.empty_like(order)
+        np.put_along_axis(rank, order, np.arange(X.shape[1])[None, :], axis=1)
+        counts += rank < short[:, None]
+    return counts
+
+
+@dataclass
+class Tokens:
+    """Flat token arrays, sorted by document then modality."""
+
+    doc: np.ndarray
+    feat: np.ndarray
+    mod: np.ndarray
+
+    @property
+    def size(self) -> int:
+        return int(self.doc.shape[0])
+
+
+def tokenize(counts: Sequence[np.ndarray | None], offsets: np.ndarray, doc_offset: int) -> Tokens:
+    """Expand integer count matrices into tokens, documents numbered from ``doc_offset``."""
+    docs, feats, mods = [], [], []
+    for m, block in enumerate(counts):
+        if block is None:
+            continue
+        flat = block.ravel()
+        cells = np.flatnonzero(flat)
+        reps = flat[cells]
+        docs.append(np.repeat(cells // block.shape[1] + doc_offset, reps))
+        feats.append(np.repeat(cells % block.shape[1] + offsets[m], reps))
+        mods.append(np.full(int(reps.sum()), m))
+    if not docs:
+        empty = np.zeros(0, dtype=np.int32)
+        return Tokens(empty, empty.copy(), empty.copy())
+    doc = np.concatenate(docs)
+    feat = np.concatenate(feats)
+    mod = np.concatenate(mods)
+    order = np.argsort(doc * len(counts) + mod, kind="stable")
+    return Tokens(
+        doc[order].astype(np.int32), feat[order].astype(np.int32), mod[order].astype(np.int32)
+    )
