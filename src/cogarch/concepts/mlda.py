@@ -366,7 +366,7 @@ class MLDA:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MLDA:
-        """Load a model saved by :meth:`save`; a corrupt or foreign directory raises ``ValueError``."""
+        """Load a model saved by :meth:`save`; corrupt or foreign directories raise ValueError."""
         meta, arrays = load_directory(path, _KIND)
         try:
             return cls._from_state(meta, arrays)
