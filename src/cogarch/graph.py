@@ -3,7 +3,11 @@
 A :class:`Module` owns its latent variables and exposes named input and output ports. A
 :class:`Graph` joins an output port to input ports by named edges; each edge carries a typed
 :class:`Message`. A schedule lists which modules update, in which order, for how many rounds
-(the paper's Algorithm 1 is one schedule). Modules never call each other: a module sees only the
+(the paper's Algorithm 1 is one schedule). An entry of the schedule may be a tuple of module
+names: those modules only read messages sent before the tuple and update concurrently in threads
+(the three lower MLDAs of Algorithm 1 are independent given the top's message, and the Gibbs
+kernels release the GIL), their messages delivered afterwards in the tuple's order, so the result
+does not depend on thread timing. Modules never call each other: a module sees only the
 messages on its input edges, so any module can be replaced by another with the same ports.
 
 The graph is validated before it runs (unknown modules or ports, kinds that do not match, required
@@ -15,6 +19,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -111,6 +116,7 @@ class Graph:
     >>> g.run(["object", "top"], rounds=5)                   # doctest: +SKIP
     """
 
+    max_workers: int = 1
     modules: dict[str, Module] = field(default_factory=dict)
     edges: dict[str, Edge] = field(default_factory=dict)
     _mailbox: dict[str, Message] = field(default_factory=dict, repr=False)
@@ -141,7 +147,7 @@ class Graph:
             )
         return ports[port_name]
 
-    def validate(self, schedule: Sequence[str]) -> None:
+    def validate(self, schedule: Sequence[str | tuple[str, ...]]) -> None:
         """Check the wiring and the schedule; raise ``ValueError`` naming the first problem."""
         for edge in self.edges.values():
             out, inp = self._port(edge.source, "outputs"), self._port(edge.target, "inputs")
@@ -164,11 +170,12 @@ class Graph:
                 endpoint = f"{module.name}.{port.name}"
                 if port.required and endpoint not in wired:
                     raise ValueError(f"required input {endpoint!r} has no edge")
-        for name in schedule:
-            if name not in self.modules:
-                raise ValueError(f"schedule names unknown module {name!r}")
+        for entry in schedule:
+            for name in (entry,) if isinstance(entry, str) else entry:
+                if name not in self.modules:
+                    raise ValueError(f"schedule names unknown module {name!r}")
 
-    def run(self, schedule: Sequence[str], rounds: int = 1) -> None:
+    def run(self, schedule: Sequence[str | tuple[str, ...]], rounds: int = 1) -> None:
         """Validate, then update the modules in ``schedule`` order, ``rounds`` times.
 
         After each module update its outputs are sent along every edge leaving it; the target
@@ -178,11 +185,32 @@ class Graph:
             raise ValueError(f"rounds must be >= 1, got {rounds}")
         self.validate(schedule)
         for _ in range(rounds):
-            for name in schedule:
-                self.step(name)
+            for entry in schedule:
+                if isinstance(entry, str):
+                    self.step(entry)
+                else:
+                    self.step_together(entry)
 
     def step(self, name: str) -> None:
         """Update one module from its inbox and deliver what it sends."""
+        self._deliver(name, self.modules[name].update(self._inbox(name)))
+
+    def step_together(self, names: Sequence[str]) -> None:
+        """Update ``names`` concurrently from the current messages, then deliver in order."""
+        inboxes = [self._inbox(name) for name in names]
+        if self.max_workers <= 1 or len(names) == 1:
+            sent = [self.modules[n].update(box) for n, box in zip(names, inboxes, strict=True)]
+        else:
+            with ThreadPoolExecutor(min(self.max_workers, len(names))) as pool:
+                futures = [
+                    pool.submit(self.modules[n].update, box)
+                    for n, box in zip(names, inboxes, strict=True)
+                ]
+                sent = [future.result() for future in futures]
+        for name, out in zip(names, sent, strict=True):
+            self._deliver(name, out)
+
+    def _inbox(self, name: str) -> dict[str, Message]:
         module = self.modules[name]
         inbox = {
             _split(edge.target)[1]: self._mailbox[edge.name]
@@ -192,7 +220,10 @@ class Graph:
         missing = [p.name for p in module.inputs.values() if p.required and p.name not in inbox]
         if missing:
             raise ValueError(f"module {name!r} cannot update: no message yet on {missing}")
-        sent = module.update(inbox)
+        return inbox
+
+    def _deliver(self, name: str, sent: Mapping[str, np.ndarray]) -> None:
+        module = self.modules[name]
         unknown = set(sent) - set(module.outputs)
         if unknown:
             raise ValueError(f"module {name!r} sent on unknown output ports {sorted(unknown)}")

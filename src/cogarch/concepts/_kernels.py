@@ -6,7 +6,8 @@ token are contiguous; ``1 / (N_mk + W_m beta_m)`` is cached per (modality, categ
 two entries a move touches are recomputed; the document factor ``(N_jk + alpha) P(z=k | upper)``
 times that cached inverse is kept in one length-K buffer per (document, modality) run, so the
 inner loop is one multiply-add per category; the random stream is xoshiro256** (fast, seeded
-from the caller's numpy generator); no allocation happens per token.
+from the caller's numpy generator); no allocation happens per token. The sweep kernel releases
+the GIL, so independent MLDAs can sample in parallel threads.
 """
 
 from __future__ import annotations
@@ -38,7 +39,7 @@ def _uniform(state: np.ndarray) -> float:
     return float(result >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def gibbs_sweeps(
     doc: np.ndarray,
     feat: np.ndarray,

@@ -59,7 +59,9 @@ class MultilayerMLDA:
     n_top:
         Categories of the top-level concept (24 in the paper).
     top_weight:
-        ω of each top modality: a lower posterior is scaled to this many tokens (paper-notes §2).
+        ω of each top modality: a lower posterior is scaled to this many tokens. paper-notes §2
+        proposes 100–1000; 100 already resolves a posterior to 1 % and makes the top, which
+        has the most categories, ten times cheaper than 1000.
     n_rounds:
         Whole-model message-passing updates per learning call (n = 5 in Algorithm 1).
     n_iter, n_recognition_iter:
@@ -70,13 +72,16 @@ class MultilayerMLDA:
         Dirichlet hyperparameters of every MLDA.
     random_state:
         Seed or generator. Each MLDA gets its own child stream spawned from it.
+    n_jobs:
+        Threads for the lower MLDAs, which update concurrently (they are independent given the
+        top's message); ``None`` uses every core. Results do not depend on it.
     """
 
     def __init__(
         self,
         concepts: Mapping[str, ConceptSpec] | None = None,
         n_top: int = 24,
-        top_weight: float = 1000.0,
+        top_weight: float = 100.0,
         n_rounds: int = 5,
         n_iter: int = 100,
         n_recognition_iter: int = 20,
@@ -84,6 +89,7 @@ class MultilayerMLDA:
         alpha: float = 1.0,
         beta: float = 1.0,
         random_state: int | np.random.Generator | None = None,
+        n_jobs: int | None = None,
     ) -> None:
         self.concepts = concepts
         self.n_top = n_top
@@ -95,6 +101,7 @@ class MultilayerMLDA:
         self.alpha = alpha
         self.beta = beta
         self.random_state = random_state
+        self.n_jobs = n_jobs
 
     # ------------------------------------------------------------------ construction
     @property
@@ -127,10 +134,10 @@ class MultilayerMLDA:
         )  # fmt: skip
         self.vocabulary_size_: int | None = None
 
-    def _graph(self, phase: str, couplings: Sequence[Coupling]) -> tuple[Graph, list[str]]:
+    def _graph(self, phase: str, couplings: Sequence[Coupling]) -> tuple[Graph, list]:
         """The graph of Fig. 4A for ``phase`` ('learn' or 'recognize') and its round schedule."""
         specs = self.concept_specs_
-        graph = Graph()
+        graph = Graph(max_workers=self.n_jobs or os.cpu_count() or 1)
         lower = {
             name: LowerConceptModule(name, spec, self.lower_[name], self.vocabulary_size_)
             for name, spec in specs.items()
@@ -153,7 +160,7 @@ class MultilayerMLDA:
             else:
                 before.extend(coupling.schedule(phase))
         self._modules = {"lower": lower, "top": top}
-        return graph, [*before, *specs, "top", *after]
+        return graph, [*before, tuple(specs), "top", *after]
 
     def _check_words(self, data: Observations) -> None:
         sizes = {
