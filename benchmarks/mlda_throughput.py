@@ -1,12 +1,13 @@
 """MLDA Gibbs throughput against tomotopy's LDAModel on a corpus of the paper's scale (issue 2).
 
 500 documents; a 4096-dimensional vision modality and a 50-word modality, 1000 tokens each per
-document (1,000,000 tokens). Both samplers start from a random assignment, use α = β = 1, run the
-same number of sweeps on one core, and only the sweeps are timed. tomotopy sees the same tokens as
-one vocabulary of 4146 words (plain LDA is MLDA with one modality; the per-token work is the
-same). Our timing includes the log-likelihood we record after every sweep.
+document (1,000,000 tokens). Both samplers start from a random assignment, use α = β = 1, run
+the same number of sweeps on one core, and only the sweeps are timed; the two alternate over
+several runs and the medians are compared, so machine noise hits both alike. tomotopy sees the
+same tokens as one vocabulary of 4146 words (plain LDA is MLDA with one modality; the per-token
+work is the same). Our timing includes the log-likelihood we record after every sweep.
 
-    python benchmarks/mlda_throughput.py [--sweeps 20] [--json]
+    python benchmarks/mlda_throughput.py [--sweeps 10] [--repeats 5] [--json]
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -33,17 +35,21 @@ def corpus(seed: int = 0) -> list[np.ndarray]:
     return blocks
 
 
-def ours(X: list[np.ndarray], k: int, sweeps: int) -> float:
-    """Token updates per second of our kernel (after a warm-up call that compiles it)."""
-    model = MLDA(k, n_iter=1, random_state=0).fit(X)  # random start + numba compile
+def ours(X: list[np.ndarray], k: int) -> Callable[[int], float]:
+    """A timer of our sweeps: the model starts at random (the fit's one sweep compiles)."""
+    model = MLDA(k, n_iter=1, random_state=0).fit(X)
     n_tokens = sum(int(b.sum()) for b in X)
-    start = time.perf_counter()
-    model.resample(n_iter=sweeps)
-    return n_tokens * sweeps / (time.perf_counter() - start)
+
+    def run(sweeps: int) -> float:
+        start = time.perf_counter()
+        model.resample(n_iter=sweeps)
+        return n_tokens * sweeps / (time.perf_counter() - start)
+
+    return run
 
 
-def tomotopy_rate(X: list[np.ndarray], k: int, sweeps: int) -> float:
-    """Token updates per second of tomotopy.LDAModel, one worker, α = η = 1, no α optimisation."""
+def tomotopy_rate(X: list[np.ndarray], k: int) -> Callable[[int], float]:
+    """A timer of tomotopy.LDAModel sweeps: one worker, α = η = 1, no α optimisation."""
     import tomotopy as tp
 
     model = tp.LDAModel(k=k, alpha=1.0, eta=1.0, seed=0)
@@ -59,20 +65,30 @@ def tomotopy_rate(X: list[np.ndarray], k: int, sweeps: int) -> float:
         n_tokens += len(words)
         model.add_doc(words)
     model.train(0, workers=1)  # builds the random start
-    start = time.perf_counter()
-    model.train(sweeps, workers=1, parallel=tp.ParallelScheme.NONE)
-    return n_tokens * sweeps / (time.perf_counter() - start)
+
+    def run(sweeps: int) -> float:
+        start = time.perf_counter()
+        model.train(sweeps, workers=1, parallel=tp.ParallelScheme.NONE)
+        return n_tokens * sweeps / (time.perf_counter() - start)
+
+    return run
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--sweeps", type=int, default=20)
+    parser.add_argument("--sweeps", type=int, default=10, help="sweeps per timed run")
+    parser.add_argument("--repeats", type=int, default=5, help="alternating runs per sampler")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
     X = corpus()
     results = {}
     for k in (4, 24):
-        a, b = ours(X, k, args.sweeps), tomotopy_rate(X, k, args.sweeps)
+        timers = {"ours": ours(X, k), "tomotopy": tomotopy_rate(X, k)}
+        rates: dict[str, list[float]] = {name: [] for name in timers}
+        for _ in range(args.repeats):  # alternate, so machine noise hits both alike
+            for name, timer in timers.items():
+                rates[name].append(timer(args.sweeps))
+        a, b = float(np.median(rates["ours"])), float(np.median(rates["tomotopy"]))
         results[f"K{k}"] = {"ours": a, "tomotopy": b, "ratio": a / b}
     if args.json:
         print(json.dumps(results))
