@@ -1,0 +1,359 @@
+"""Bayesian HMM of Goldwater & Griffiths (2007), bigram version (paper-notes §3.4.2).
+
+Model. A sentence is BOS w_1 … w_L EOS. Hidden states s_l ∈ {1..S} are parts of speech; state 0
+is BOS and state S + 1 is EOS, both fixed. Every state i ∈ {BOS, 1..S} has a successor
+distribution π_i ~ Dir(γ) over the T = S + 1 outcomes {1..S, EOS}; every hidden state s has an
+emission distribution ψ_s ~ Dir(δ) over the V words. π and ψ are integrated out: the sampler
+works on the states alone (collapsed Gibbs, Eq. A-11 *with* the repeated-state corrections that
+the author's code omits), and the reported estimates are the posterior means
+
+- transitions ``P(j | i) = (N_ij + γ) / (N_i· + Tγ)``,
+- emissions (Eq. A-10) ``P(w | s) = (N_sw + δ) / (N_s + Vδ)``.
+
+Sampler. Each sweep is one pass of the token-level Gibbs update A-11, then ``n_type_moves``
+Metropolis–Hastings proposals per word type that swap two states on all tokens of the type
+(:func:`~cogarch.language._bhmm_kernels.type_moves`). Both leave the same posterior invariant;
+the second lets the chain leave the P3C initialisation when P3C put a whole particle into a
+concept state, which single-token moves cannot undo (measured on the test grammar: many-to-one
+accuracy ≈ 0.5 without, ≥ 0.95 with). ``n_type_moves=0`` is the plain Gibbs sampler.
+
+Concept states. States 1..C (C = 3: object, motion, reward) are linked to the concepts
+(paper-notes §3.4.2, "Three of the states are linked to the concepts"). The word → concept
+scores of P3C (§3.4.1) are used "as an initial value": a word with positive scores starts in
+the state of a concept drawn with probability proportional to its scores, every other word in a
+uniformly random state. The states are exchangeable in the model, so the sampler may move a
+concept's words to another state; :meth:`BHMM.link_concepts` then relabels the states so that
+state c + 1 is the one that carries the most information about concept c, and links further
+states to the concept they are informative about (a concept's words may need several states,
+e.g. when they are followed by different particles). ``state_concepts_`` records the links.
+
+Which sample. After every sweep the collapsed joint ``log P(w, s)`` is recorded
+(``log_likelihood_``); the model keeps the sample with the highest joint — the author's code
+keeps its highest-likelihood sample too — i.e. the best posterior mode found, not the last
+sample (a single Gibbs sample of a mixing chain would be noisier).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+from scipy.special import gammaln
+
+from cogarch.language._bhmm_kernels import count, gibbs_sweep, type_moves
+from cogarch.names import CONCEPTS
+from cogarch.persistence import as_generator, load_directory, save_directory
+
+__all__ = ["BHMM", "BOS", "FUNCTION_STATE"]
+
+#: Index of the sentence-begin state; the sentence-end state is ``n_states + 1``.
+BOS = 0
+#: The concept index of a state linked to no concept (``BHMM.state_concepts_``).
+FUNCTION_STATE = -1
+_KIND = "BHMM"
+
+
+def flatten(sequences: Sequence[Sequence[int]], n_words: int) -> tuple[np.ndarray, np.ndarray]:
+    """Word-id sentences → flat ``(words, offsets)`` arrays; ``ValueError`` for bad input."""
+    if isinstance(sequences, np.ndarray | str) or not isinstance(sequences, Sequence):
+        raise ValueError("sequences must be a list of word-id sequences")
+    if len(sequences) == 0:
+        raise ValueError("no sentences to learn from")
+    rows = []
+    for j, sentence in enumerate(sequences):
+        row = np.asarray(sentence)
+        if row.ndim != 1 or row.size == 0:
+            raise ValueError(f"sentence {j} must be a non-empty 1-D sequence of word ids")
+        if not np.issubdtype(row.dtype, np.integer):
+            raise ValueError(f"sentence {j} must hold integer word ids, got dtype {row.dtype}")
+        if row.min() < 0 or row.max() >= n_words:
+            raise ValueError(f"sentence {j} has word ids outside 0..{n_words - 1}")
+        rows.append(row.astype(np.int64))
+    offsets = np.concatenate([[0], np.cumsum([r.size for r in rows])]).astype(np.int64)
+    return np.concatenate(rows), offsets
+
+
+class BHMM:
+    """Bigram Bayesian HMM with concept-linked states (paper-notes §3.4.2).
+
+    Parameters
+    ----------
+    n_states:
+        S, the number of hidden states (24 in the paper), not counting BOS and EOS.
+    gamma:
+        γ, the symmetric Dirichlet parameter of every successor distribution. ``None`` takes the
+        author's 0.1 / (S + 2).
+    delta:
+        δ, the symmetric Dirichlet parameter (per word) of every emission distribution (A-10).
+    n_iter:
+        Sweeps per :meth:`fit` (100: "each module was updated 100 times").
+    n_type_moves:
+        Word-type swap proposals per word and sweep (0: token-level Gibbs only).
+    concepts:
+        Names of the concepts linked to states 1, 2, … (object, motion, reward).
+    random_state:
+        Seed or generator; the same seed gives identical results.
+    """
+
+    def __init__(
+        self,
+        n_states: int = 24,
+        gamma: float | None = None,
+        delta: float = 0.1,
+        n_iter: int = 100,
+        n_type_moves: int = 2,
+        concepts: Sequence[str] = CONCEPTS,
+        random_state: int | np.random.Generator | None = None,
+    ) -> None:
+        self.n_states = n_states
+        self.gamma = gamma
+        self.delta = delta
+        self.n_iter = n_iter
+        self.n_type_moves = n_type_moves
+        self.concepts = concepts
+        self.random_state = random_state
+
+    # ------------------------------------------------------------------ parameters
+    @property
+    def gamma_(self) -> float:
+        """The γ in use (the author's 0.1 / (S + 2) when ``gamma`` is ``None``)."""
+        return 0.1 / (self.n_states + 2) if self.gamma is None else float(self.gamma)
+
+    @property
+    def eos(self) -> int:
+        """Index of the sentence-end state."""
+        return int(self.n_states) + 1
+
+    @property
+    def concept_states(self) -> dict[str, int]:
+        """The designated state of each concept: ``{"object": 1, "motion": 2, "reward": 3}``."""
+        return {name: i + 1 for i, name in enumerate(self.concepts)}
+
+    def states_of(self, concept: str) -> np.ndarray:
+        """Every state linked to ``concept`` (its designated state first)."""
+        self._check_fitted()
+        if concept not in self.concepts:
+            raise ValueError(f"unknown concept {concept!r}; expected one of {list(self.concepts)}")
+        return np.flatnonzero(self.state_concepts_ == list(self.concepts).index(concept))
+
+    def _check_params(self) -> None:
+        if int(self.n_states) != self.n_states or self.n_states < 1:
+            raise ValueError(f"n_states must be an integer >= 1, got {self.n_states!r}")
+        if len(set(self.concepts)) != len(self.concepts) or len(self.concepts) > self.n_states:
+            raise ValueError(
+                f"concepts must be distinct and at most n_states={self.n_states}, "
+                f"got {list(self.concepts)}"
+            )
+        if not self.gamma_ > 0 or not self.delta > 0:
+            raise ValueError(f"gamma and delta must be > 0, got {self.gamma!r}, {self.delta!r}")
+        if int(self.n_iter) != self.n_iter or self.n_iter < 1:
+            raise ValueError(f"n_iter must be an integer >= 1, got {self.n_iter!r}")
+        if int(self.n_type_moves) != self.n_type_moves or self.n_type_moves < 0:
+            raise ValueError(f"n_type_moves must be an integer >= 0, got {self.n_type_moves!r}")
+
+    # ------------------------------------------------------------------ learning
+    def fit(
+        self,
+        sequences: Sequence[Sequence[int]],
+        n_words: int | None = None,
+        concept_scores: np.ndarray | None = None,
+    ) -> BHMM:
+        """Learn the states of ``sequences`` (word-id sentences) by collapsed Gibbs (A-11).
+
+        ``n_words`` is the vocabulary size V (default: largest id + 1). ``concept_scores`` is
+        the P3C initialisation (§3.4.1, :func:`~cogarch.language.coupling.concept_scores`): a
+        ``(V, len(concepts))`` non-negative array, zero where a word is not linked to a concept.
+        Only the designated states are linked to the concepts until :meth:`link_concepts`.
+        """
+        self._check_params()
+        if n_words is None:
+            n_words = 1 + max((int(np.max(s)) for s in sequences if len(s)), default=-1)
+        words, offsets = flatten(sequences, n_words)
+        scores = self._check_scores(concept_scores, n_words)
+        rng = as_generator(self.random_state)
+        states = self._initial_states(words, scores, rng)
+        n_trans, n_out, n_emit, n_state = count(words, offsets, states, self.n_states, n_words)
+        is_first = np.zeros(words.size, dtype=np.bool_)
+        is_first[offsets[:-1]] = True
+        is_last = np.zeros(words.size, dtype=np.bool_)
+        is_last[offsets[1:] - 1] = True
+        positions = np.argsort(words, kind="stable")
+        word_offsets = np.searchsorted(words[positions], np.arange(n_words + 1))
+        gamma, delta = self.gamma_, float(self.delta)
+        self.log_likelihood_: list[float] = []
+        best_log_joint = -np.inf
+        for sweep in range(self.n_iter):
+            uniforms = rng.random(words.size)
+            gibbs_sweep(
+                words, offsets, states, n_trans, n_out, n_emit, n_state, gamma, delta, uniforms
+            )
+            if self.n_type_moves:
+                type_moves(
+                    words, is_first, is_last, positions, word_offsets, states,
+                    n_trans, n_out, n_emit, n_state, gamma, delta,
+                    rng.random((n_words, self.n_type_moves, 3)),
+                )  # fmt: skip
+            self.log_likelihood_.append(self._log_joint(n_trans, n_emit))
+            if self.log_likelihood_[-1] > best_log_joint:
+                best_log_joint, self.best_sweep_ = self.log_likelihood_[-1], sweep
+                best = states.copy()
+        self.n_words_ = int(n_words)
+        self._set_sample(words, offsets, best)
+        self.state_concepts_ = np.full(self.n_states + 2, FUNCTION_STATE)
+        self.state_concepts_[1 : len(self.concepts) + 1] = np.arange(len(self.concepts))
+        return self
+
+    def link_concepts(self, information: np.ndarray, threshold: float = 0.5) -> BHMM:
+        """Relabel and link the states to the concepts by the information their words carry.
+
+        ``information[v, c] ∈ [0, 1]`` says how much word v tells about the category of concept
+        c, as a fraction of the most a word can tell
+        (:func:`~cogarch.language.coupling.word_information`). A state's information about c is
+        the mean over its tokens, ``ρ_c(s) = Σ_v N_sv information[v, c] / N_s``.
+
+        1. The designated state of each concept (state c + 1) becomes the state whose tokens
+           carry the most information about it in total, ``Σ_v N_sv information[v, c]``, one
+           state per concept (Hungarian method); the states are relabelled accordingly, which
+           does not change the joint (the states are exchangeable).
+        2. Every other state is linked to ``argmax_c ρ_c(s)`` if that is ≥ ``threshold``, and is
+           a function-word state otherwise.
+        """
+        self._check_fitted()
+        shape = (self.n_words_, len(self.concepts))
+        info = np.asarray(information, dtype=np.float64)
+        if info.shape != shape:
+            raise ValueError(f"information has shape {info.shape}, expected {shape}")
+        if not np.all((info >= 0) & (info <= 1)):
+            raise ValueError("information must lie in [0, 1]")
+        if not 0 <= threshold <= 1:
+            raise ValueError(f"threshold must lie in [0, 1], got {threshold!r}")
+        hidden = slice(1, self.n_states + 1)
+        mass = self.emission_counts_[hidden] @ info  # (S, C): information carried by a state
+        _, chosen = linear_sum_assignment(mass.T, maximize=True)
+        rest = np.setdiff1d(np.arange(self.n_states), chosen)
+        order = np.concatenate([[BOS], 1 + chosen, 1 + rest, [self.eos]])
+        self._set_sample(self._words, self._offsets, np.argsort(order)[self._states])
+        mass = mass[order[hidden] - 1]
+        n_tokens = self.emission_counts_[hidden].sum(axis=1, keepdims=True)
+        rho = np.divide(mass, n_tokens, out=np.zeros_like(mass), where=n_tokens > 0)
+        linked = np.where(rho.max(axis=1) >= threshold, rho.argmax(axis=1), FUNCTION_STATE)
+        linked[: len(self.concepts)] = np.arange(len(self.concepts))
+        self.state_concepts_ = np.concatenate([[FUNCTION_STATE], linked, [FUNCTION_STATE]])
+        return self
+
+    def _check_scores(self, scores: np.ndarray | None, n_words: int) -> np.ndarray:
+        shape = (n_words, len(self.concepts))
+        if scores is None:
+            return np.zeros(shape)
+        arr = np.asarray(scores, dtype=np.float64)
+        if arr.shape != shape:
+            raise ValueError(f"concept_scores has shape {arr.shape}, expected {shape}")
+        if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+            raise ValueError("concept_scores must be finite and non-negative")
+        return arr
+
+    def _initial_states(
+        self, words: np.ndarray, scores: np.ndarray, rng: np.random.Generator
+    ) -> np.ndarray:
+        """P3C initialisation (§3.4.2): linked words → a concept state ∝ score, others uniform."""
+        cumulative = np.cumsum(scores[words], axis=1)
+        total = cumulative[:, -1]
+        drawn = rng.random(words.size) * total
+        concept_state = 1 + np.minimum(
+            (cumulative <= drawn[:, None]).sum(axis=1), len(self.concepts) - 1
+        )
+        uniform_state = rng.integers(1, self.n_states + 1, size=words.size)
+        return np.where(total > 0, concept_state, uniform_state).astype(np.int64)
+
+    def _log_joint(self, n_trans: np.ndarray, n_emit: np.ndarray) -> float:
+        """Collapsed joint ``log P(w, s)`` (Dirichlet–multinomial, §3.4.2's model)."""
+        s, gamma, delta = self.n_states, self.gamma_, float(self.delta)
+        trans = n_trans[: s + 1, 1:]  # sources BOS, 1..S; outcomes 1..S, EOS
+        emit = n_emit[1 : s + 1]
+        t_gamma, v_delta = trans.shape[1] * gamma, emit.shape[1] * delta
+        return float(
+            np.sum(gammaln(t_gamma) - gammaln(trans.sum(axis=1) + t_gamma))
+            + np.sum(gammaln(trans + gamma) - gammaln(gamma))
+            + np.sum(gammaln(v_delta) - gammaln(emit.sum(axis=1) + v_delta))
+            + np.sum(gammaln(emit + delta) - gammaln(delta))
+        )
+
+    def _set_sample(self, words: np.ndarray, offsets: np.ndarray, states: np.ndarray) -> None:
+        """Store a sample (flat words, sentence offsets, states) and the estimates from it."""
+        s, gamma, delta = self.n_states, self.gamma_, float(self.delta)
+        self._words, self._offsets, self._states = words, offsets, states
+        n_trans, _, n_emit, _ = count(words, offsets, states, s, self.n_words_)
+        self.state_sequences_ = np.split(states, offsets[1:-1])
+        self.transition_counts_ = n_trans
+        self.emission_counts_ = n_emit
+        self.transition_ = np.zeros(n_trans.shape)
+        trans = n_trans[: s + 1, 1:] + gamma
+        self.transition_[: s + 1, 1:] = trans / trans.sum(axis=1, keepdims=True)
+        self.emission_ = np.zeros(n_emit.shape)
+        emit = n_emit[1 : s + 1] + delta
+        self.emission_[1 : s + 1] = emit / emit.sum(axis=1, keepdims=True)
+
+    def _check_fitted(self) -> None:
+        if not hasattr(self, "emission_counts_"):
+            raise ValueError("this BHMM is not fitted yet; call fit first")
+
+    # ------------------------------------------------------------------ persistence
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Save as a model directory (``model.json`` + ``arrays.npz``), atomically."""
+        self._check_fitted()
+        seed = self.random_state if isinstance(self.random_state, int) else None
+        meta: dict[str, Any] = {
+            "params": {
+                "n_states": int(self.n_states),
+                "gamma": None if self.gamma is None else float(self.gamma),
+                "delta": float(self.delta),
+                "n_iter": int(self.n_iter),
+                "n_type_moves": int(self.n_type_moves),
+                "concepts": list(self.concepts),
+                "random_state": seed,
+            },
+            "n_words": self.n_words_,
+            "best_sweep": int(self.best_sweep_),
+            "log_likelihood": [float(v) for v in self.log_likelihood_],
+        }
+        arrays = {
+            "words": self._words,
+            "offsets": self._offsets,
+            "states": self._states,
+            "state_concepts": self.state_concepts_,
+        }
+        save_directory(path, _KIND, meta, arrays)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> BHMM:
+        """Load a model saved by :meth:`save`; a corrupt or foreign model raises ``ValueError``."""
+        meta, arrays = load_directory(path, _KIND)
+        try:
+            model = cls(**meta["params"])
+            model._check_params()
+            n_all, n_words = model.n_states + 2, int(meta["n_words"])
+            words, offsets = arrays["words"].astype(np.int64), arrays["offsets"].astype(np.int64)
+            states = arrays["states"].astype(np.int64)
+            lengths = np.diff(offsets)
+            if offsets[0] != 0 or offsets[-1] != words.size or np.any(lengths < 1):
+                raise ValueError("sentence offsets do not match the words")
+            if states.shape != words.shape or words.min() < 0 or words.max() >= n_words:
+                raise ValueError("words or states do not match n_words")
+            if states.min() < 1 or states.max() > model.n_states:
+                raise ValueError("states out of range")
+            state_concepts = arrays["state_concepts"].astype(np.int64)
+            if state_concepts.shape != (n_all,) or not np.all(
+                (state_concepts >= FUNCTION_STATE) & (state_concepts < len(model.concepts))
+            ):
+                raise ValueError("state_concepts do not match n_states and concepts")
+            model.n_words_ = n_words
+            model.best_sweep_ = int(meta["best_sweep"])
+            model.log_likelihood_ = [float(v) for v in meta["log_likelihood"]]
+        except (KeyError, TypeError, ValueError, IndexError) as exc:
+            raise ValueError(f"{path}: corrupt BHMM model ({exc})") from exc
+        model._set_sample(words, offsets, states)
+        model.state_concepts_ = state_concepts
+        return model
