@@ -1,1 +1,72 @@
-"""The simulated world: tabletop scene, perception, human partner, environment."""
+"""The simulated world: tabletop scene, perception, human partner, environment.
+
+Names are loaded on first use, so importing the light modules (e.g. :mod:`.partner`) does not
+pull in pybullet, OpenCV and Gymnasium.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # explicit re-exports for type checkers; loaded lazily at run time
+    from cogarch.world.camera import Camera as Camera
+    from cogarch.world.camera import CameraConfig as CameraConfig
+    from cogarch.world.camera import Frame as Frame
+    from cogarch.world.env import TabletopEnv as TabletopEnv
+    from cogarch.world.env import fit_default_extractor as fit_default_extractor
+    from cogarch.world.features import BovwColourExtractor as BovwColourExtractor
+    from cogarch.world.features import FeatureExtractor as FeatureExtractor
+    from cogarch.world.objects import CATALOGUE as CATALOGUE
+    from cogarch.world.objects import Toy as Toy
+    from cogarch.world.objects import group_toys as group_toys
+    from cogarch.world.objects import toy as toy
+    from cogarch.world.partner import Feedback as Feedback
+    from cogarch.world.partner import Partner as Partner
+    from cogarch.world.partner import parse as parse
+    from cogarch.world.partner import reward_for as reward_for
+    from cogarch.world.partner import table2_sentences as table2_sentences
+    from cogarch.world.perception import Candidate as Candidate
+    from cogarch.world.perception import Crop as Crop
+    from cogarch.world.perception import SegmenterConfig as SegmenterConfig
+    from cogarch.world.perception import TabletopSegmenter as TabletopSegmenter
+    from cogarch.world.scene import Scene as Scene
+
+_EXPORTS = {
+    "Camera": "camera",
+    "CameraConfig": "camera",
+    "Frame": "camera",
+    "TabletopEnv": "env",
+    "fit_default_extractor": "env",
+    "BovwColourExtractor": "features",
+    "FeatureExtractor": "features",
+    "CATALOGUE": "objects",
+    "Toy": "objects",
+    "group_toys": "objects",
+    "toy": "objects",
+    "Feedback": "partner",
+    "Partner": "partner",
+    "parse": "partner",
+    "reward_for": "partner",
+    "table2_sentences": "partner",
+    "Candidate": "perception",
+    "Crop": "perception",
+    "SegmenterConfig": "perception",
+    "TabletopSegmenter": "perception",
+    "Scene": "scene",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str) -> Any:
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'cogarch.world' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"cogarch.world.{module}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
