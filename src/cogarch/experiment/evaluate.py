@@ -1,0 +1,212 @@
+"""The paper's evaluations (paper §4, paper-notes §5.7), each a function of models and records.
+
+- :func:`matched_accuracy` — Table 1: Hungarian-matched accuracy of a concept's categories;
+- :func:`understanding` — Table 2 / Fig. 12: the 24 sentences → object, motion, reward;
+- :func:`generation` — Fig. 10: sentences from observations, judged by the partner's grammar;
+- :func:`concept_space` — Fig. 13: PCA to 3-D of the sentences' top-concept posteriors;
+- :func:`bhmm_graph` — Fig. 9: the learnt BHMM's states, top words and transitions.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from cogarch.agent import IntegratedModel
+from cogarch.experience import Episode
+from cogarch.language import BHMM
+from cogarch.names import CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
+
+Parse = Callable[[str], Any]
+
+
+def matching(truth: Sequence[str], predicted: np.ndarray, labels: Sequence[str]) -> list[str]:
+    """The one-to-one naming of categories that maximises agreement (Hungarian; §5.7).
+
+    Returns a name per category index; categories left unmatched (more categories than
+    labels) are named by the label they overlap most.
+    """
+    predicted = np.asarray(predicted)
+    n_k = int(max(predicted.max() + 1, 1)) if predicted.size else 1
+    table = np.zeros((len(labels), n_k))
+    index = {name: i for i, name in enumerate(labels)}
+    for name, k in zip(truth, predicted, strict=True):
+        table[index[name], k] += 1
+    rows, cols = linear_sum_assignment(-table)
+    names = [labels[int(np.argmax(table[:, k]))] for k in range(n_k)]
+    for r, c in zip(rows, cols, strict=True):
+        names[c] = labels[r]
+    return names
+
+
+def matched_accuracy(truth: Sequence[str], predicted: np.ndarray, names: Sequence[str]) -> float:
+    """Share of steps whose category, named by ``names``, equals the truth."""
+    if len(truth) == 0:
+        raise ValueError("no steps to score")
+    return float(np.mean([names[int(k)] == t for t, k in zip(truth, predicted, strict=True)]))
+
+
+def concept_truth(categories: Sequence[str], episode: Episode) -> dict[str, list[str]]:
+    """The ground truth of every step for the three lower concepts (Fig. 6)."""
+    return {
+        "object": list(categories),
+        "motion": [MOTIONS[m] for m in episode.motion],
+        "reward": [reward_sign(r) for r in episode.reward],
+    }
+
+
+def concept_names(posteriors: dict[str, np.ndarray], truth: dict[str, list[str]]) -> dict:
+    """Hungarian naming of each lower concept's categories from training steps."""
+    labels = {"object": None, "motion": MOTIONS, "reward": REWARD_SIGNS}
+    out = {}
+    for concept in CONCEPTS:
+        known = labels[concept] or sorted(set(truth[concept]))
+        out[concept] = matching(truth[concept], posteriors[concept].argmax(axis=1), known)
+    return out
+
+
+def table1(
+    train: dict[str, np.ndarray],
+    train_truth: dict[str, list[str]],
+    test: dict[str, np.ndarray],
+    test_truth: dict[str, list[str]],
+) -> tuple[dict[str, dict[str, float]], dict[str, list[str]]]:
+    """Table 1: accuracy on the training steps and on the test episode.
+
+    The categories are named once, on the training steps, and the test episode is scored with
+    those names (a stricter test than matching the test episode on its own).
+    """
+    names = concept_names(train, train_truth)
+    result = {"train": {}, "test": {}}
+    for concept in CONCEPTS:
+        result["train"][concept] = matched_accuracy(
+            train_truth[concept], train[concept].argmax(axis=1), names[concept]
+        )
+        result["test"][concept] = matched_accuracy(
+            test_truth[concept], test[concept].argmax(axis=1), names[concept]
+        )
+    return result, names
+
+
+def understanding(
+    model: IntegratedModel, sentences: Sequence[tuple[str, str, str, str]]
+) -> dict[str, Any]:
+    """Table 2 / Fig. 12: each sentence → predicted object, motion and reward, and accuracy."""
+    results = model.understand([s for s, *_ in sentences])
+    rows, hits = [], {c: 0 for c in CONCEPTS}
+    for (sentence, obj, motion, reward), u in zip(sentences, results, strict=True):
+        truth = {"object": obj, "motion": motion, "reward": reward}
+        predicted = {"object": u.object.label, "motion": u.motion.label, "reward": u.reward.label}
+        for c in CONCEPTS:
+            hits[c] += predicted[c] == truth[c]
+        rows.append(
+            {
+                "sentence": sentence,
+                "truth": truth,
+                "predicted": predicted,
+                "probabilities": {
+                    c: {
+                        label: float(p)
+                        for label, p in zip(pred.labels, pred.distribution, strict=True)
+                    }
+                    for c, pred in (
+                        ("object", u.object),
+                        ("motion", u.motion),
+                        ("reward", u.reward),
+                    )
+                },
+            }
+        )
+    n = len(sentences)
+    return {**{c: hits[c] / n for c in CONCEPTS}, "n": n, "sentences": rows}
+
+
+def judge(sentence: str, truth: dict[str, str], parse: Parse) -> dict[str, Any]:
+    """Fig. 10's judgement of one sentence: grammatical, and each concept correct/wrong/missing."""
+    parsed = parse(sentence)
+    out: dict[str, Any] = {"sentence": sentence, "grammatical": bool(parsed.grammatical)}
+    for concept in CONCEPTS:
+        said = getattr(parsed, concept)
+        out[concept] = (
+            "missing" if said is None else ("correct" if said == truth[concept] else "wrong")
+        )
+    return out
+
+
+def generation(
+    model: IntegratedModel, episode: Episode, categories: Sequence[str], parse: Parse
+) -> dict[str, Any]:
+    """Fig. 10: one sentence per step of ``episode`` from (w^O, w^M, w^R), judged by ``parse``."""
+    truth = concept_truth(categories, episode)
+    examples = []
+    for t in range(len(episode)):
+        description = model.describe(episode.vision[t], int(episode.motion[t]), episode.reward[t])
+        step_truth = {c: truth[c][t] for c in CONCEPTS}
+        examples.append(
+            {"observation": step_truth, **judge(description.sentence, step_truth, parse)}
+        )
+    summary: dict[str, Any] = {
+        "n": len(examples),
+        "grammatical": sum(e["grammatical"] for e in examples),
+    }
+    for concept in CONCEPTS:
+        summary[concept] = {
+            k: sum(e[concept] == k for e in examples) for k in ("correct", "wrong", "missing")
+        }
+    summary["examples"] = examples
+    return summary
+
+
+def pca3(points: np.ndarray) -> np.ndarray:
+    """Project ``points`` on their first three principal components (SVD of the centred data)."""
+    centred = points - points.mean(axis=0, keepdims=True)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    basis = vt[:3]
+    if basis.shape[0] < 3:
+        basis = np.vstack([basis, np.zeros((3 - basis.shape[0], points.shape[1]))])
+    return centred @ basis.T
+
+
+def concept_space(
+    model: IntegratedModel, sentences: Sequence[tuple[str, str, str, str]]
+) -> dict[str, Any]:
+    """Fig. 13: the top-concept posteriors ``z*`` of the sentences (words only), PCA to 3-D."""
+    language = model.language_
+    words = np.stack(
+        [language.vocabulary.counts(language.vocabulary.encode(s).ids) for s, *_ in sentences]
+    )
+    top = model.concepts_.transform({"words": words}, [language])["top"]
+    return {
+        "points": pca3(top).tolist(),
+        "sentences": [s for s, *_ in sentences],
+        "object": [o for _, o, _, _ in sentences],
+        "motion": [m for _, _, m, _ in sentences],
+        "reward": [r for *_, r in sentences],
+    }
+
+
+def bhmm_graph(bhmm: BHMM, words: Sequence[str], n_top_words: int = 5) -> dict[str, Any]:
+    """Fig. 9: every hidden state with its most probable words, and the transition matrix."""
+    emission = bhmm.emission_
+    states = []
+    for s in range(1, bhmm.n_states + 1):
+        order = np.argsort(-emission[s])[:n_top_words]
+        linked = int(bhmm.state_concepts_[s])
+        states.append(
+            {
+                "id": s,
+                "concept": bhmm.concepts[linked] if linked >= 0 else None,
+                "top_words": [[words[v], float(emission[s, v])] for v in order],
+            }
+        )
+    transition = bhmm.transition_
+    edges = [
+        [int(i), int(j), float(transition[i, j])]
+        for i in range(transition.shape[0])
+        for j in range(transition.shape[1])
+        if transition[i, j] >= 0.01
+    ]
+    return {"states": states, "transitions": edges, "bos": 0, "eos": bhmm.eos}

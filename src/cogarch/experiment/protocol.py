@@ -1,0 +1,280 @@
+"""The paper's experiment (paper §4, paper-notes §5): online learning, test episode, evaluation.
+
+1. ``episodes`` × ``steps`` steps on data1 / data2 (desk protocol of the world); after each
+   episode the robot learns it (Algorithm 1, online rule) and a checkpoint is written.
+2. An extra episode on the test group with the learnt model, action selection only.
+3. Models 1 and 2 (with and without the BHMM) learnt offline on all training steps, for the
+   evaluations of Table 2, Figs. 10–13.
+
+A killed run resumes from its last checkpoint: the model is loaded and the world is brought back
+to the same state by replaying the recorded actions (the world is deterministic given its seed),
+so a resumed run ends with the same ``results.json`` as an uninterrupted one, but for timings.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cogarch.agent import AgentConfig, IntegratedModel
+from cogarch.experience import Episode
+from cogarch.experiment import evaluate
+from cogarch.experiment.figures import write_atomically
+from cogarch.experiment.report import write_report
+from cogarch.names import MOTIONS
+from cogarch.persistence import load_directory, save_directory
+from cogarch.world import TabletopEnv
+from cogarch.world.lexicon import LEXICON
+from cogarch.world.partner import parse, table2_sentences
+
+_CHECKPOINT = "Checkpoint"
+
+#: ``progress(event, **details)``: events ``episode`` (index, total), ``step``, ``phase`` (name).
+Progress = Callable[..., None]
+
+
+def _silent(event: str, **details: Any) -> None:
+    del event, details
+
+
+@dataclass(frozen=True)
+class ExperimentConfig:
+    """The protocol's settings (paper-notes §5.6); ``agent`` holds the model's."""
+
+    seed: int = 0
+    episodes: int = 10
+    steps: int = 50
+    agent: AgentConfig = field(default_factory=AgentConfig)
+
+    def __post_init__(self) -> None:
+        if self.episodes < 1 or self.steps < 2:
+            raise ValueError(
+                f"need at least 1 episode of at least 2 steps, got {self.episodes} × {self.steps}"
+            )
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ExperimentConfig:
+        data = dict(data)
+        agent = AgentConfig.from_dict(data.pop("agent", {}))
+        return cls(**data, agent=agent)
+
+
+@dataclass
+class EpisodeLog:
+    """One episode as it happened: the robot's record, the actions and the ground truth."""
+
+    episode: Episode
+    actions: list[tuple[int, int]]
+    categories: list[str]
+    decision_ms: list[float]
+
+    def to_state(self, prefix: str) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+        meta, arrays = self.episode.to_state()
+        meta = {**meta, "categories": self.categories, "decision_ms": self.decision_ms}
+        arrays = {f"{prefix}{k}": v for k, v in arrays.items()}
+        arrays[f"{prefix}actions"] = np.asarray(self.actions, dtype=np.int64).reshape(-1, 2)
+        return meta, arrays
+
+    @classmethod
+    def from_state(cls, meta: dict[str, Any], arrays: dict[str, np.ndarray], prefix: str):
+        episode = Episode.from_state(
+            meta, {k: arrays[f"{prefix}{k}"] for k in ("vision", "motion", "reward")}
+        )
+        actions = [tuple(int(v) for v in a) for a in arrays[f"{prefix}actions"]]
+        return cls(episode, actions, list(meta["categories"]), list(meta["decision_ms"]))
+
+
+def make_world(seed: int) -> TabletopEnv:
+    """The simulated world of the experiment, its feature codebook learnt with ``seed``."""
+    return TabletopEnv(random_state=seed)
+
+
+def run_episode(
+    env: TabletopEnv,
+    model: IntegratedModel,
+    steps: int,
+    obs: dict[str, Any],
+    progress: Progress = _silent,
+) -> tuple[EpisodeLog, dict[str, Any]]:
+    """Fig. 7B for ``steps`` steps: decide, act, hear the partner, infer ``ẑ_t``, predict."""
+    vision, motions, rewards, utterances, categories = [], [], [], [], []
+    actions: list[tuple[int, int]] = []
+    decision_ms: list[float] = []
+    z_bar = model.next_concept(None)
+    for _ in range(steps):
+        start = time.perf_counter()
+        holding = bool(obs["holding"])
+        candidates = obs["candidates"][obs["mask"] == 1]
+        action = model.act(z_bar, None if holding else candidates, holding)
+        decision_ms.append((time.perf_counter() - start) * 1e3)
+        before = obs
+        obs, reward, _, _, info = env.step(np.asarray(action, dtype=np.int64))
+        motion = MOTIONS.index(info["motion"])
+        seen = before["held"] if holding else obs["held"]  # w^O_t (paper-notes §5.3)
+        vision.append(seen)
+        motions.append(motion)
+        rewards.append(float(reward))
+        utterances.append(tuple(info["utterances"]))
+        categories.append(info["category"])
+        actions.append((int(action[0]), int(action[1])))
+        start = time.perf_counter()
+        if model.is_fitted:
+            z_hat = model.state(seen, motion, float(reward), info["utterances"])
+            z_bar = model.next_concept(z_hat)
+        decision_ms[-1] += (time.perf_counter() - start) * 1e3
+        progress("step")
+    episode = Episode(np.stack(vision), motions, rewards, utterances)
+    return EpisodeLog(episode, actions, categories, decision_ms), obs
+
+
+def _replay(env: TabletopEnv, logs: list[EpisodeLog]) -> dict[str, Any]:
+    """Bring the world back to where the logged run left it, by replaying its actions."""
+    obs = None
+    for log in logs:
+        for action, reward in zip(log.actions, log.episode.reward, strict=True):
+            obs, got, *_ = env.step(np.asarray(action, dtype=np.int64))
+            if got != reward:
+                raise ValueError("the world did not replay the checkpointed run (reward differs)")
+    assert obs is not None
+    return obs
+
+
+class Experiment:
+    """One run of the protocol in ``out_dir`` (checkpoints, model, results, report)."""
+
+    def __init__(self, out_dir: str | Path, config: ExperimentConfig | None = None) -> None:
+        self.out = Path(out_dir)
+        self.config = ExperimentConfig() if config is None else config
+
+    @property
+    def checkpoint_dir(self) -> Path:
+        return self.out / "checkpoints"
+
+    def _save_checkpoint(self, model: IntegratedModel, logs: list[EpisodeLog], learn_s: list):
+        meta: dict[str, Any] = {"config": self.config.to_dict(), "learn_s": learn_s, "logs": []}
+        arrays: dict[str, np.ndarray] = {}
+        for i, log in enumerate(logs):
+            m, a = log.to_state(f"e{i}_")
+            meta["logs"].append(m)
+            arrays.update(a)
+        path = self.checkpoint_dir / f"episode_{len(logs):03d}"
+        save_directory(path, _CHECKPOINT, meta, arrays, {"model": model.save})
+
+    def _latest_checkpoint(self) -> tuple[IntegratedModel, list[EpisodeLog], list] | None:
+        if not self.checkpoint_dir.is_dir():
+            return None
+        done = sorted(p for p in self.checkpoint_dir.glob("episode_*") if p.is_dir())
+        if not done:
+            return None
+        meta, arrays = load_directory(done[-1], _CHECKPOINT)
+        if ExperimentConfig.from_dict(meta["config"]) != self.config:
+            raise ValueError(
+                f"{done[-1]} was written with another configuration; resume with the same "
+                "--seed/--episodes/--steps or use a new --out"
+            )
+        logs = [EpisodeLog.from_state(m, arrays, f"e{i}_") for i, m in enumerate(meta["logs"])]
+        return IntegratedModel.load(done[-1] / "model"), logs, list(meta["learn_s"])
+
+    def run(self, resume: bool = False, progress: Progress = _silent) -> dict[str, Any]:
+        """Run (or resume) the whole protocol; returns the results dictionary."""
+        cfg = self.config
+        if not resume and (self.checkpoint_dir.exists() or (self.out / "results.json").exists()):
+            raise ValueError(f"{self.out} already holds a run; use --resume or another --out")
+        t0 = time.perf_counter()
+        progress("phase", name="world")
+        env = make_world(cfg.seed)
+        obs, _ = env.reset(seed=cfg.seed)
+        state = self._latest_checkpoint() if resume else None
+        if state is None:
+            model = IntegratedModel(LEXICON.words, cfg.agent, random_state=cfg.seed)
+            logs: list[EpisodeLog] = []
+            learn_s: list[float] = []
+        else:
+            model, logs, learn_s = state
+            obs = _replay(env, logs)
+        for e in range(len(logs), cfg.episodes):
+            progress("episode", index=e, total=cfg.episodes)
+            log, obs = run_episode(env, model, cfg.steps, obs, progress)
+            start = time.perf_counter()
+            progress("phase", name=f"learning episode {e + 1}")
+            model.learn_episode(log.episode)
+            learn_s.append(time.perf_counter() - start)
+            logs.append(log)
+            self._save_checkpoint(model, logs, learn_s)
+        progress("phase", name="test episode")
+        obs, _ = env.reset(options={"group": "test"})
+        test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
+        env.close()
+        results = self._evaluate(model, logs, test_log, progress)
+        results["timing"] = {
+            "total_s": time.perf_counter() - t0,
+            "learn_s_per_episode": learn_s,
+            "decision_ms_median": float(
+                np.median([d for log in [*logs, test_log] for d in log.decision_ms])
+            ),
+        }
+        self._write(model, results)
+        return results
+
+    def _evaluate(
+        self,
+        model: IntegratedModel,
+        logs: list[EpisodeLog],
+        test_log: EpisodeLog,
+        progress: Progress,
+    ) -> dict[str, Any]:
+        cfg = self.config
+        train = Episode.concatenate([log.episode for log in logs])
+        train_cats = [c for log in logs for c in log.categories]
+        train_truth = evaluate.concept_truth(train_cats, train)
+        test_truth = evaluate.concept_truth(test_log.categories, test_log.episode)
+        train_post = {c: m.theta_ for c, m in model.concepts_.lower_.items()}
+        test_post = model.categorize(test_log.episode)
+        table1, names = evaluate.table1(train_post, train_truth, test_post, test_truth)
+        model.name_objects(names["object"])
+        sentences = table2_sentences()
+        offline = {}
+        for key, language in (("model1", True), ("model2", False)):
+            progress("phase", name=f"offline {key}")
+            agent = AgentConfig.from_dict({**asdict(cfg.agent), "language": language})
+            m = IntegratedModel(LEXICON.words, agent, random_state=cfg.seed + 1)
+            m.fit([log.episode for log in logs])
+            posts = {c: mm.theta_ for c, mm in m.concepts_.lower_.items()}
+            m.name_objects(evaluate.concept_names(posts, train_truth)["object"])
+            offline[key] = m
+        progress("phase", name="evaluation")
+        model1 = offline["model1"]
+        return {
+            "seed": cfg.seed,
+            "config": cfg.to_dict(),
+            "concept_accuracy": table1,
+            "episode_rewards": [float(log.episode.reward.sum()) for log in logs],
+            "test_episode_reward": float(test_log.episode.reward.sum()),
+            "understanding": {k: evaluate.understanding(m, sentences) for k, m in offline.items()}
+            | {"online": evaluate.understanding(model, sentences)},
+            "generation": evaluate.generation(model1, test_log.episode, test_log.categories, parse),
+            "log_likelihood": {
+                k: {**m.concepts_.log_likelihood_, **self._bhmm_ll(m)} for k, m in offline.items()
+            },
+            "concept_space": {k: evaluate.concept_space(m, sentences) for k, m in offline.items()},
+            "bhmm_graph": evaluate.bhmm_graph(model1.language_.bhmm, model1.vocabulary.words),
+        }
+
+    @staticmethod
+    def _bhmm_ll(model: IntegratedModel) -> dict[str, list[float]]:
+        bhmm = model.language_.bhmm
+        return {} if bhmm is None else {"bhmm": [float(v) for v in bhmm.log_likelihood_]}
+
+    def _write(self, model: IntegratedModel, results: dict[str, Any]) -> None:
+        model.save(self.out / "model")
+        write_atomically(self.out / "results.json", json.dumps(results, indent=1).encode())
+        write_report(results, self.out)
