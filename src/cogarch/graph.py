@@ -171,9 +171,13 @@ class Graph:
                 if port.required and endpoint not in wired:
                     raise ValueError(f"required input {endpoint!r} has no edge")
         for entry in schedule:
-            for name in (entry,) if isinstance(entry, str) else entry:
+            names = (entry,) if isinstance(entry, str) else tuple(entry)
+            for name in names:
                 if name not in self.modules:
                     raise ValueError(f"schedule names unknown module {name!r}")
+                if names.count(name) > 1:
+                    # Two threads would update the same latent variables at once.
+                    raise ValueError(f"module {name!r} appears twice in one schedule entry")
 
     def run(self, schedule: Sequence[str | tuple[str, ...]], rounds: int = 1) -> None:
         """Validate, then update the modules in ``schedule`` order, ``rounds`` times.

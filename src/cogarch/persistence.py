@@ -73,7 +73,11 @@ def _swap_into_place(tmp: Path, target: Path) -> None:
     if old.exists():
         shutil.rmtree(old)
     os.replace(target, old)
-    os.replace(tmp, target)
+    try:
+        os.replace(tmp, target)
+    except BaseException:
+        os.replace(old, target)  # put the previous model back before reporting the failure
+        raise
     shutil.rmtree(old, ignore_errors=True)
 
 

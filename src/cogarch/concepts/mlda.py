@@ -77,16 +77,19 @@ class MLDA:
 
     # ------------------------------------------------------------------ validation & set-up
     def _check_params(self, n_modalities: int) -> None:
-        if int(self.n_categories) != self.n_categories or self.n_categories < 1:
-            raise ValueError(f"n_categories must be an integer >= 1, got {self.n_categories!r}")
+        k = self.n_categories
+        if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 1:
+            raise ValueError(f"n_categories must be an integer >= 1, got {k!r}")
         if not self.alpha > 0:
             raise ValueError(f"alpha must be > 0, got {self.alpha!r}")
-        betas = np.broadcast_to(np.asarray(self.beta, dtype=np.float64), (n_modalities,))
-        if np.asarray(self.beta).ndim and np.asarray(self.beta).shape != (n_modalities,):
+        if np.ndim(self.beta) and np.shape(self.beta) != (n_modalities,):
             raise ValueError(f"beta has {np.size(self.beta)} values for {n_modalities} modalities")
+        betas = np.broadcast_to(np.asarray(self.beta, dtype=np.float64), (n_modalities,))
         if not np.all(betas > 0):
             raise ValueError(f"beta must be > 0, got {self.beta!r}")
         if self.weights is not None:
+            if np.ndim(self.weights) != 1:
+                raise ValueError(f"weights must be a list, one per modality, got {self.weights!r}")
             if len(self.weights) != n_modalities:
                 raise ValueError(
                     f"weights has {len(self.weights)} values for {n_modalities} modalities"
@@ -339,10 +342,13 @@ class MLDA:
     # ------------------------------------------------------------------ persistence
     def _state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         self._check_fitted()
+        weights = self.weights
+        if weights is not None:  # a modality without a weight (None) keeps its raw counts
+            weights = [None if w is None else float(w) for w in weights]
         meta = {
             "params": {
                 "n_categories": int(self.n_categories),
-                "weights": None if self.weights is None else [float(w) for w in self.weights],
+                "weights": weights,
                 "alpha": float(self.alpha),
                 "beta": self.beta_.tolist(),
                 "n_iter": int(self.n_iter),
@@ -391,11 +397,16 @@ class MLDA:
         if z.shape != tokens.doc.shape or tokens.feat.shape != tokens.doc.shape:
             raise ValueError("token arrays disagree in length")
         if tokens.size and (
-            tokens.doc.max() >= n_docs
+            tokens.doc.min() < 0
+            or tokens.doc.max() >= n_docs
+            or tokens.feat.min() < 0
             or tokens.feat.max() >= model.offsets_[-1]
+            or z.min() < -1
             or z.max() >= k
+            or tokens.mod.min() < 0
             or tokens.mod.max() >= len(model.dims_)
         ):
+            # Negative indices would silently wrap around in the numba kernels.
             raise ValueError("token arrays out of range")
         model._tokens, model._z = tokens, z
         model._n_dk = np.zeros((n_docs, k), dtype=np.int32)

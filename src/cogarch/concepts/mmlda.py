@@ -259,9 +259,11 @@ class MultilayerMLDA:
         }
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Save as a model directory: ``model.json`` + ``lower/<concept>/`` + ``top/``."""
+        """Save as a model directory: ``model.json`` + ``lower_<concept>/`` + ``top/``."""
         self._check_fitted()
-        concepts = {name: asdict(spec) for name, spec in self.concept_specs_.items()}
+        # A list, not a mapping: the JSON is written with sorted keys, and the order of the
+        # concepts is the order of the top MLDA's modalities (Eq. 8).
+        concepts = [{"name": name, **asdict(spec)} for name, spec in self.concept_specs_.items()]
         meta = {
             "params": self._params(),
             "concepts": concepts,
@@ -277,19 +279,26 @@ class MultilayerMLDA:
         meta, _ = load_directory(path, _KIND)
         try:
             concepts = {
-                name: ConceptSpec(
+                str(c["name"]): ConceptSpec(
                     int(c["n_categories"]),
                     tuple(c["modalities"]),
                     None if c["weights"] is None else tuple(c["weights"]),
                     c["word_modality"],
                 )
-                for name, c in meta["concepts"].items()
+                for c in meta["concepts"]
             }
             model = cls(concepts=concepts, **meta["params"])
             model.vocabulary_size_ = meta["vocabulary_size"]
-        except (KeyError, TypeError) as exc:
+        except (KeyError, TypeError, AttributeError) as exc:
             raise ValueError(f"{path}: corrupt MultilayerMLDA model ({exc!r})") from exc
         root = Path(path)
         model.lower_ = {name: MLDA.load(root / f"lower_{name}") for name in concepts}
         model.top_ = MLDA.load(root / "top")
+        sizes = [spec.n_categories for spec in concepts.values()]
+        if model.top_.dims_.tolist() != sizes or any(
+            model.lower_[name].n_categories != spec.n_categories for name, spec in concepts.items()
+        ):
+            raise ValueError(
+                f"{path}: corrupt MultilayerMLDA model (the saved MLDAs do not match the concepts)"
+            )
         return model

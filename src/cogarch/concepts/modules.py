@@ -63,6 +63,14 @@ def n_docs(data: Observations) -> int:
     return sizes.pop()
 
 
+def _active_theta(model: MLDA) -> np.ndarray:
+    """``θ`` of the documents of the latest learning call (Eq. 8's ``ẑ^C``).
+
+    Sliced from the front: ``theta_[-n:]`` would return every row for an empty episode (n = 0).
+    """
+    return model.theta_[model.n_docs_ - model.n_active_docs_ :]
+
+
 class _Staged:
     """What a module is asked to do in the next graph run."""
 
@@ -137,7 +145,7 @@ class LowerConceptModule(Module):
                     self.model.replace_modality(m, data[m])
                 self.model.resample(prior)
             self._applied_weights = weights
-            posterior = self.model.theta_[-self.model.n_active_docs_ :]
+            posterior = _active_theta(self.model)
         sent = {"posterior": posterior}
         if "word_counts" in self.outputs:
             m = self.spec.modalities.index(self.spec.word_modality)
@@ -165,19 +173,19 @@ class TopConceptModule(Module):
         self._mode = "recognize"
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
+        if self._mode is None:
+            raise ValueError(f"module {self.name!r} has no task staged (call learn or recognize)")
         data: Sequence[np.ndarray] = [inbox[c].data for c in self.concepts]
         if self._mode == "recognize":
             theta = self.model.transform(data)
         elif self._mode == "learn":
             self.model.partial_fit(data)
             self._mode = "resample"
-            theta = self.model.theta_[-self.model.n_active_docs_ :]
-        elif self._mode == "resample":
+            theta = _active_theta(self.model)
+        else:
             for m, block in enumerate(data):
                 self.model.replace_modality(m, block)
             self.model.resample()
-            theta = self.model.theta_[-self.model.n_active_docs_ :]
-        else:
-            raise ValueError(f"module {self.name!r} has no task staged (call learn or recognize)")
+            theta = _active_theta(self.model)
         self.last_theta_ = theta
         return {c: theta @ phi for c, phi in zip(self.concepts, self.model.phi_, strict=True)}

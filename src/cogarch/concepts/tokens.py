@@ -56,13 +56,16 @@ def check_histograms(
 def scale_counts(X: np.ndarray, weight: float | None) -> np.ndarray:
     """Token counts of each row: ``X`` itself (integers) or normalised to ``weight`` tokens.
 
+    Without a weight every entry must be an integer up to an absolute 1e-6 (a relative tolerance
+    would let large counts such as 100000.4 through and round them silently).
+
     With a weight, row j becomes ``round_LR(weight · X_j / Σ X_j)`` where round_LR is
     largest-remainder rounding: floors, plus one for the entries with the largest fractional
     parts until the row sums exactly to ``round(weight)``. All-zero rows stay empty.
     """
     if weight is None:
         rounded = np.rint(X)
-        if not np.allclose(X, rounded):
+        if not np.allclose(X, rounded, rtol=0.0, atol=1e-6):
             raise ValueError("without modality weights the counts must be integers")
         return rounded.astype(np.int64)
     total = int(round(weight))
