@@ -1,0 +1,49 @@
+"""Progress bars for the experiment (rich): episodes, steps and the learning phases."""
+
+from __future__ import annotations
+
+from types import TracebackType
+from typing import Any
+
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+
+class RichProgress:
+    """A :data:`~cogarch.experiment.protocol.Progress` callback drawing two bars on stderr."""
+
+    def __init__(self, episodes: int, steps: int) -> None:
+        self._bars = Progress(
+            TextColumn("{task.description:<28}"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total}"),
+            TimeElapsedColumn(),
+            transient=False,
+        )
+        self._episodes = self._bars.add_task("episodes", total=episodes + 1)
+        self._steps = self._bars.add_task("steps", total=steps)
+        self._phase = self._bars.add_task("starting", total=None)
+
+    def __enter__(self) -> RichProgress:
+        self._bars.start()
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        value: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        self._bars.stop()
+
+    def __call__(self, event: str, **details: Any) -> None:
+        if event == "step":
+            self._bars.advance(self._steps)
+        elif event == "episode":
+            self._bars.update(self._episodes, completed=details["index"])
+            self._bars.reset(self._steps)
+            self._bars.update(self._phase, description=f"episode {details['index'] + 1}")
+        elif event == "phase":
+            if details["name"] == "test episode":
+                self._bars.update(self._episodes, completed=self._bars.tasks[0].total - 1)
+                self._bars.reset(self._steps)
+            self._bars.update(self._phase, description=details["name"])
