@@ -10,6 +10,7 @@ to shake a stuffed toy" is never said. :func:`parse` is the judge of generated s
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
 
@@ -126,3 +127,60 @@ def category_counts(steps: list[Step], vocabulary, concept: str) -> np.ndarray:
         bag = vocabulary.counts(vocabulary.encode(step.text).ids)
         counts[:, labels.index(getattr(step, attr))] += bag
     return counts
+
+
+def observations(steps: list[Step], seed: int) -> dict[str, np.ndarray]:
+    """Sensor data of the steps: vision histograms from one feature block per category (plus
+    noise), one-hot motion w^M and reward w^R (index order of ``cogarch.names``)."""
+    rng = np.random.default_rng(seed)
+    vision = np.zeros((len(steps), 32))
+    for j, step in enumerate(steps):
+        c = CATEGORIES.index(step.category)
+        concentration = np.full(32, 0.2)
+        concentration[8 * c : 8 * c + 8] = 3.0
+        vision[j] = rng.multinomial(100, rng.dirichlet(concentration))
+    return {
+        "vision": vision,
+        "motion": np.eye(len(MOTIONS))[[MOTIONS.index(s.motion) for s in steps]],
+        "reward": np.eye(len(REWARD_SIGNS))[[REWARD_SIGNS.index(s.sign) for s in steps]],
+    }
+
+
+def table2() -> list[tuple[str, str, str, str]]:
+    """The paper's 24 evaluation sentences in this grammar: (sentence, category, motion, sign)."""
+    patterns = (
+        ("pick_up", "zero"),
+        ("clean_up", "positive"),
+        ("grasp", "positive"),
+        ("grasp", "negative"),
+        ("shake", "positive"),
+        ("shake", "negative"),
+    )
+    return [(sentence(c, m, s), c, m, s) for c in CATEGORIES for m, s in patterns]
+
+
+@cache
+def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
+    """An mMLDA learnt with the language module (model 1) or without the BHMM (model 2).
+
+    Small and fast: ω = 50 for the sensors and 20 for the words, 50 sweeps, 3 rounds of
+    Algorithm 1. Returns (steps, language, mmlda, object category names).
+    """
+    from cogarch.concepts import ConceptSpec, MultilayerMLDA
+    from cogarch.language import BHMM, Language, Vocabulary, category_names
+
+    steps = corpus(n_steps, seed)
+    vocabulary = Vocabulary.from_sentences(step.text for step in steps)
+    language = Language(vocabulary, BHMM(random_state=seed) if use_bhmm else None)
+    words = language.learn([[step.text] for step in steps])
+    concepts = {
+        "object": ConceptSpec(4, ("vision", "words"), (50.0, 20.0)),
+        "motion": ConceptSpec(4, ("motion", "words"), (50.0, 20.0)),
+        "reward": ConceptSpec(3, ("reward", "words"), (50.0, 20.0)),
+    }
+    model = MultilayerMLDA(
+        concepts, top_weight=50.0, n_rounds=3, n_iter=50, random_state=seed, n_jobs=1
+    )
+    model.fit({**observations(steps, seed + 100), "words": words}, couplings=[language])
+    names = category_names(model.lower_["object"].theta_, [step.category for step in steps])
+    return steps, language, model, names

@@ -301,20 +301,24 @@ class BHMM:
             raise ValueError("this BHMM is not fitted yet; call fit first")
 
     # ------------------------------------------------------------------ persistence
+    def get_params(self) -> dict[str, Any]:
+        """The constructor parameters, JSON-able (a generator ``random_state`` becomes None)."""
+        seed = self.random_state if isinstance(self.random_state, int | np.integer) else None
+        return {
+            "n_states": int(self.n_states),
+            "gamma": None if self.gamma is None else float(self.gamma),
+            "delta": float(self.delta),
+            "n_iter": int(self.n_iter),
+            "n_type_moves": int(self.n_type_moves),
+            "concepts": list(self.concepts),
+            "random_state": None if seed is None else int(seed),
+        }
+
     def save(self, path: str | os.PathLike[str]) -> None:
         """Save as a model directory (``model.json`` + ``arrays.npz``), atomically."""
         self._check_fitted()
-        seed = self.random_state if isinstance(self.random_state, int) else None
         meta: dict[str, Any] = {
-            "params": {
-                "n_states": int(self.n_states),
-                "gamma": None if self.gamma is None else float(self.gamma),
-                "delta": float(self.delta),
-                "n_iter": int(self.n_iter),
-                "n_type_moves": int(self.n_type_moves),
-                "concepts": list(self.concepts),
-                "random_state": seed,
-            },
+            "params": self.get_params(),
             "n_words": self.n_words_,
             "best_sweep": int(self.best_sweep_),
             "log_likelihood": [float(v) for v in self.log_likelihood_],

@@ -1,23 +1,40 @@
-"""Messages between the concepts and the BHMM: P3C, P4C and Eq. 11 (paper-notes §3.4.1, §3.4.3).
+"""The language module on the graph: P3C, BHMM, P4C and Eq. 11 (paper-notes §3.4, §4).
 
 P3C (concept → BHMM) is the mutual information between each word and each category of a
 concept, computed from the word-modality counts ``N_vk`` of the lower MLDA; it yields the
 word → concept map that initialises the BHMM's concept states. P4C (BHMM → concept) is the word
 weighting of Eq. 11, ``w^{wC} ∝ w^w P(w^w | s_C)``, which gives each lower MLDA the words of its
 own concept. Count matrices are ``(V, K)``, words × categories, as the lower modules send them.
+
+:class:`Language` joins a BHMM to a :class:`~cogarch.concepts.MultilayerMLDA` (it is a
+:class:`~cogarch.concepts.Coupling`). Learning follows Algorithm 1: every round the lower MLDAs
+update, then the top, then the BHMM module, which reads P3C from the lower modules' word counts,
+re-learns the BHMM from the P3C initialisation (as the author's code re-initialises it at every
+outer iteration) and sends P4C back; the lower modules re-weight their words with it in the next
+round. In recognition the module only sends the Eq. 11 weights of the learnt BHMM, before the
+lower modules update. ``Language(vocabulary, bhmm=None)`` is the paper's model 2 (no BHMM,
+``w^{wC} = w^w`` in learning and recognition) from the same code.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import os
+import warnings
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
+from cogarch.graph import Message, Module, Port
 from cogarch.language.bhmm import BHMM
+from cogarch.language.vocabulary import Sentence, UnknownWordsWarning, Vocabulary
+from cogarch.persistence import load_directory, save_directory
 
 __all__ = [
     "FUNCTION_WORD",
     "WEIGHTINGS",
+    "BHMMModule",
+    "Language",
     "concept_scores",
     "mutual_information",
     "word_concepts",
@@ -29,6 +46,7 @@ __all__ = [
 FUNCTION_WORD = -1
 #: The two normalisations of Eq. 11's ``P(w | s_C)`` (:func:`word_weights`).
 WEIGHTINGS = ("state", "word")
+_KIND = "Language"
 _LOG_EPSILON = 1e-8  # the author's ε inside the logarithm of §3.4.1
 
 
@@ -96,26 +114,28 @@ def word_concepts(scores: np.ndarray) -> np.ndarray:
 def word_information(word_counts: Sequence[np.ndarray]) -> np.ndarray:
     """How much each word tells about each concept's category, in [0, 1], shape ``(V, C)``.
 
-    ``KL(P(k | v) ‖ P(k)) / log K_C`` from concept C's counts ``N_vk``: the word's share of the
-    mutual information between words and categories (``Σ_v P(v) KL(P(k|v) ‖ P(k)) = I(W; K)``),
-    as a fraction of the most a word can tell with balanced categories (clipped at 1). Unlike
-    the binary-event MI of P3C, it is small for a word that only says "not category k" (a
-    particle absent from one kind of sentence) and large for a word that names the category.
-    This is what :meth:`BHMM.link_concepts` links states with.
+    ``1 − H(K | v) / H(K)`` from the word–category counts ``N_vk`` of concept C: the fraction of
+    the uncertainty about the category that hearing word v removes (its terms average to the
+    mutual information, ``Σ_v P(v) (H(K) − H(K | v)) = I(W; K)``), clipped at 0 for a word
+    that leaves the category more uncertain than before. Unlike the binary-event MI of P3C it is
+    small for a word that only says "not category k" (a particle absent from one kind of
+    sentence) and 1 for a word that names the category. A word never counted gets 0. This is
+    what :meth:`BHMM.link_concepts` links states with.
     """
     _check_vocabulary(word_counts)
     columns = []
     for counts in word_counts:
         n = _check_counts(counts)
-        if n.shape[1] < 2:
-            columns.append(np.zeros(n.shape[0]))
-            continue
-        p_cat = n.sum(axis=0) / n.sum()
         n_word = n.sum(axis=1, keepdims=True)
-        p_cat_given_word = np.divide(n, n_word, out=np.zeros_like(n), where=n_word > 0)
-        ratio = np.divide(p_cat_given_word, p_cat, out=np.ones_like(n), where=p_cat_given_word > 0)
-        kl = np.sum(p_cat_given_word * np.log(ratio), axis=1)
-        columns.append(np.clip(kl / np.log(n.shape[1]), 0.0, 1.0))
+        p_given_word = np.divide(n, n_word, out=np.zeros_like(n), where=n_word > 0)
+        h_word = -np.sum(p_given_word * np.log(np.where(p_given_word > 0, p_given_word, 1)), axis=1)
+        p_cat = n.sum(axis=0) / n.sum()
+        h_cat = -np.sum(p_cat[p_cat > 0] * np.log(p_cat[p_cat > 0]))
+        if h_cat <= 0:
+            columns.append(np.zeros(n.shape[0]))  # one category: nothing to tell
+            continue
+        info = np.clip(1.0 - h_word / h_cat, 0.0, 1.0)
+        columns.append(np.where(n_word[:, 0] > 0, info, 0.0))
     return np.stack(columns, axis=1)
 
 
@@ -156,3 +176,261 @@ def word_weights(
         return (in_concept + len(states) * epsilon) / (total + bhmm.n_states * epsilon)
     delta = float(bhmm.delta)
     return (in_concept + delta) / (in_concept.sum() + bhmm.n_words_ * delta)
+
+
+class BHMMModule(Module):
+    """The BHMM on the message-passing graph (Algorithm 1's "update BHMM", P3C in, P4C out).
+
+    Ports, per concept C: in ``C`` (counts, ``(V, K_C)``, optional): the lower module's word
+    counts ``N_vk`` (P3C); in ``C_posterior`` (categorical, ``(n, K_C)``, optional): its category
+    posteriors of the episode's documents (the P1C message, also sent to the top), with which the
+    words' information about C is measured (:meth:`Language.fit_bhmm`); out ``C`` (weights,
+    ``(V,)``): the Eq. 11 factor :func:`word_weights` (P4C).
+    """
+
+    def __init__(self, language: Language, phase: str, name: str = "bhmm") -> None:
+        self.name = name
+        self.language = language
+        self.phase = phase
+        v = len(language.vocabulary)
+        self.inputs = {}
+        for c in language.concepts:
+            self.inputs[c] = Port(c, "counts", (v, None), required=False)
+            posterior = f"{c}_posterior"
+            self.inputs[posterior] = Port(posterior, "categorical", (None, None), required=False)
+        self.outputs = {c: Port(c, "weights", (v,)) for c in language.concepts}
+
+    def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
+        language = self.language
+        if self.phase == "learn":
+            names = [p for c in language.concepts for p in (c, f"{c}_posterior")]
+            missing = [p for p in names if p not in inbox]
+            if missing:
+                raise ValueError(f"module {self.name!r} has no message yet on {missing}")
+            language.fit_bhmm(
+                [inbox[c].data for c in language.concepts],
+                [inbox[f"{c}_posterior"].data for c in language.concepts],
+            )
+        if not hasattr(language.bhmm, "state_concepts_"):
+            return {}  # nothing learnt yet: the lower modules keep w^{wC} = w^w
+        return {c: language.word_weights(c) for c in language.concepts}
+
+
+class Language:
+    """The language module: vocabulary, data seen, BHMM and its messages (§3.4, §4).
+
+    Parameters
+    ----------
+    vocabulary:
+        The words (fixed: the word modalities of the mMLDA have its size). Unknown words in
+        learning are left out with a warning.
+    bhmm:
+        The BHMM to learn (its ``concepts`` name the lower concepts it couples to), or ``None``
+        for the paper's model 2.
+    threshold:
+        τ of the P3C word → concept map (§3.4.1).
+    weighting, epsilon:
+        The Eq. 11 normalisation (:func:`word_weights`).
+    link_threshold:
+        Information a non-designated state needs to be linked to a concept
+        (:meth:`BHMM.link_concepts`).
+    modality:
+        Name of the word modality of the mMLDA's observations.
+
+    Attributes: ``sequences_`` (every utterance learnt, as word ids), ``bags_`` (the bag of
+    words of every document learnt), ``posteriors_`` (per concept, the latest category
+    posteriors of those documents), ``log_likelihood_`` (the BHMM's kept ``log P(w, s)`` after
+    each of its updates, Fig. 11).
+    """
+
+    def __init__(
+        self,
+        vocabulary: Vocabulary,
+        bhmm: BHMM | None = None,
+        threshold: float = 0.008,
+        weighting: str = "state",
+        epsilon: float = 0.01,
+        link_threshold: float = 0.5,
+        modality: str = "words",
+    ) -> None:
+        if len(vocabulary) == 0:
+            raise ValueError("the vocabulary is empty")
+        if weighting not in WEIGHTINGS:
+            raise ValueError(f"weighting must be one of {WEIGHTINGS}, got {weighting!r}")
+        self.vocabulary = vocabulary
+        self.bhmm = bhmm
+        self.threshold = threshold
+        self.weighting = weighting
+        self.epsilon = epsilon
+        self.link_threshold = link_threshold
+        self.modality = modality
+        self.sequences_: list[np.ndarray] = []
+        self.bags_ = np.zeros((0, len(vocabulary)))
+        self.posteriors_: dict[str, np.ndarray] = {}
+        self.log_likelihood_: list[float] = []
+
+    @property
+    def concepts(self) -> tuple[str, ...]:
+        """The concepts the BHMM couples to (none for model 2)."""
+        return () if self.bhmm is None else tuple(self.bhmm.concepts)
+
+    # ------------------------------------------------------------------ data
+    def encode(self, documents: Sequence[Sequence[Sentence]]) -> tuple[np.ndarray, list]:
+        """Documents (each a list of utterances, possibly none) → bags of words, id sequences.
+
+        Returns the ``(n_docs, V)`` matrix w^w (the utterances of a document summed) and the
+        word-id sequence of every utterance. An utterance without a known word is left out with
+        an :class:`UnknownWordsWarning`.
+        """
+        if isinstance(documents, str) or not isinstance(documents, Sequence):
+            raise ValueError("documents must be a list with a list of utterances per document")
+        bags = np.zeros((len(documents), len(self.vocabulary)))
+        sequences = []
+        for j, utterances in enumerate(documents):
+            if isinstance(utterances, str):
+                raise ValueError(f"document {j} must be a list of utterances, not a string")
+            for utterance in utterances:
+                try:
+                    ids = self.vocabulary.encode(utterance).ids
+                except ValueError as exc:
+                    warnings.warn(f"left out: {exc}", UnknownWordsWarning, stacklevel=2)
+                    continue
+                bags[j] += self.vocabulary.counts(ids)
+                sequences.append(ids)
+        return bags, sequences
+
+    def learn(self, documents: Sequence[Sequence[Sentence]]) -> np.ndarray:
+        """Stage an episode: keep its utterances for the BHMM, return its bags of words.
+
+        The returned ``(n_docs, V)`` matrix is the ``modality`` entry of the observations given
+        to :meth:`MultilayerMLDA.partial_fit` together with this coupling, for the same
+        documents in the same order. The BHMM is re-learnt on every utterance seen so far.
+        """
+        bags, sequences = self.encode(documents)
+        self.sequences_.extend(sequences)
+        self.bags_ = np.vstack([self.bags_, bags])
+        return bags
+
+    # ------------------------------------------------------------------ messages
+    def fit_bhmm(self, word_counts: Sequence[np.ndarray], posteriors: Sequence[np.ndarray]) -> None:
+        """Algorithm 1's BHMM update (§3.4.2), from the lower modules' messages.
+
+        ``word_counts`` are the lower MLDAs' ``N_vk`` (P3C: the mutual information of
+        :func:`concept_scores` initialises the BHMM); ``posteriors`` their category posteriors of
+        the latest documents learnt. The states are then linked to the concepts with
+        :func:`word_information` of the expected word–category counts ``Σ_j w^w_jv P(k | j)``
+        over all documents learnt. These use the words as spoken, whereas ``N_vk`` counts the
+        words as re-weighted by the previous P4C message (Eq. 11), in which a word the BHMM gave
+        a small weight has few tokens and a badly estimated ``P(k | v)``.
+        """
+        bhmm = self._require_bhmm()
+        self._record_posteriors(posteriors)
+        if not self.sequences_:
+            return  # no utterance yet: nothing to learn, the words keep w^{wC} = w^w
+        bhmm.fit(self.sequences_, len(self.vocabulary), concept_scores(word_counts, self.threshold))
+        expected = [self.bags_.T @ self.posteriors_[c] for c in self.concepts]
+        bhmm.link_concepts(word_information(expected), self.link_threshold)
+        self.log_likelihood_.append(bhmm.log_likelihood_[bhmm.best_sweep_])
+
+    def _record_posteriors(self, posteriors: Sequence[np.ndarray]) -> None:
+        """Keep the posteriors of the latest documents (earlier ones stay as they were).
+
+        Documents that never had a posterior (none arrived in their episode) get uniform rows.
+        """
+        if len(posteriors) != len(self.concepts):
+            raise ValueError(f"{len(posteriors)} posteriors for concepts {self.concepts}")
+        for concept, posterior in zip(self.concepts, posteriors, strict=True):
+            posterior = np.asarray(posterior, dtype=np.float64)
+            n_old = len(self.bags_) - len(posterior)
+            if n_old < 0:
+                raise ValueError(f"{len(posterior)} posteriors for {len(self.bags_)} documents")
+            k = posterior.shape[1]
+            known = self.posteriors_.get(concept, np.zeros((0, k)))[:n_old]
+            missing = np.full((n_old - len(known), k), 1.0 / k)
+            self.posteriors_[concept] = np.vstack([known, missing, posterior])
+
+    def word_weights(self, concept: str) -> np.ndarray:
+        """P4C for ``concept``: the Eq. 11 factor of the learnt BHMM (:func:`word_weights`)."""
+        return word_weights(self._require_bhmm(), concept, self.weighting, self.epsilon)
+
+    def _require_bhmm(self) -> BHMM:
+        if self.bhmm is None:
+            raise ValueError("this language module has no BHMM (model 2)")
+        return self.bhmm
+
+    # ------------------------------------------------------------------ Coupling protocol
+    def modules(self, phase: str) -> Sequence[Module]:
+        """The BHMM module for ``phase`` ('learn' or 'recognize'); none for model 2."""
+        return [] if self.bhmm is None else [BHMMModule(self, phase)]
+
+    def edges(self) -> Sequence[tuple[str, str, str]]:
+        """P3C (lower word counts and posteriors → BHMM) and P4C (BHMM → lower word weights)."""
+        return [
+            edge
+            for c in self.concepts
+            for edge in (
+                (f"P3{c}", f"{c}.word_counts", f"bhmm.{c}"),
+                (f"P1{c}_bhmm", f"{c}.posterior", f"bhmm.{c}_posterior"),
+                (f"P4{c}", f"bhmm.{c}", f"{c}.word_weights"),
+            )
+        ]
+
+    def schedule(self, phase: str) -> Sequence[str]:
+        """The BHMM module updates after the top (learning) or before the lower modules."""
+        return [] if self.bhmm is None else ["bhmm"]
+
+    # ------------------------------------------------------------------ persistence
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Save as a model directory (a learnt BHMM in ``bhmm/``), atomically."""
+        meta: dict[str, Any] = {
+            "vocabulary": self.vocabulary.to_dict(),
+            "params": {
+                "threshold": float(self.threshold),
+                "weighting": self.weighting,
+                "epsilon": float(self.epsilon),
+                "link_threshold": float(self.link_threshold),
+                "modality": self.modality,
+            },
+            "bhmm_params": None if self.bhmm is None else self.bhmm.get_params(),
+            "posterior_concepts": list(self.posteriors_),
+            "log_likelihood": [float(v) for v in self.log_likelihood_],
+        }
+        lengths = np.array([len(q) for q in self.sequences_], dtype=np.int64)
+        arrays = {
+            "words": np.concatenate([np.zeros(0, dtype=np.int64), *self.sequences_]),
+            "lengths": lengths,
+            "bags": self.bags_,
+            **{f"posterior_{c}": p for c, p in self.posteriors_.items()},
+        }
+        fitted = self.bhmm is not None and hasattr(self.bhmm, "state_concepts_")
+        children = {"bhmm": self._require_bhmm().save} if fitted else {}
+        save_directory(path, _KIND, meta, arrays, children)
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Language:
+        """Load a module saved by :meth:`save`; ``ValueError`` for a corrupt or foreign one."""
+        meta, arrays = load_directory(path, _KIND)
+        try:
+            vocabulary = Vocabulary.from_dict(meta["vocabulary"])
+            bhmm_dir, bhmm = os.path.join(path, "bhmm"), None
+            if meta["bhmm_params"] is not None:
+                fitted = os.path.isdir(bhmm_dir)
+                bhmm = BHMM.load(bhmm_dir) if fitted else BHMM(**meta["bhmm_params"])
+            language = cls(vocabulary, bhmm, **meta["params"])
+            words, lengths = arrays["words"].astype(np.int64), arrays["lengths"].astype(np.int64)
+            if lengths.sum() != words.size or np.any(lengths < 1):
+                raise ValueError("sentence lengths do not match the words")
+            if words.size and (words.min() < 0 or words.max() >= len(vocabulary)):
+                raise ValueError("word ids outside the vocabulary")
+            bags = np.asarray(arrays["bags"], dtype=np.float64)
+            if bags.ndim != 2 or bags.shape[1] != len(vocabulary):
+                raise ValueError("bags of words do not match the vocabulary")
+            posteriors = {c: arrays[f"posterior_{c}"] for c in meta["posterior_concepts"]}
+            if any(p.ndim != 2 or len(p) > len(bags) for p in posteriors.values()):
+                raise ValueError("posteriors do not match the documents")
+            language.sequences_ = np.split(words, np.cumsum(lengths)[:-1]) if words.size else []
+            language.bags_, language.posteriors_ = bags, posteriors
+            language.log_likelihood_ = [float(v) for v in meta["log_likelihood"]]
+        except (KeyError, TypeError, IndexError, ValueError) as exc:
+            raise ValueError(f"{path}: corrupt language module ({exc})") from exc
+        return language
