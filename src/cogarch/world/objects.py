@@ -218,7 +218,8 @@ def _maraca(
     a, b = head
     r, length = handle
     total = 2 * a + length
-    tilt = math.asin((b - r) / (total - a))  # head centre at height b, handle end at height r
+    end = 1.8 * r if detail == "knob" else r  # radius of what the handle end rests on
+    tilt = math.asin((b - end) / (total - a))  # head centre at height b, handle end at `end`
     ct, st = math.cos(tilt), math.sin(tilt)
 
     def along(s: float, lift: float = 0.0) -> Vec3:
@@ -255,7 +256,7 @@ def _maraca(
             s = a * (-0.6 + 0.3 * k)
             parts.append(_sphere(0.22 * b, PALETTE[accent], along(s, 0.92 * b)))
     elif detail == "knob":
-        parts.append(_sphere(1.8 * r, PALETTE[accent], along(a + length)))
+        parts.append(_sphere(end, PALETTE[accent], along(a + length)))
     return Toy(
         f"maraca_{n}",
         "maraca",
@@ -265,8 +266,8 @@ def _maraca(
         total,
         detail,
         tuple(parts),
-        (total / 2, b),
-        2 * b,
+        (total / 2 + end - r, b),
+        b + 1.14 * b if detail == "dots" else 2 * b,
     )
 
 

@@ -271,15 +271,17 @@ class Scene:
             raise ValueError(f"{object_id!r} is in the hand; release it before showing it alone")
         saved = {i: self.pose(i) for i in self.on_desk()}
         for i in saved:
-            self._despawn(i, "desk")
+            self._despawn(i, "storage")
         cx, cy = (WORKSPACE[0] + WORKSPACE[1]) / 2, (WORKSPACE[2] + WORKSPACE[3]) / 2
         self._spawn(t.id, (cx, cy, TABLE_TOP), p.getQuaternionFromEuler((0.0, 0.0, yaw)))
+        self._bodies[t.id].place = "desk"
         try:
             yield
         finally:
             self._despawn(t.id, own_place)
             for i, (pos, orn) in saved.items():
                 self._spawn(i, pos, orn)
+                self._bodies[i].place = "desk"
 
     # -- sensing -----------------------------------------------------------------------------
 

@@ -1,0 +1,149 @@
+"""TabletopEnv: Gymnasium API, observation layout, action rules, rewards and desk protocol."""
+
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from cogarch import world
+from cogarch.names import MOTIONS, REWARD_SIGNS
+from cogarch.world.env import TabletopEnv
+from cogarch.world.objects import toy
+from cogarch.world.partner import RIGHT_MOTION
+
+PICK, GRASP, SHAKE, CLEAN = (MOTIONS.index(m) for m in ("pick_up", "grasp", "shake", "clean_up"))
+
+
+@pytest.fixture(scope="module")
+def env() -> Iterator[TabletopEnv]:
+    e = TabletopEnv(random_state=0, render_mode="rgb_array")
+    yield e
+    e.close()
+
+
+def act(index: int, motion: int) -> np.ndarray:
+    return np.array([index, motion])
+
+
+def test_exports() -> None:
+    assert world.TabletopEnv is TabletopEnv
+    assert callable(world.Partner) and callable(world.parse) and callable(world.table2_sentences)
+
+
+def test_passes_the_gymnasium_checker(env: TabletopEnv) -> None:
+    check_env(env, skip_render_check=True)
+
+
+def test_observation_layout(env: TabletopEnv) -> None:
+    obs, info = env.reset(seed=0)
+    d = env.feature_dim
+    assert d == env.extractor.dim == 139
+    assert obs["candidates"].shape == (8, d) and obs["candidates"].dtype == np.int64
+    assert obs["mask"].tolist() == [1] * 8
+    assert obs["held"].shape == (d,) and not obs["held"].any() and obs["holding"] == 0
+    assert env.observation_space.contains(obs)
+    assert info["group"] == "data1" and sorted(info["candidate_ids"]) == sorted(env.scene.on_desk())
+    frame = env.render()
+    assert frame is not None and frame.shape == (240, 320, 3)
+
+
+def test_seeded_reset_is_reproducible(env: TabletopEnv) -> None:
+    a, info_a = env.reset(seed=42, options={"group": "test"})
+    b, info_b = env.reset(seed=42, options={"group": "test"})
+    assert info_a == info_b and info_a["group"] == "test"
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+    c, info_c = env.reset(seed=43, options={"group": "test"})
+    assert info_c["candidate_ids"] != info_a["candidate_ids"] or not np.array_equal(
+        a["candidates"], c["candidates"]
+    )
+
+
+def test_a_cycle_rewards_the_right_motion(env: TabletopEnv) -> None:
+    obs, info = env.reset(seed=1)
+    index = 3
+    target = info["candidate_ids"][index]
+    category = toy(target).category
+    # Not holding: the motion index is ignored, the robot picks the candidate up.
+    obs, reward, terminated, truncated, info = env.step(act(index, SHAKE))
+    assert (info["motion"], info["object_id"], info["category"]) == ("pick_up", target, category)
+    assert reward == 0.0 and info["reward_sign"] == "zero" and info["utterances"]
+    assert obs["holding"] == 1 and obs["mask"].sum() == 7
+    held = obs["held"]
+    assert held.sum() > 0 and not terminated and not truncated
+    # Holding: the candidate index is ignored; pick-up does nothing, the partner is silent.
+    obs, reward, *_, info = env.step(act(7, PICK))
+    assert info["motion"] == "pick_up" and reward == 0.0 and info["utterances"] == ()
+    assert env.holding == target and np.array_equal(obs["held"], held)
+    right = MOTIONS.index(RIGHT_MOTION[category])
+    obs, reward, *_, info = env.step(act(0, right))
+    assert reward == 1.0 and info["reward_sign"] == "positive" and info["motion"] == MOTIONS[right]
+    obs, reward, *_, info = env.step(act(0, right))
+    assert reward == 0.0  # a repeat pays nothing
+    obs, reward, *_, info = env.step(act(0, CLEAN))
+    assert reward == 1.0 and info["object_id"] == target
+    assert obs["holding"] == 0 and not obs["held"].any() and obs["mask"].sum() == 7
+    assert target not in info["candidate_ids"] and env.scene.place(target) == "box"
+    assert set(info) >= {"reward_sign", "utterances", "object_id", "category", "motion"}
+    assert info["reward_sign"] in REWARD_SIGNS
+
+
+def test_wrong_motion_is_punished(env: TabletopEnv) -> None:
+    _, info = env.reset(seed=2)
+    index = next(i for i, o in enumerate(info["candidate_ids"]) if toy(o).category == "maraca")
+    env.step(act(index, PICK))
+    _, reward, *_, info = env.step(act(0, GRASP))
+    assert reward == -1.0 and info["reward_sign"] == "negative"
+
+
+def test_invalid_actions_are_clear_errors(env: TabletopEnv) -> None:
+    fresh = TabletopEnv(extractor=env.extractor)
+    with pytest.raises(ValueError, match="call reset"):
+        fresh.step(act(0, PICK))
+    fresh.close()
+    env.reset(seed=3)
+    for bad, message in [
+        (np.array([8, 0]), r"candidate index 8 is out of range \[0, 8\)"),
+        (np.array([0, 4]), r"motion index 4 is out of range"),
+        (np.array([-1, 0]), "out of range"),
+        (np.array([0, 1, 2]), "two integers"),
+        (np.array([0.5, 1.0]), "two integers"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            env.step(bad)
+    env.step(act(0, PICK))
+    env.step(act(0, CLEAN))  # 7 toys left on the desk
+    with pytest.raises(ValueError, match="candidate index 7 is out of range: 7 candidates"):
+        env.step(act(7, PICK))
+    with pytest.raises(ValueError, match="unknown group 'train'"):
+        env.reset(options={"group": "train"})
+    with pytest.raises(ValueError, match="max_candidates"):
+        TabletopEnv(max_candidates=4, extractor=env.extractor)
+
+
+def test_desk_protocol_alternates_learning_groups(env: TabletopEnv) -> None:
+    obs, info = env.reset(seed=4, options={"group": "data1"})
+    for n in range(8):
+        assert info["group"] == "data1" and obs["mask"].sum() == 8 - n
+        env.step(act(0, PICK))
+        obs, _, _, _, info = env.step(act(0, CLEAN))
+    assert info["group"] == "data2" and obs["mask"].sum() == 8
+    assert sorted(toy(i).group for i in info["candidate_ids"]) == ["data2"] * 8
+    env.reset(seed=5, options={"group": "test"})
+    for _ in range(8):
+        env.step(act(0, PICK))
+        obs, _, _, _, info = env.step(act(0, CLEAN))
+    assert info["group"] == "test" and obs["mask"].sum() == 8
+
+
+def test_observe_object_renders_it_alone(env: TabletopEnv) -> None:
+    env.reset(seed=6)
+    before = {i: env.scene.pose(i)[0].tolist() for i in env.scene.on_desk()}
+    features = env.observe_object("spray_can_6")
+    assert features.shape == (env.feature_dim,) and features.dtype == np.int64
+    assert features.sum() > 0 and np.array_equal(features, env.observe_object("spray_can_6"))
+    assert env.scene.place("spray_can_6") == "storage"
+    assert {i: env.scene.pose(i)[0].tolist() for i in env.scene.on_desk()} == before
+    env.step(act(0, PICK))
+    with pytest.raises(ValueError, match="in the hand"):
+        env.observe_object(env.holding or "")
