@@ -21,6 +21,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -88,6 +89,12 @@ class Module(ABC):
     @abstractmethod
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         """Update the module's latent variables from ``inbox``; return its outgoing messages."""
+
+
+@lru_cache(maxsize=4)
+def _executor(max_workers: int) -> ThreadPoolExecutor:
+    """A thread pool kept for the life of the process (starting threads per round costs ms)."""
+    return ThreadPoolExecutor(max_workers, thread_name_prefix="cogarch-graph")
 
 
 @dataclass(frozen=True)
@@ -205,12 +212,12 @@ class Graph:
         if self.max_workers <= 1 or len(names) == 1:
             sent = [self.modules[n].update(box) for n, box in zip(names, inboxes, strict=True)]
         else:
-            with ThreadPoolExecutor(min(self.max_workers, len(names))) as pool:
-                futures = [
-                    pool.submit(self.modules[n].update, box)
-                    for n, box in zip(names, inboxes, strict=True)
-                ]
-                sent = [future.result() for future in futures]
+            pool = _executor(self.max_workers)
+            futures = [
+                pool.submit(self.modules[n].update, box)
+                for n, box in zip(names, inboxes, strict=True)
+            ]
+            sent = [future.result() for future in futures]
         for name, out in zip(names, sent, strict=True):
             self._deliver(name, out)
 

@@ -58,13 +58,17 @@ def gibbs_sweeps(
     n_sweeps: int,
     update_global: bool,
     rng_state: np.ndarray,
+    burn_in: int,
+    acc: np.ndarray,
 ) -> None:
     """Run ``n_sweeps`` sweeps of Eq. A-1 (with the Eq. 10 prior) over tokens ``start:stop``.
 
     ``P(z_i = k) ∝ (N_jk + α) (N_mkw + β_m) / (N_mk + W_m β_m) · prior[j - prior_offset, k]``,
     every count without token i. Tokens with ``z < 0`` are unassigned: they are added on their
     first visit (sequential initialisation). With ``update_global=False`` the topic–feature counts
-    are frozen (recognition, Appendix B) and only ``n_dk`` changes.
+    are frozen (recognition, Appendix B) and only ``n_dk`` changes. After every sweep from
+    ``burn_in`` on, the rows ``prior_offset:`` of ``n_dk`` are added to ``acc`` (for a posterior
+    mean of θ); pass ``burn_in = n_sweeps`` to skip that.
     """
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
@@ -74,7 +78,7 @@ def gibbs_sweeps(
             inv_den[m, k] = 1.0 / (n_mk[m, k] + dim[m] * beta[m])
     q = np.empty(n_k)
     cum = np.empty(n_k)
-    for _ in range(n_sweeps):
+    for sweep in range(n_sweeps):
         cur_doc = -1
         cur_mod = -1
         for i in range(start, stop):
@@ -111,6 +115,10 @@ def gibbs_sweeps(
                 n_mk[m, new] += 1
                 inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
             q[new] = (n_dk[d, new] + alpha) * prior[d - prior_offset, new] * inv_den[m, new]
+        if sweep >= burn_in:
+            for d in range(prior_offset, n_dk.shape[0]):
+                for k in range(n_k):
+                    acc[d - prior_offset, k] += n_dk[d, k]
 
 
 @njit(cache=True)

@@ -29,6 +29,7 @@ from cogarch.persistence import (
 )
 
 _KIND = "MLDA"
+_NO_ACC = np.zeros((0, 0))  # the kernel's θ accumulator, unused while learning
 
 
 def _kernel_seed(rng: np.random.Generator) -> np.ndarray:
@@ -235,6 +236,7 @@ class MLDA:
                 t.doc, t.feat, t.mod, self._z, self._first_active_token, t.size,
                 self._n_dk, self._n_wk, self._n_mk, self.dims_, self.beta_, float(self.alpha),
                 self._prior, self._first_active_doc, 1, True, _kernel_seed(self._rng),
+                1, _NO_ACC,
             )  # fmt: skip
             self.log_likelihood_.append(
                 log_joint(self._n_dk, self._n_wk, self.offsets_, self.beta_, float(self.alpha))
@@ -316,14 +318,11 @@ class MLDA:
         n_dk = np.zeros((n, self.n_categories), dtype=np.int32)
         keep_from = sweeps // 2
         acc = np.zeros((n, self.n_categories))
-        for s in range(sweeps):
-            gibbs_sweeps(
-                t.doc, t.feat, t.mod, z, 0, t.size, n_dk, self._n_wk, self._n_mk,
-                self.dims_, self.beta_, float(self.alpha), prior_arr, 0, 1, False,
-                _kernel_seed(self._rng),
-            )  # fmt: skip
-            if s >= keep_from:
-                acc += n_dk
+        gibbs_sweeps(
+            t.doc, t.feat, t.mod, z, 0, t.size, n_dk, self._n_wk, self._n_mk,
+            self.dims_, self.beta_, float(self.alpha), prior_arr, 0, sweeps, False,
+            _kernel_seed(self._rng), keep_from, acc,
+        )  # fmt: skip
         theta = acc / (sweeps - keep_from) + self.alpha
         theta /= theta.sum(axis=1, keepdims=True)
         empty = n_dk.sum(axis=1) == 0
