@@ -14,8 +14,9 @@ Sampler. Each sweep is one pass of the token-level Gibbs update A-11, then ``n_t
 Metropolis–Hastings proposals per word type that swap two states on all tokens of the type
 (:func:`~cogarch.language._bhmm_kernels.type_moves`). Both leave the same posterior invariant;
 the second lets the chain leave the P3C initialisation when P3C put a whole particle into a
-concept state, which single-token moves cannot undo (measured on the test grammar: many-to-one
-accuracy ≈ 0.5 without, ≥ 0.95 with). ``n_type_moves=0`` is the plain Gibbs sampler.
+concept state, which single-token moves cannot undo (measured on the test grammar, five seeds:
+many-to-one accuracy 0.41–0.66 without, 0.95–1.0 with). ``n_type_moves=0`` is the plain Gibbs
+sampler.
 
 Concept states. States 1..C (C = 3: object, motion, reward) are linked to the concepts
 (paper-notes §3.4.2, "Three of the states are linked to the concepts"). The word → concept
