@@ -3,13 +3,17 @@
 The paper fed each crop through AlexNet and kept fc7 as a histogram. Without downloadable
 weights we use a classical stand-in behind the same interface, :class:`FeatureExtractor`:
 
-- a bag of visual words over dense SIFT (descriptors on a fixed keypoint grid of the grey crop
-  and of its height map, each quantized with its own k-means codebook learnt from the data1 +
-  data2 renders only), which captures shape: silhouette, shading and relief;
+- a bag of visual words over dense SIFT: Lowe's descriptor on a fixed grid of the grey crop and
+  of its height map (the depth crop as height above the table), each quantized with its own
+  k-means codebook learnt from the data1 + data2 renders only; it captures shape (silhouette,
+  shading, relief);
 - an HSV colour histogram of the object's pixels, scaled to a fixed number of counts.
 
-The parts are concatenated into one count vector. A CNN extractor can be added later as another
-class with the same ``fit`` / ``transform`` / ``dim``.
+The parts are concatenated into one count vector. :func:`dense_sift` computes the descriptors
+directly (as VLFeat's ``vl_dsift`` does) rather than through ``cv2.SIFT_create().compute``,
+which builds a full scale-space pyramid per crop and costs about 5 ms per 64 x 64 crop, against
+0.3 ms here. A CNN extractor can be added later as another class with the same ``fit`` /
+``transform`` / ``dim``.
 """
 
 from __future__ import annotations

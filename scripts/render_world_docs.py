@@ -1,0 +1,143 @@
+"""Render the world's documentation figures and measure the features' accuracy (issue 4).
+
+Writes ``docs/world_scene.png`` (the room seen from the side, the head camera's colour image
+with the detected candidates, and their height map above the fitted table plane) and
+``docs/world_crops.png`` (a crop of every toy, colour and relief, by category), and prints the
+nearest-centroid accuracy of the default features on test crops for a few seeds, as JSON.
+
+    python scripts/render_world_docs.py [--out docs] [--seeds 5]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pybullet as p  # noqa: E402
+
+from cogarch.names import CATEGORIES  # noqa: E402
+from cogarch.world import CATALOGUE, Scene, TabletopSegmenter  # noqa: E402
+from cogarch.world.arm import Pose  # noqa: E402
+from cogarch.world.camera import Camera, CameraConfig  # noqa: E402
+from cogarch.world.dataset import render_crops  # noqa: E402
+from cogarch.world.env import fit_default_extractor  # noqa: E402
+from cogarch.world.features import FeatureExtractor  # noqa: E402
+from cogarch.world.scene import TABLE_TOP  # noqa: E402
+
+
+def nearest_centroid_accuracy(
+    extractor: FeatureExtractor, scene: Scene, segmenter: TabletopSegmenter, seed: int
+) -> float:
+    """Train category centroids on data1 + data2 crops, classify test crops (row-normalized)."""
+    rng = np.random.default_rng(seed)
+    train = render_crops(scene, segmenter, ("data1", "data2"), 4, rng)
+    test = render_crops(scene, segmenter, ("test",), 5, rng)
+    a = extractor.transform(train.crops).astype(float)
+    b = extractor.transform(test.crops).astype(float)
+    a /= a.sum(axis=1, keepdims=True)
+    b /= b.sum(axis=1, keepdims=True)
+    ya = np.array([CATEGORIES.index(c) for c in train.categories])
+    yb = np.array([CATEGORIES.index(c) for c in test.categories])
+    centroids = np.stack([a[ya == k].mean(axis=0) for k in range(len(CATEGORIES))])
+    pred = np.argmin(((b[:, None, :] - centroids[None]) ** 2).sum(axis=-1), axis=1)
+    return float((pred == yb).mean())
+
+
+def scene_figure(scene: Scene, segmenter: TabletopSegmenter, path: Path) -> None:
+    """Side view of the room (a maraca being shaken), head camera image, height map."""
+    scene.lay_out("data1", np.random.default_rng(0))
+    frame = scene.render()
+    candidates = segmenter.segment(frame)
+    points = scene.camera.back_project(frame.depth)
+    height = np.where(frame.depth < 0.999 * scene.camera.config.far, points[..., 2] - TABLE_TOP, 0)
+    maraca = next(i for i in scene.on_desk() if i.startswith("maraca"))
+    scene.pick_up(maraca)
+    scene.arm.move([Pose((0.2, -0.45, TABLE_TOP + 0.45), 0.5)])
+    floor = p.loadURDF("plane.urdf", physicsClientId=scene.client)  # decoration for the figure
+    side = CameraConfig(
+        width=720, height=540, eye=(2.3, 1.1, 2.1), target=(0.0, -0.4, 0.85), fov=45, far=8.0
+    )
+    room = Camera(side, scene.client).render().rgb
+    p.removeBody(floor, physicsClientId=scene.client)
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2), gridspec_kw={"width_ratios": [4, 4, 4]})
+    axes[0].imshow(room)
+    axes[0].set_title("the room: KUKA iiwa (scaled 1.3), desk with data1, box")
+    axes[1].imshow(frame.rgb)
+    for k, c in enumerate(candidates):
+        r0, c0, r1, c1 = c.bbox
+        axes[1].add_patch(plt.Rectangle((c0, r0), c1 - c0, r1 - r0, fill=False, ec="lime", lw=1))
+        axes[1].text(c0, r0 - 2, str(k), color="lime", fontsize=8)
+    axes[1].set_title(f"head camera RGB {frame.rgb.shape[1]}x{frame.rgb.shape[0]}, candidates")
+    regions = np.zeros(frame.depth.shape)
+    for k, c in enumerate(candidates):
+        regions[c.mask] = k + 1
+    axes[2].imshow(np.clip(height, 0, 0.25), cmap="viridis")
+    axes[2].contour(regions > 0, levels=[0.5], colors="white", linewidths=0.6)
+    axes[2].set_title("height above the fitted table plane (0-25 cm), regions")
+    for ax in axes:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    scene.clean_up()
+
+
+def crops_figure(scene: Scene, segmenter: TabletopSegmenter, path: Path) -> None:
+    """One crop per toy (colour above, relief below), a row pair per category."""
+    rng = np.random.default_rng(1)
+    shots = render_crops(scene, segmenter, ("data1", "data2", "test"), 1, rng)
+    crop_of = dict(zip(shots.object_ids, shots.crops, strict=True))
+    fig, axes = plt.subplots(8, 6, figsize=(9, 12.5))
+    for row, category in enumerate(CATEGORIES):
+        toys = [t for t in CATALOGUE if t.category == category]
+        for col, t in enumerate(toys):
+            crop = crop_of[t.id]
+            top, bottom = axes[2 * row, col], axes[2 * row + 1, col]
+            top.imshow(crop.rgb)
+            top.set_title(f"{t.id} ({t.group})", fontsize=8)
+            bottom.imshow(np.clip(crop.height / 0.25, 0, 1), cmap="gray", vmin=0, vmax=1)
+            top.axis("off")
+            bottom.axis("off")
+    fig.suptitle("64x64 crops from the head camera: colour (grey = masked out) and relief")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=Path("docs"))
+    parser.add_argument("--seeds", type=int, default=5)
+    args = parser.parse_args()
+    args.out.mkdir(parents=True, exist_ok=True)
+    scene = Scene()
+    segmenter = TabletopSegmenter(scene.camera)
+    scene_figure(scene, segmenter, args.out / "world_scene.png")
+    crops_figure(scene, segmenter, args.out / "world_crops.png")
+    accuracy = {}
+    for seed in range(args.seeds):
+        extractor = fit_default_extractor(scene, segmenter, random_state=seed)
+        accuracy[seed] = nearest_centroid_accuracy(extractor, scene, segmenter, 100 + seed)
+    scene.close()
+    values = list(accuracy.values())
+    print(
+        json.dumps(
+            {
+                "nearest_centroid_accuracy": accuracy,
+                "mean": round(float(np.mean(values)), 3),
+                "min": min(values),
+                "max": max(values),
+            }
+        )
+    )
+
+
+if __name__ == "__main__":
+    main()
