@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
-__all__ = ["Arm", "Pose"]
+__all__ = ["REST", "Arm", "Pose"]
 
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
@@ -30,7 +30,8 @@ _LEFT_TIP, _RIGHT_TIP = 10, 13
 _FINGER_OPEN, _FINGER_HOLD, _FINGER_SQUEEZE = 0.30, 0.06, 0.0
 _LOWER = (-2.96, -2.09, -2.96, -2.09, -2.96, -2.09, -3.05)
 _UPPER = (2.96, 2.09, 2.96, 2.09, 2.96, 2.09, 3.05)
-_REST = (0.0, 0.6, 0.0, -1.4, 0.0, 1.1, 0.0)  # elbow up, wrist over the desk
+#: Rest configuration (elbow up, wrist over the desk in front): the IK null-space target.
+REST = (0.0, 0.6, 0.0, -1.4, 0.0, 1.1, 0.0)
 
 
 @dataclass(frozen=True)
@@ -62,8 +63,8 @@ class Arm:
             for j in range(p.getNumJoints(self.body, physicsClientId=client))
             if p.getJointInfo(self.body, j, physicsClientId=client)[2] != p.JOINT_FIXED
         ]
-        self._held: list[tuple[int, Vec3, Quat]] = []
-        self.set_joints(np.asarray(_REST))
+        self._held: tuple[int, Vec3, Quat] | None = None  # body, its pose relative to the tool
+        self.set_joints(np.asarray(REST))
         self.set_gripper(_FINGER_OPEN)
 
     # -- state -------------------------------------------------------------------------------
@@ -101,27 +102,27 @@ class Arm:
 
     def attach(self, body: int) -> None:
         """Hold ``body``: from now on it keeps its current pose relative to the tool."""
+        if self._held is not None:
+            raise ValueError(f"the gripper already holds body {self._held[0]}")
         tool, orn = self.tool_pose()
         inv_pos, inv_orn = p.invertTransform(tool.tolist(), orn)
         pos, rot = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
-        rel = p.multiplyTransforms(inv_pos, inv_orn, pos, rot)
-        self._held.append((body, rel[0], rel[1]))
+        rel_pos, rel_orn = p.multiplyTransforms(inv_pos, inv_orn, pos, rot)
+        self._held = (body, rel_pos, rel_orn)
         self.set_gripper(_FINGER_HOLD)
 
-    def release(self) -> list[int]:
-        """Let go of every held body and open the fingers; returns the released body ids."""
-        bodies = [b for b, _, _ in self._held]
-        self._held = []
+    def release(self) -> None:
+        """Let go of the held body and open the fingers."""
+        self._held = None
         self.set_gripper(_FINGER_OPEN)
-        return bodies
 
     def _carry(self) -> None:
-        if not self._held:
+        if self._held is None:
             return
+        body, rel_pos, rel_orn = self._held
         tool, orn = self.tool_pose()
-        for body, rel_pos, rel_orn in self._held:
-            pos, rot = p.multiplyTransforms(tool.tolist(), orn, rel_pos, rel_orn)
-            p.resetBasePositionAndOrientation(body, pos, rot, physicsClientId=self.client)
+        pos, rot = p.multiplyTransforms(tool.tolist(), orn, rel_pos, rel_orn)
+        p.resetBasePositionAndOrientation(body, pos, rot, physicsClientId=self.client)
 
     # -- motion ------------------------------------------------------------------------------
 
@@ -133,7 +134,7 @@ class Arm:
         n = len(self._movable)
         lower = list(_LOWER) + [-1.0] * (n - _N_ARM)
         upper = list(_UPPER) + [1.0] * (n - _N_ARM)
-        rest = list(_REST) + [0.0] * (n - _N_ARM)
+        rest = list(REST) + [0.0] * (n - _N_ARM)
         saved = self.joints
         q = saved
         for _ in range(3):  # re-linearize from the previous solution for accuracy
@@ -177,8 +178,3 @@ class Arm:
         for _ in range(times):
             self.set_gripper(_FINGER_SQUEEZE)
             self.set_gripper(_FINGER_HOLD)
-
-    @staticmethod
-    def rest() -> np.ndarray:
-        """The rest configuration (7,) used as the IK null-space target."""
-        return np.asarray(_REST)

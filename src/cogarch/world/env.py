@@ -109,8 +109,10 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self.max_utterances = max_utterances
         self.scene = Scene(camera)
         self.segmenter = TabletopSegmenter(self.scene.camera, segmenter)
-        self.extractor: FeatureExtractor = extractor or fit_default_extractor(
-            self.scene, self.segmenter, random_state
+        self.extractor: FeatureExtractor = (
+            extractor
+            if extractor is not None
+            else fit_default_extractor(self.scene, self.segmenter, random_state)
         )
         self.feature_dim = int(self.extractor.dim)
         d, n = self.feature_dim, max_candidates

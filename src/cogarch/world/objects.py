@@ -101,12 +101,6 @@ class Toy:
         """Radius of the circle around the footprint (metres)."""
         return math.hypot(*self.footprint)
 
-    @property
-    def description(self) -> str:
-        """Human-readable one-liner, e.g. ``"red ball (band, 9 cm)"``."""
-        noun = self.category.replace("_", " ")
-        return f"{self.colour} {noun} ({self.detail}, {round(self.size * 100)} cm)"
-
 
 def _sphere(radius: float, rgba: RGBA, position: Vec3, texture: str | None = None) -> Part:
     return Part("mesh", rgba, position, mesh=SPHERE_MESH, scale=(radius,) * 3, texture=texture)

@@ -24,7 +24,7 @@ import numpy as np
 import pybullet as p
 import pybullet_data
 
-from cogarch.world.arm import Arm, Pose
+from cogarch.world.arm import REST, Arm, Pose
 from cogarch.world.camera import Camera, CameraConfig, Frame
 from cogarch.world.objects import CATALOGUE, Part, Toy, group_toys, outline, toy
 
@@ -40,12 +40,11 @@ _BOX_SCALE = 0.55
 # Hand beside the robot, gripper down, outside the camera's view (tool near (0.6, -0.8, 1.05)).
 _HOME = np.array([-1.44, 0.19, -0.12, -1.66, 0.02, 1.29, 0.01])
 # Arm over the desk: the via point of every desk motion, so IK always starts from the same side.
-_READY = np.array([0.0, 0.6, 0.0, -1.4, 0.0, 1.1, 0.0])
+_READY = np.asarray(REST)
 _LIFT = 0.15  # approach and lift height above the grasp point (m)
 _SHOW = (0.25, -0.5, TABLE_TOP + 0.4)  # where grasp and shake hold the toy, in front of the robot
 _GAP = 0.02  # minimum clearance between toys on the desk (m)
 _IMAGE_MARGIN = 3  # minimum pixels between a toy's silhouette and the image border
-_PLACES = ("storage", "desk", "hand", "box")
 
 
 @dataclass
@@ -55,7 +54,7 @@ class _Body:
     toy: Toy
     shapes: tuple[int, ...]
     body: int | None = None
-    place: str = "storage"  # one of _PLACES
+    place: str = "storage"  # storage | desk | hand | box
 
 
 class Scene:
