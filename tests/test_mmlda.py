@@ -8,7 +8,7 @@ import functools
 import numpy as np
 import pytest
 
-from cogarch.concepts import ConceptSpec, MultilayerMLDA
+from cogarch.concepts import DEFAULT_CONCEPTS, ConceptSpec, MultilayerMLDA
 from cogarch.concepts.modules import LowerConceptModule, TopConceptModule
 from cogarch.concepts.tokens import scale_counts
 from cogarch.graph import Graph, Module, Port
@@ -304,7 +304,8 @@ def test_default_concepts() -> None:
     mmlda.fit(episode.data)
     assert set(mmlda.lower_) == set(LOWER)
     assert [mmlda.lower_[c].n_categories for c in LOWER] == [4, 4, 3]
-    np.testing.assert_array_equal(mmlda.lower_["object"]._n_dk.sum(axis=1), 2000)
+    mass = sum(DEFAULT_CONCEPTS["object"].weights)  # every row is scaled to exactly Σ ω tokens
+    np.testing.assert_array_equal(mmlda.lower_["object"]._n_dk.sum(axis=1), mass)
 
 
 # ---------------------------------------------------------------------- bad input

@@ -40,9 +40,15 @@ _KIND = "IntegratedModel"
 class AgentConfig:
     """Hyperparameters of the whole architecture (paper-notes §5.6; defaults are the paper's).
 
-    ``lower_weight`` / ``top_weight`` are the token masses ω of the lower and top modalities
-    (paper-notes §2: 1000 and 100–1000). ``language=False`` builds the paper's model 2 (no
-    BHMM: ``w^{wC} = w^w``).
+    ``lower_weight``, ``word_weight`` and ``top_weight`` are the token masses ω of the lower
+    sensors, of the words and of the top's inputs. paper-notes §2 reports 1000 in the author's
+    configuration files and 50 or 100 in other scripts of his; we take ω = 100 for the sensors
+    and 50 for the words (measured on the simulated run, see docs/tuning.md): with 1000 tokens a
+    document is so sticky that Gibbs rarely leaves a bad mode, and with words as heavy as the
+    sensor the motion and reward concepts split by sentence template instead of by motion.
+    ``language=False`` builds the paper's model 2 (no BHMM: ``w^{wC} = w^w``). ``n_init`` is
+    the number of chains each MLDA runs when it starts from scratch, keeping the most probable
+    (:class:`~cogarch.concepts.MLDA`; 1 = the paper).
     """
 
     n_object: int = 4
@@ -57,11 +63,20 @@ class AgentConfig:
     bhmm_iter: int = 100
     alpha: float = 1.0
     beta: float = 1.0
-    lower_weight: float = 1000.0
+    lower_weight: float = 100.0
+    word_weight: float = 50.0
     top_weight: float = 100.0
     learning_rate: float = 0.1
     mi_threshold: float = 0.008
+    n_init: int = 4
+    retain_word_mass: bool = False
     language: bool = True
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type in ("int", "float") and not (isinstance(value, int | float) and value > 0):
+                raise ValueError(f"{f.name} must be a positive number, got {value!r}")
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> AgentConfig:
@@ -74,11 +89,11 @@ class AgentConfig:
 
     def concepts(self) -> dict[str, ConceptSpec]:
         """The lower concepts: each its sensor modality plus the words (Fig. 4A)."""
-        w = (self.lower_weight, self.lower_weight)
+        w, keep = (self.lower_weight, self.word_weight), self.retain_word_mass
         return {
-            "object": ConceptSpec(self.n_object, ("vision", "words"), w),
-            "motion": ConceptSpec(self.n_motion, ("motion", "words"), w),
-            "reward": ConceptSpec(self.n_reward, ("reward", "words"), w),
+            "object": ConceptSpec(self.n_object, ("vision", "words"), w, "words", keep),
+            "motion": ConceptSpec(self.n_motion, ("motion", "words"), w, "words", keep),
+            "reward": ConceptSpec(self.n_reward, ("reward", "words"), w, "words", keep),
         }
 
 
@@ -124,7 +139,7 @@ class IntegratedModel:
         concepts_rng, bhmm_rng, policy_rng, self._rng = rng.spawn(4)
         self.concepts_ = MultilayerMLDA(
             c.concepts(), c.n_top, c.top_weight, c.n_rounds, c.n_iter, c.n_recognition_iter,
-            c.n_recognition_rounds, c.alpha, c.beta, concepts_rng,
+            c.n_recognition_rounds, c.alpha, c.beta, concepts_rng, n_init=c.n_init,
         )  # fmt: skip
         bhmm = (
             BHMM(c.n_bhmm_states, n_iter=c.bhmm_iter, random_state=bhmm_rng) if c.language else None
@@ -147,6 +162,8 @@ class IntegratedModel:
         data; the BHMM is re-learnt on every utterance heard; REINFORCE then takes one step on
         the transitions of all episodes so far (Eqs. 6–7).
         """
+        if not self.episodes_:
+            return self.fit([episode])
         words = self.language_.learn(episode.utterances)
         self.concepts_.partial_fit(_observations(episode, words), self._couplings())
         self.episodes_.append(episode)
@@ -154,7 +171,7 @@ class IntegratedModel:
         return self
 
     def fit(self, episodes: Sequence[Episode]) -> IntegratedModel:
-        """Offline learning on every step of ``episodes`` at once (the evaluation models)."""
+        """Learning from scratch on every step of ``episodes`` at once (the evaluation models)."""
         self._reset(self._rng)
         everything = Episode.concatenate(episodes)
         words = self.language_.learn(everything.utterances)

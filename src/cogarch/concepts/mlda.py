@@ -54,6 +54,11 @@ class MLDA:
         Gibbs sweeps per learning call (100 in the paper).
     n_recognition_iter:
         Gibbs sweeps for :meth:`transform` (20 in the paper, Appendix B).
+    n_init:
+        Independent chains :meth:`fit` runs from random starts, keeping the one with the
+        highest final log joint (like k-means' ``n_init``). Documents of hundreds of tokens
+        make collapsed Gibbs sticky: a chain can end with two categories merged and another
+        split, far below the right mode in probability, and a few chains find it reliably.
     random_state:
         Seed or generator; the same seed gives identical results.
     """
@@ -67,6 +72,7 @@ class MLDA:
         n_iter: int = 100,
         random_state: int | np.random.Generator | None = None,
         n_recognition_iter: int = 20,
+        n_init: int = 1,
     ) -> None:
         self.n_categories = n_categories
         self.weights = weights
@@ -75,6 +81,7 @@ class MLDA:
         self.n_iter = n_iter
         self.random_state = random_state
         self.n_recognition_iter = n_recognition_iter
+        self.n_init = n_init
 
     # ------------------------------------------------------------------ validation & set-up
     def _check_params(self, n_modalities: int) -> None:
@@ -97,8 +104,8 @@ class MLDA:
                 )
             if not all(w is None or w > 0 for w in self.weights):
                 raise ValueError(f"weights must be > 0, got {self.weights!r}")
-        if self.n_iter < 1 or self.n_recognition_iter < 1:
-            raise ValueError("n_iter and n_recognition_iter must be >= 1")
+        if self.n_iter < 1 or self.n_recognition_iter < 1 or self.n_init < 1:
+            raise ValueError("n_iter, n_recognition_iter and n_init must be >= 1")
 
     def _counts(self, X: Sequence[np.ndarray | None]) -> list[np.ndarray | None]:
         weights = self.weights if self.weights is not None else [None] * len(X)
@@ -131,18 +138,33 @@ class MLDA:
         ).copy()
         self._rng = as_generator(self.random_state)
         self._tokens = tokenize(self._counts(X_checked), self.offsets_, 0)
-        self._z = self._rng.integers(0, self.n_categories, size=self._tokens.size).astype(np.int32)
-        self._n_dk = np.zeros((n_docs, self.n_categories), dtype=np.int32)
-        self._n_wk = np.zeros((int(self.offsets_[-1]), self.n_categories), dtype=np.int32)
-        self._n_mk = np.zeros((len(X_checked), self.n_categories), dtype=np.int32)
-        t = self._tokens
-        accumulate_counts(t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, 1)
         self._first_active_doc = 0
         self._first_active_token = 0
-        self.log_likelihood_: list[float] = []
         self._prior = self._check_prior(prior, n_docs)
-        self._sweep(self.n_iter)
+        best: tuple[float, dict[str, Any]] | None = None
+        for _ in range(self.n_init):
+            self._random_start(n_docs)
+            self._sweep(self.n_iter)
+            if best is None or self.log_likelihood_[-1] > best[0]:
+                best = (self.log_likelihood_[-1], self._chain())
+        assert best is not None
+        self.__dict__.update(best[1])
         return self
+
+    def _random_start(self, n_docs: int) -> None:
+        """Uniformly random assignments and their counts (the start of a chain)."""
+        t, k, n_mod = self._tokens, self.n_categories, len(self.dims_)
+        self._z = self._rng.integers(0, k, size=t.size).astype(np.int32)
+        self._n_dk = np.zeros((n_docs, k), dtype=np.int32)
+        self._n_wk = np.zeros((int(self.offsets_[-1]), k), dtype=np.int32)
+        self._n_mk = np.zeros((n_mod, k), dtype=np.int32)
+        accumulate_counts(t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, 1)
+        self.log_likelihood_: list[float] = []
+
+    def _chain(self) -> dict[str, Any]:
+        """The state of the current chain (to keep the best of ``n_init``)."""
+        keys = ("_z", "_n_dk", "_n_wk", "_n_mk", "log_likelihood_")
+        return {key: getattr(self, key) for key in keys}
 
     def partial_fit(self, X_new: Sequence[np.ndarray], prior: np.ndarray | None = None) -> MLDA:
         """Online step: freeze every document seen so far and learn the new ones.
@@ -352,6 +374,7 @@ class MLDA:
                 "beta": self.beta_.tolist(),
                 "n_iter": int(self.n_iter),
                 "n_recognition_iter": int(self.n_recognition_iter),
+                "n_init": int(self.n_init),
             },
             "dims": self.dims_.tolist(),
             "n_docs": self.n_docs_,

@@ -26,11 +26,11 @@ from cogarch.persistence import as_generator, load_directory, save_directory
 _KIND = "MultilayerMLDA"
 
 #: The paper's three lower concepts (paper-notes §1.2, §5.6): 4 objects, 4 motions, 3 rewards;
-#: every lower modality scaled to ω = 1000 tokens (the author's configuration, paper-notes §2).
+#: sensors scaled to ω = 100 tokens and words to 50 (see :class:`cogarch.agent.AgentConfig`).
 DEFAULT_CONCEPTS: Mapping[str, ConceptSpec] = {
-    "object": ConceptSpec(4, ("vision", "words"), (1000.0, 1000.0)),
-    "motion": ConceptSpec(4, ("motion", "words"), (1000.0, 1000.0)),
-    "reward": ConceptSpec(3, ("reward", "words"), (1000.0, 1000.0)),
+    "object": ConceptSpec(4, ("vision", "words"), (100.0, 50.0)),
+    "motion": ConceptSpec(4, ("motion", "words"), (100.0, 50.0)),
+    "reward": ConceptSpec(3, ("reward", "words"), (100.0, 50.0)),
 }
 
 
@@ -75,6 +75,8 @@ class MultilayerMLDA:
     n_jobs:
         Threads for the lower MLDAs, which update concurrently (they are independent given the
         top's message); ``None`` uses every core. Results do not depend on it.
+    n_init:
+        Chains each MLDA runs when it learns from scratch (:class:`MLDA`); the best is kept.
     """
 
     def __init__(
@@ -90,6 +92,7 @@ class MultilayerMLDA:
         beta: float = 1.0,
         random_state: int | np.random.Generator | None = None,
         n_jobs: int | None = None,
+        n_init: int = 1,
     ) -> None:
         self.concepts = concepts
         self.n_top = n_top
@@ -102,6 +105,7 @@ class MultilayerMLDA:
         self.beta = beta
         self.random_state = random_state
         self.n_jobs = n_jobs
+        self.n_init = n_init
 
     # ------------------------------------------------------------------ construction
     @property
@@ -119,18 +123,19 @@ class MultilayerMLDA:
         self.lower_ = {
             name: MLDA(
                 spec.n_categories,
-                spec.weights,
+                LowerConceptModule.mlda_weights(spec),
                 self.alpha,
                 self.beta,
                 self.n_iter,
                 streams[i],
                 self.n_recognition_iter,
+                self.n_init,
             )  # fmt: skip
             for i, (name, spec) in enumerate(specs.items())
         }
         self.top_ = MLDA(
             self.n_top, [self.top_weight] * len(specs), self.alpha, self.beta, self.n_iter,
-            streams[-1], self.n_recognition_iter,
+            streams[-1], self.n_recognition_iter, self.n_init,
         )  # fmt: skip
         self.vocabulary_size_: int | None = None
 
@@ -256,6 +261,7 @@ class MultilayerMLDA:
             "n_recognition_rounds": self.n_recognition_rounds,
             "alpha": self.alpha,
             "beta": self.beta,
+            "n_init": self.n_init,
         }
 
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -284,6 +290,7 @@ class MultilayerMLDA:
                     tuple(c["modalities"]),
                     None if c["weights"] is None else tuple(c["weights"]),
                     c["word_modality"],
+                    bool(c["retain_word_mass"]),
                 )
                 for c in meta["concepts"]
             }

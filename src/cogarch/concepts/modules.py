@@ -26,6 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cogarch.concepts.mlda import MLDA
+from cogarch.concepts.tokens import scale_counts
 from cogarch.graph import Message, Module, Port
 
 
@@ -35,18 +36,37 @@ class ConceptSpec:
 
     ``word_modality`` names the modality that holds the words (re-weighted by Eq. 11), or
     ``None`` for a concept without words.
+
+    ``retain_word_mass`` decides how the Eq. 11 weights ``w^{wC} = w^w · weight`` become tokens.
+    The author's code normalises each weighted row back to ω tokens, so only the relative weights
+    within a sentence count and a sentence with no word of concept C ("sore ha ii ne" for the
+    motion) still gives C ω tokens of its least unlikely word. With ``retain_word_mass`` a row
+    keeps the share of its mass that the weights retain, ``ω Σ_v w_v weight_v /
+    Σ_v w_v`` tokens: the expected number of concept-C words, as ``weight_v = P(s_C | v)`` is
+    the probability that word v belongs to concept C. Without a weight message both agree.
+    The author's normalisation is the default: on the simulated run it gave the better object
+    concept (docs/tuning.md).
     """
 
     n_categories: int
     modalities: tuple[str, ...]
     weights: tuple[float, ...] | None = None
     word_modality: str | None = "words"
+    retain_word_mass: bool = False
 
     def __post_init__(self) -> None:
         if self.word_modality is not None and self.word_modality not in self.modalities:
             raise ValueError(f"word modality {self.word_modality!r} is not among {self.modalities}")
         if self.weights is not None and len(self.weights) != len(self.modalities):
             raise ValueError(f"{len(self.weights)} weights for {len(self.modalities)} modalities")
+        if self.retain_word_mass and self.word_modality is not None and self.weights is None:
+            raise ValueError("retain_word_mass needs weights (the word modality's ω)")
+
+    @property
+    def word_tokens(self) -> float:
+        """ω of the word modality."""
+        assert self.weights is not None and self.word_modality is not None
+        return self.weights[self.modalities.index(self.word_modality)]
 
 
 Observations = Mapping[str, np.ndarray | None]
@@ -116,13 +136,35 @@ class LowerConceptModule(Module):
         self._staged = _Staged("recognize", self._select(data, allow_missing=True), n_docs(data))
 
     def _weighted(self, data: list[np.ndarray | None], weights: np.ndarray | None) -> list:
-        if weights is None or self.spec.word_modality is None:
+        """The observations with ``w^{wC} = w^w · weight`` (Eq. 11), see :class:`ConceptSpec`.
+
+        With ``retain_word_mass`` the word modality is turned into token counts here (its MLDA
+        takes them as they are), otherwise the MLDA normalises the weighted row to ω.
+        """
+        spec = self.spec
+        if spec.word_modality is None:
             return data
-        m = self.spec.modalities.index(self.spec.word_modality)
+        m = spec.modalities.index(spec.word_modality)
         out = list(data)
-        if out[m] is not None:
-            out[m] = np.asarray(out[m], dtype=np.float64) * weights[None, :]
+        if out[m] is None:
+            return out
+        raw = np.asarray(out[m], dtype=np.float64)
+        weighted = raw if weights is None else raw * weights[None, :]
+        if not spec.retain_word_mass:
+            out[m] = weighted
+            return out
+        sums = raw.sum(axis=1)
+        retained = np.divide(weighted.sum(axis=1), sums, out=np.zeros_like(sums), where=sums > 0)
+        out[m] = scale_counts(weighted, spec.word_tokens, retained)
         return out
+
+    @staticmethod
+    def mlda_weights(spec: ConceptSpec) -> tuple[float | None, ...] | None:
+        """The ω the concept's MLDA applies itself (none on pre-scaled words)."""
+        if spec.weights is None or spec.word_modality is None or not spec.retain_word_mass:
+            return spec.weights
+        m = spec.modalities.index(spec.word_modality)
+        return tuple(None if i == m else w for i, w in enumerate(spec.weights))
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         if self._staged is None:

@@ -53,8 +53,13 @@ def check_histograms(
     return out, n_docs
 
 
-def scale_counts(X: np.ndarray, weight: float | None) -> np.ndarray:
+def scale_counts(
+    X: np.ndarray, weight: float | None, retained: np.ndarray | None = None
+) -> np.ndarray:
     """Token counts of each row: ``X`` itself (integers) or normalised to ``weight`` tokens.
+
+    ``retained`` (one value in [0, 1] per row) scales each row's token mass to
+    ``round(weight · retained_j)`` instead (see :class:`~cogarch.concepts.ConceptSpec`).
 
     Without a weight every entry must be an integer up to an absolute 1e-6 (a relative tolerance
     would let large counts such as 100000.4 through and round them silently).
@@ -68,11 +73,12 @@ def scale_counts(X: np.ndarray, weight: float | None) -> np.ndarray:
         if not np.allclose(X, rounded, rtol=0.0, atol=1e-6):
             raise ValueError("without modality weights the counts must be integers")
         return rounded.astype(np.int64)
-    total = int(round(weight))
+    total = np.full(X.shape[0], float(weight)) if retained is None else weight * retained
+    total = np.rint(total)[:, None]
     sums = X.sum(axis=1, keepdims=True)
     target = np.divide(X * total, sums, out=np.zeros_like(X), where=sums > 0)
     counts = np.floor(target).astype(np.int64)
-    short = np.where(sums[:, 0] > 0, total - counts.sum(axis=1), 0)
+    short = np.where(sums[:, 0] > 0, total[:, 0].astype(np.int64) - counts.sum(axis=1), 0)
     if np.any(short > 0):
         order = np.argsort(-(target - counts), axis=1, kind="stable")
         rank = np.empty_like(order)
