@@ -136,6 +136,15 @@ def run_episode(
     return EpisodeLog(episode, actions, categories, decision_ms), obs
 
 
+def load_episode_log(path: str | Path) -> EpisodeLog:
+    """The test episode a run saved in ``DIR/test_episode`` (observations and ground truth)."""
+    meta, arrays = load_directory(path, "EpisodeLog")
+    try:
+        return EpisodeLog.from_state(meta, arrays, "")
+    except (KeyError, TypeError, ValueError) as exc:
+        raise ValueError(f"{path}: corrupt episode log ({exc})") from exc
+
+
 def _replay(env: TabletopEnv, logs: list[EpisodeLog]) -> dict[str, Any]:
     """Bring the world back to where the logged run left it, by replaying its actions."""
     obs = None
@@ -214,7 +223,7 @@ class Experiment:
         obs, _ = env.reset(options={"group": "test"})
         test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
         env.close()
-        results = self._evaluate(model, logs, test_log, progress)
+        results, offline = self._evaluate(model, logs, test_log, progress)
         results["timing"] = {
             "total_s": time.perf_counter() - t0,
             "learn_s_per_episode": learn_s,
@@ -222,7 +231,7 @@ class Experiment:
                 np.median([d for log in [*logs, test_log] for d in log.decision_ms])
             ),
         }
-        self._write(model, results)
+        self._write(model, offline, test_log, results)
         return results
 
     def _evaluate(
@@ -231,7 +240,8 @@ class Experiment:
         logs: list[EpisodeLog],
         test_log: EpisodeLog,
         progress: Progress,
-    ) -> dict[str, Any]:
+    ) -> tuple[dict[str, Any], dict[str, IntegratedModel]]:
+        """Every evaluation of the paper; also returns the offline models 1 and 2."""
         cfg = self.config
         train = Episode.concatenate([log.episode for log in logs])
         train_cats = [c for log in logs for c in log.categories]
@@ -253,7 +263,7 @@ class Experiment:
             offline[key] = m
         progress("phase", name="evaluation")
         model1 = offline["model1"]
-        return {
+        results = {
             "seed": cfg.seed,
             "config": cfg.to_dict(),
             "concept_accuracy": table1,
@@ -268,13 +278,26 @@ class Experiment:
             "concept_space": {k: evaluate.concept_space(m, sentences) for k, m in offline.items()},
             "bhmm_graph": evaluate.bhmm_graph(model1.language_.bhmm, model1.vocabulary.words),
         }
+        return results, offline
 
     @staticmethod
     def _bhmm_ll(model: IntegratedModel) -> dict[str, list[float]]:
         bhmm = model.language_.bhmm
         return {} if bhmm is None else {"bhmm": [float(v) for v in bhmm.log_likelihood_]}
 
-    def _write(self, model: IntegratedModel, results: dict[str, Any]) -> None:
+    def _write(
+        self,
+        model: IntegratedModel,
+        offline: dict[str, IntegratedModel],
+        test_log: EpisodeLog,
+        results: dict[str, Any],
+    ) -> None:
+        """``model/`` (the robot), ``model1/`` and ``model2/`` (offline), ``test_episode/``,
+        ``results.json`` and the report."""
         model.save(self.out / "model")
+        for key, m in offline.items():
+            m.save(self.out / key)
+        meta, arrays = test_log.to_state("")
+        save_directory(self.out / "test_episode", "EpisodeLog", meta, arrays)
         write_atomically(self.out / "results.json", json.dumps(results, indent=1).encode())
         write_report(results, self.out)
