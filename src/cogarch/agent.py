@@ -48,7 +48,9 @@ class AgentConfig:
     sensor the motion and reward concepts split by sentence template instead of by motion.
     ``language=False`` builds the paper's model 2 (no BHMM: ``w^{wC} = w^w``). ``n_init`` is
     the number of chains each MLDA runs when it starts from scratch, keeping the most probable
-    (:class:`~cogarch.concepts.MLDA`; 1 = the paper).
+    (:class:`~cogarch.concepts.MLDA`; 1 = the paper). The REINFORCE step η is unknown in the
+    paper; with Eq. 6's sum over every transition of the episodes so far, η = 1 makes the reward
+    rise within the 10 episodes, 0.1 barely moves it and 2 is unstable (docs/tuning.md).
     """
 
     n_object: int = 4
@@ -66,17 +68,32 @@ class AgentConfig:
     lower_weight: float = 100.0
     word_weight: float = 50.0
     top_weight: float = 100.0
-    learning_rate: float = 0.1
+    learning_rate: float = 1.0
     mi_threshold: float = 0.008
     n_init: int = 4
     retain_word_mass: bool = False
     language: bool = True
 
     def __post_init__(self) -> None:
+        """Check every field: counts positive ``int``, reals positive and finite, switches ``bool``.
+
+        A wrong value or type (from a JSON file or a caller) is a ``ValueError`` naming the
+        field here, not a failure deep inside a sampler.
+        """
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.type in ("int", "float") and not (isinstance(value, int | float) and value > 0):
-                raise ValueError(f"{f.name} must be a positive number, got {value!r}")
+            if f.type == "bool" and not isinstance(value, bool | np.bool_):
+                raise ValueError(f"{f.name} must be true or false, got {value!r}")
+            if f.type not in ("int", "float"):
+                continue
+            kinds = (int, np.integer) if f.type == "int" else (int, float, np.integer, np.floating)
+            if (
+                isinstance(value, bool | np.bool_)
+                or not isinstance(value, kinds)
+                or not (np.isfinite(value) and value > 0)
+            ):
+                kind = "integer" if f.type == "int" else "finite number"
+                raise ValueError(f"{f.name} must be a positive {kind}, got {value!r}")
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> AgentConfig:
@@ -318,4 +335,10 @@ class IntegratedModel:
         model.language_ = Language.load(root / "language")
         model.vocabulary = model.language_.vocabulary
         model.policy_ = Reinforce.load(root / "policy")
+        steps = sum(len(e) for e in model.episodes_)
+        if steps != model.concepts_.top_.n_docs_:
+            raise ValueError(
+                f"{path}: corrupt IntegratedModel ({steps} steps recorded, the concepts learnt "
+                f"{model.concepts_.top_.n_docs_})"
+            )
         return model
