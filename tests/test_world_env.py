@@ -38,7 +38,7 @@ def test_passes_the_gymnasium_checker(env: TabletopEnv) -> None:
 def test_observation_layout(env: TabletopEnv) -> None:
     obs, info = env.reset(seed=0)
     d = env.feature_dim
-    assert d == env.extractor.dim == 139
+    assert d == env.extractor.dim == 48 + 256 + 27
     assert obs["candidates"].shape == (8, d) and obs["candidates"].dtype == np.int64
     assert obs["mask"].tolist() == [1] * 8
     assert obs["held"].shape == (d,) and not obs["held"].any() and obs["holding"] == 0

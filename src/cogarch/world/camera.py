@@ -109,7 +109,8 @@ class Camera:
     def project(self, points: np.ndarray) -> np.ndarray:
         """Pixel coordinates (n, 2) as (column, row) floats of world points (n, 3)."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 3)
-        clip = np.concatenate([pts, np.ones((len(pts), 1))], axis=1) @ self._world_to_clip.T
+        homogeneous = np.concatenate([pts, np.ones((len(pts), 1))], axis=1)
+        clip = np.einsum("ij,kj->ik", homogeneous, self._world_to_clip)
         ndc = clip[:, :2] / clip[:, 3:4]
         col = (ndc[:, 0] + 1.0) / 2.0 * self.config.width
         row = (1.0 - ndc[:, 1]) / 2.0 * self.config.height

@@ -59,7 +59,7 @@ def fit_default_extractor(
     scene: Scene,
     segmenter: TabletopSegmenter,
     random_state: int | np.random.Generator | None = None,
-    n_layouts: int = 2,
+    n_layouts: int = 3,
 ) -> BovwColourExtractor:
     """A :class:`BovwColourExtractor` with codebooks learnt from renders of data1 + data2 only.
 

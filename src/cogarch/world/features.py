@@ -26,7 +26,7 @@ import numpy as np
 
 from cogarch.world.perception import Crop
 
-__all__ = ["BovwColourExtractor", "FeatureExtractor", "kmeans"]
+__all__ = ["BovwColourExtractor", "FeatureExtractor", "dense_sift", "kmeans", "nearest"]
 
 
 @runtime_checkable
@@ -47,28 +47,41 @@ class FeatureExtractor(Protocol):
         ...
 
 
+def nearest(points: np.ndarray, centres: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Index (n,) of the nearest centre of every point and the squared distance (n,) to it.
+
+    Uses OpenCV's ``batchDistance`` rather than a BLAS product: on a loaded 2-core machine
+    OpenBLAS threads make back-to-back small products up to ten times slower.
+    """
+    dist, index = cv2.batchDistance(
+        np.ascontiguousarray(points, dtype=np.float32),
+        np.ascontiguousarray(centres, dtype=np.float32),
+        cv2.CV_32F,
+        normType=cv2.NORM_L2SQR,
+        K=1,
+    )
+    return index.ravel().astype(np.int64), dist.ravel()
+
+
 def kmeans(data: np.ndarray, k: int, rng: np.random.Generator, iterations: int = 30) -> np.ndarray:
     """Lloyd's k-means with k-means++ seeding; returns the centres (k, d) float32.
 
     Deterministic for a given generator state. Empty clusters keep their previous centre.
     """
-    x = np.asarray(data, dtype=np.float64)
+    x = np.ascontiguousarray(data, dtype=np.float32)
     if len(x) < k:
         raise ValueError(f"k-means needs at least k={k} points, got {len(x)}")
-    sq = np.einsum("ij,ij->i", x, x)
-    centres = np.empty((k, x.shape[1]))
+    centres = np.empty((k, x.shape[1]), dtype=np.float32)
     centres[0] = x[rng.integers(len(x))]
-    dist = sq - 2 * x @ centres[0] + centres[0] @ centres[0]
+    dist = nearest(x, centres[:1])[1].astype(np.float64)
     for j in range(1, k):
-        p = np.maximum(dist, 0.0)
-        total = p.sum()
-        idx = rng.choice(len(x), p=p / total) if total > 0 else rng.integers(len(x))
+        total = dist.sum()
+        idx = rng.choice(len(x), p=dist / total) if total > 0 else rng.integers(len(x))
         centres[j] = x[idx]
-        dist = np.minimum(dist, sq - 2 * x @ centres[j] + centres[j] @ centres[j])
+        dist = np.minimum(dist, nearest(x, centres[j : j + 1])[1])
     assign = np.full(len(x), -1)
     for _ in range(iterations):
-        d = sq[:, None] - 2 * x @ centres.T + np.einsum("ij,ij->i", centres, centres)[None, :]
-        new = np.argmin(d, axis=1)
+        new = nearest(x, centres)[0]
         if np.array_equal(new, assign):
             break
         assign = new
@@ -76,7 +89,7 @@ def kmeans(data: np.ndarray, k: int, rng: np.random.Generator, iterations: int =
             members = x[assign == j]
             if len(members):
                 centres[j] = members.mean(axis=0)
-    return centres.astype(np.float32)
+    return centres
 
 
 def dense_sift(image: np.ndarray, step: int, cell: int) -> np.ndarray:
@@ -125,16 +138,6 @@ def dense_sift(image: np.ndarray, step: int, cell: int) -> np.ndarray:
     return desc.astype(np.float32)
 
 
-def _quantize(descriptors: np.ndarray, codebook: np.ndarray) -> np.ndarray:
-    """Index of the nearest codeword of every descriptor."""
-    d = (
-        np.einsum("ij,ij->i", descriptors, descriptors)[:, None]
-        - 2 * descriptors @ codebook.T
-        + np.einsum("ij,ij->i", codebook, codebook)[None, :]
-    )
-    return np.argmin(d, axis=1)
-
-
 class BovwColourExtractor:
     """Dense-SIFT bag of visual words (grey image + height map) plus an HSV colour histogram.
 
@@ -160,7 +163,7 @@ class BovwColourExtractor:
     def __init__(
         self,
         n_words: int = 48,
-        n_relief_words: int = 64,
+        n_relief_words: int = 256,
         grid_step: int = 8,
         relief_step: int = 4,
         cell: int = 4,
@@ -216,9 +219,9 @@ class BovwColourExtractor:
         out = np.zeros((len(crops), self.dim), dtype=np.int64)
         a, b = self.n_words, self.n_words + self.n_relief_words
         for i, crop in enumerate(crops):
-            out[i, :a] = np.bincount(_quantize(self._grey(crop), self.codebook_), minlength=a)
+            out[i, :a] = np.bincount(nearest(self._grey(crop), self.codebook_)[0], minlength=a)
             if self.n_relief_words:
-                words = _quantize(self._relief(crop), self.relief_codebook_)
+                words = nearest(self._relief(crop), self.relief_codebook_)[0]
                 out[i, a:b] = np.bincount(words, minlength=b - a)
             out[i, b:] = self._colour(crop)
         return out

@@ -96,9 +96,10 @@ def fit_plane(
         raise ValueError("no plane found in the depth image (degenerate points)")
     normals = normals[ok] / norms[ok, None]
     offsets = np.einsum("ij,ij->i", normals, triples[ok, 0])
-    counts = (np.abs(points @ normals.T - offsets) < tolerance).sum(axis=0)
+    # einsum, not a BLAS product: OpenBLAS threads stall small products on a loaded machine.
+    counts = (np.abs(np.einsum("ij,kj->ik", points, normals) - offsets) < tolerance).sum(axis=0)
     k = int(np.argmax(counts))
-    best = np.abs(points @ normals[k] - offsets[k]) < tolerance
+    best = np.abs(np.einsum("ij,j->i", points, normals[k]) - offsets[k]) < tolerance
     if best.sum() < 3:
         raise ValueError("no plane found in the depth image (is the table in view?)")
     inl = points[best]
@@ -126,9 +127,9 @@ class TabletopSegmenter:
         normal, offset = fit_plane(sample, cfg.plane_tolerance, cfg.ransac_iterations, rng)
         if normal @ np.asarray(self.camera.config.eye) + offset < 0.0:  # point up, to the camera
             normal, offset = -normal, -offset
-        height = points @ normal.astype(np.float32) + np.float32(offset)
+        height = np.einsum("hwk,k->hw", points, normal.astype(np.float32)) + np.float32(offset)
         above = valid & (height > cfg.min_height) & (height < cfg.max_height)
-        table = sample[np.abs(sample @ normal + offset) < cfg.plane_tolerance]
+        table = sample[np.abs(np.einsum("ij,j->i", sample, normal) + offset) < cfg.plane_tolerance]
         above[above] = _over_hull(points[above], table, normal)
         mask = cv2.morphologyEx(above.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
         _, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
@@ -186,8 +187,9 @@ def _over_hull(points: np.ndarray, table: np.ndarray, normal: np.ndarray) -> np.
     u = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
     u /= np.linalg.norm(u)
     basis = np.stack([u, np.cross(normal, u)], axis=1)
-    hull = cv2.convexHull((table @ basis).astype(np.float32)).reshape(-1, 2).astype(np.float64)
-    query = points @ basis
+    flat = np.einsum("ij,jk->ik", table, basis).astype(np.float32)
+    hull = cv2.convexHull(flat).reshape(-1, 2).astype(np.float64)
+    query = np.einsum("ij,jk->ik", points, basis)
     edges = np.roll(hull, -1, axis=0) - hull
     rel = query[:, None, :] - hull[None, :, :]
     cross = edges[None, :, 0] * rel[:, :, 1] - edges[None, :, 1] * rel[:, :, 0]

@@ -248,7 +248,8 @@ class Scene:
         """Convex image polygon (k, 2) float32 around the toy, grown by half the gap."""
         grown = outline(t.id) * (1.0 + _GAP / (2 * t.radius))
         c, s = math.cos(yaw), math.sin(yaw)
-        world = grown @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]).T
+        turn = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        world = np.einsum("ij,kj->ik", grown, turn)
         world += (x, y, TABLE_TOP)
         uv = self.camera.project(world).astype(np.float32)
         return cv2.convexHull(uv).reshape(-1, 2)
