@@ -2,8 +2,10 @@
 
 Writes ``docs/world_scene.png`` (the room seen from the side, the head camera's colour image
 with the detected candidates, and their height map above the fitted table plane) and
-``docs/world_crops.png`` (a crop of every toy, colour and relief, by category), and prints the
-nearest-centroid accuracy of the default features on test crops for a few seeds, as JSON.
+``docs/world_crops.png`` (a crop of every toy, colour and relief, by category), and prints, as
+JSON, for a few seeds: the nearest-centroid accuracy of the default features on test crops, and
+the accuracy of an unsupervised 4-category MLDA on the training crops' features alone (no words;
+best label permutation), a preview of what the object concept can get from vision.
 
     python scripts/render_world_docs.py [--out docs] [--seeds 5]
 """
@@ -11,6 +13,7 @@ nearest-centroid accuracy of the default features on test crops for a few seeds,
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 from pathlib import Path
 
@@ -21,6 +24,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pybullet as p  # noqa: E402
 
+from cogarch.concepts import MLDA  # noqa: E402
 from cogarch.names import CATEGORIES  # noqa: E402
 from cogarch.world import CATALOGUE, Scene, TabletopSegmenter  # noqa: E402
 from cogarch.world.arm import Pose  # noqa: E402
@@ -31,22 +35,29 @@ from cogarch.world.features import FeatureExtractor  # noqa: E402
 from cogarch.world.scene import TABLE_TOP  # noqa: E402
 
 
-def nearest_centroid_accuracy(
+def feature_accuracies(
     extractor: FeatureExtractor, scene: Scene, segmenter: TabletopSegmenter, seed: int
-) -> float:
-    """Train category centroids on data1 + data2 crops, classify test crops (row-normalized)."""
+) -> tuple[float, float]:
+    """Nearest-centroid accuracy on test crops (centroids of row-normalized data1 + data2
+    features) and unsupervised MLDA accuracy on the data1 + data2 features.
+    """
     rng = np.random.default_rng(seed)
     train = render_crops(scene, segmenter, ("data1", "data2"), 4, rng)
     test = render_crops(scene, segmenter, ("test",), 5, rng)
-    a = extractor.transform(train.crops).astype(float)
-    b = extractor.transform(test.crops).astype(float)
-    a /= a.sum(axis=1, keepdims=True)
-    b /= b.sum(axis=1, keepdims=True)
+    xa, xb = extractor.transform(train.crops), extractor.transform(test.crops)
+    a = xa / xa.sum(axis=1, keepdims=True)
+    b = xb / xb.sum(axis=1, keepdims=True)
     ya = np.array([CATEGORIES.index(c) for c in train.categories])
     yb = np.array([CATEGORIES.index(c) for c in test.categories])
     centroids = np.stack([a[ya == k].mean(axis=0) for k in range(len(CATEGORIES))])
     pred = np.argmin(((b[:, None, :] - centroids[None]) ** 2).sum(axis=-1), axis=1)
-    return float((pred == yb).mean())
+    mlda = MLDA(len(CATEGORIES), weights=[1000], n_iter=100, random_state=seed).fit([xa])
+    found = mlda.theta_.argmax(axis=1)
+    unsupervised = max(
+        float(np.mean(np.asarray(perm)[found] == ya))
+        for perm in itertools.permutations(range(len(CATEGORIES)))
+    )
+    return float((pred == yb).mean()), unsupervised
 
 
 def scene_figure(scene: Scene, segmenter: TabletopSegmenter, path: Path) -> None:
@@ -121,22 +132,17 @@ def main() -> None:
     segmenter = TabletopSegmenter(scene.camera)
     scene_figure(scene, segmenter, args.out / "world_scene.png")
     crops_figure(scene, segmenter, args.out / "world_crops.png")
-    accuracy = {}
+    nc, mlda = {}, {}
     for seed in range(args.seeds):
         extractor = fit_default_extractor(scene, segmenter, random_state=seed)
-        accuracy[seed] = nearest_centroid_accuracy(extractor, scene, segmenter, 100 + seed)
+        nc[seed], mlda[seed] = feature_accuracies(extractor, scene, segmenter, 100 + seed)
     scene.close()
-    values = list(accuracy.values())
-    print(
-        json.dumps(
-            {
-                "nearest_centroid_accuracy": accuracy,
-                "mean": round(float(np.mean(values)), 3),
-                "min": min(values),
-                "max": max(values),
-            }
-        )
-    )
+    print(json.dumps({"nearest_centroid_accuracy": _summary(nc), "mlda_accuracy": _summary(mlda)}))
+
+
+def _summary(values: dict[int, float]) -> dict[str, object]:
+    v = list(values.values())
+    return {"per_seed": values, "mean": round(float(np.mean(v)), 3), "min": min(v), "max": max(v)}
 
 
 if __name__ == "__main__":
