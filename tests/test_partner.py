@@ -266,3 +266,15 @@ def test_lexicon_uses_canonical_names() -> None:
     assert tuple(LEXICON.verbs) == MOTIONS
     assert set(LEXICON.evaluations) | set(LEXICON.implied_rewards.values()) == set(REWARD_SIGNS)
     assert set(LEXICON.attributes) == set(CATEGORIES)
+
+
+def test_judge_accepts_an_attribute_before_an_object_but_not_after() -> None:
+    """The judge's noun phrase may carry an attribute (JUDGE_SLOTS); word order still counts."""
+    good = parse("karui marakasu wo huru no ha ii desu ne")
+    assert good.grammatical and (good.object, good.motion, good.reward) == (
+        "maraca",
+        "shake",
+        "positive",
+    )
+    assert not parse("marakasu karui wo huru no ha ii desu ne").grammatical
+    assert not parse("karui wo huru no ha ii desu ne").grammatical

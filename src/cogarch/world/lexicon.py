@@ -150,25 +150,35 @@ SLOTS: Final[Mapping[str, tuple[str, ...]]] = MappingProxyType(
 """Slot → the phrases that may fill it."""
 
 
+JUDGE_SLOTS: Final[Mapping[str, tuple[str, ...]]] = MappingProxyType(
+    {**SLOTS, "OBJ": (*SLOTS["OBJ"], *(f"{a} {o}" for a in SLOTS["ATTR"] for o in SLOTS["OBJ"]))}
+)
+"""The judge's slots: as :data:`SLOTS`, but an object may carry an attribute ("karui marakasu
+wo huru no ha ii ne"), as a Japanese noun phrase may. The partner puts attributes only in
+descriptions; a learner that joins a description with an evaluation speaks correct Japanese."""
+
+
 @cache
-def template_sentences(template: str) -> tuple[str, ...]:
-    """Every sentence of ``template``, any phrase in any slot, sorted."""
+def template_sentences(template: str, judge: bool = False) -> tuple[str, ...]:
+    """Every sentence of ``template``, any phrase in any slot (:data:`JUDGE_SLOTS` with
+    ``judge``, else :data:`SLOTS`), sorted."""
     if template not in TEMPLATES:
         raise ValueError(f"unknown template {template!r}; expected one of {tuple(TEMPLATES)}")
     pattern = TEMPLATES[template]
     slots = re.findall(r"\{(\w+)\}", pattern)
+    fillers = JUDGE_SLOTS if judge else SLOTS
     return tuple(
         sorted(
             pattern.format(**dict(zip(slots, choice, strict=True)))
-            for choice in itertools.product(*(SLOTS[s] for s in slots))
+            for choice in itertools.product(*(fillers[s] for s in slots))
         )
     )
 
 
 @cache
 def language() -> frozenset[str]:
-    """Every grammatical sentence: the union of all :func:`template_sentences` (the judge)."""
-    return frozenset(s for template in TEMPLATES for s in template_sentences(template))
+    """Every grammatical sentence: all templates filled from :data:`JUDGE_SLOTS` (the judge)."""
+    return frozenset(s for t in TEMPLATES for s in template_sentences(t, judge=True))
 
 
 @dataclass(frozen=True)
