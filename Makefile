@@ -27,6 +27,7 @@ bench: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[ja,test,bench]'
 	$(BIN)/python benchmarks/mlda_throughput.py
 	$(BIN)/python benchmarks/world_step.py
+	$(BIN)/python benchmarks/language_accuracy.py
 	$(BIN)/python benchmarks/experiment.py
 
 lint: $(STAMP)
