@@ -9,8 +9,11 @@ Usage and input errors print one line on stderr and exit with status 2, never a 
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Annotated, NoReturn
 
@@ -30,6 +33,27 @@ app = typer.Typer(
 def _fail(message: str) -> NoReturn:
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(2)
+
+
+@contextlib.contextmanager
+def _quiet_stderr() -> Iterator[None]:
+    """Silence file descriptor 2 (C code's prints too) for the duration of the block."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    try:
+        with open(os.devnull, "w") as devnull:
+            os.dup2(devnull.fileno(), 2)
+            yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
+def _import_world() -> None:
+    """Import pybullet without its build-time banner, which it prints on stderr at import:
+    stderr is for the one-line errors (the simulated world is only imported on demand)."""
+    with _quiet_stderr():
+        import pybullet  # noqa: F401
 
 
 def _load_model(run_dir: Path):
@@ -55,6 +79,7 @@ def experiment(
     resume: Annotated[bool, typer.Option(help="continue a killed run from its checkpoint")] = False,
 ) -> None:
     """Run the paper's experiment on the simulated world and write the report."""
+    _import_world()
     from cogarch.experiment.progress import RichProgress
     from cogarch.experiment.protocol import Experiment, ExperimentConfig
 
@@ -78,6 +103,7 @@ def understand(
     sentence: Annotated[str, typer.Argument(help="romanized or kana/kanji Japanese")],
 ) -> None:
     """Print what a sentence means to the robot, as one JSON object (Fig. 5C)."""
+    from cogarch.experiment.evaluate import label_probabilities
     from cogarch.language import tokenize
 
     model = _load_model(run_dir)
@@ -93,7 +119,7 @@ def understand(
         "motion": result.motion.label,
         "reward": result.reward.label,
         "probabilities": {
-            name: dict(zip(p.labels, map(float, p.distribution), strict=True))
+            name: label_probabilities(p)  # two categories may share a name: summed
             for name, p in (
                 ("object", result.object),
                 ("motion", result.motion),
@@ -121,6 +147,7 @@ def describe(
     if motion not in MOTIONS:
         _fail(f"unknown motion {motion!r}; known: {', '.join(MOTIONS)}")
     model = _load_model(run_dir)
+    _import_world()
     from cogarch.experiment.protocol import make_world
 
     config = _run_config(run_dir)

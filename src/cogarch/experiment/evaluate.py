@@ -17,20 +17,31 @@ from scipy.optimize import linear_sum_assignment
 
 from cogarch.agent import IntegratedModel
 from cogarch.experience import Episode
-from cogarch.language import BHMM
+from cogarch.language import BHMM, Prediction
 from cogarch.names import CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
 
 Parse = Callable[[str], Any]
 
 
-def matching(truth: Sequence[str], predicted: np.ndarray, labels: Sequence[str]) -> list[str]:
+def matching(
+    truth: Sequence[str],
+    predicted: np.ndarray,
+    labels: Sequence[str],
+    n_categories: int | None = None,
+) -> list[str]:
     """The one-to-one naming of categories that maximises agreement (Hungarian; §5.7).
 
-    Returns a name per category index; categories left unmatched (more categories than
-    labels) are named by the label they overlap most.
+    Returns a name per category index, for ``n_categories`` categories (default: the largest
+    index in ``predicted`` + 1; give the concept's K, so that a category no training step fell
+    in still has a name when test steps fall in it). Categories left unmatched (more
+    categories than labels) are named by the label they overlap most.
     """
     predicted = np.asarray(predicted)
     n_k = int(max(predicted.max() + 1, 1)) if predicted.size else 1
+    if n_categories is not None:
+        if n_categories < n_k:
+            raise ValueError(f"category index {n_k - 1} out of range for {n_categories}")
+        n_k = n_categories
     table = np.zeros((len(labels), n_k))
     index = {name: i for i, name in enumerate(labels)}
     for name, k in zip(truth, predicted, strict=True):
@@ -64,7 +75,8 @@ def concept_names(posteriors: dict[str, np.ndarray], truth: dict[str, list[str]]
     out = {}
     for concept in CONCEPTS:
         known = labels[concept] or sorted(set(truth[concept]))
-        out[concept] = matching(truth[concept], posteriors[concept].argmax(axis=1), known)
+        post = posteriors[concept]
+        out[concept] = matching(truth[concept], post.argmax(axis=1), known, post.shape[1])
     return out
 
 
@@ -91,6 +103,19 @@ def table1(
     return result, names
 
 
+def label_probabilities(prediction: Prediction) -> dict[str, float]:
+    """A prediction's distribution by label name, summed over categories of the same name.
+
+    Two categories of a concept may be named by the same label (:func:`matching` names a
+    category left unmatched by the label it overlaps most); a plain ``dict(zip(labels, p))``
+    would keep only the last one and no longer sum to one.
+    """
+    out: dict[str, float] = {}
+    for label, p in zip(prediction.labels, prediction.distribution, strict=True):
+        out[label] = out.get(label, 0.0) + float(p)
+    return out
+
+
 def understanding(
     model: IntegratedModel, sentences: Sequence[tuple[str, str, str, str]]
 ) -> dict[str, Any]:
@@ -108,10 +133,7 @@ def understanding(
                 "truth": truth,
                 "predicted": predicted,
                 "probabilities": {
-                    c: {
-                        label: float(p)
-                        for label, p in zip(pred.labels, pred.distribution, strict=True)
-                    }
+                    c: label_probabilities(pred)
                     for c, pred in (
                         ("object", u.object),
                         ("motion", u.motion),

@@ -5,11 +5,17 @@ from __future__ import annotations
 from types import TracebackType
 from typing import Any
 
+from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
 
 class RichProgress:
-    """A :data:`~cogarch.experiment.protocol.Progress` callback drawing two bars on stderr."""
+    """A :data:`~cogarch.experiment.protocol.Progress` callback drawing two bars on stderr.
+
+    On stderr, so that stdout carries only the command's results. If the run fails, the bars
+    are removed (transient) and not printed once more at the end, so that the error is the only
+    thing left on stderr (``cogarch``'s one-line errors).
+    """
 
     def __init__(self, episodes: int, steps: int) -> None:
         self._bars = Progress(
@@ -17,6 +23,7 @@ class RichProgress:
             BarColumn(),
             TextColumn("{task.completed}/{task.total}"),
             TimeElapsedColumn(),
+            console=Console(stderr=True),
             transient=False,
         )
         self._episodes = self._bars.add_task("episodes", total=episodes + 1)
@@ -33,6 +40,11 @@ class RichProgress:
         value: BaseException | None,
         traceback: TracebackType | None,
     ) -> None:
+        if kind is not None:  # the error alone: erase the bars on a terminal, else print none
+            if self._bars.console.is_terminal:
+                self._bars.live.transient = True
+            else:
+                self._bars.console.quiet = True
         self._bars.stop()
 
     def __call__(self, event: str, **details: Any) -> None:

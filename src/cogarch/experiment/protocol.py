@@ -16,7 +16,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
@@ -63,7 +63,12 @@ class ExperimentConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ExperimentConfig:
+        """Build from a mapping (``agent`` a mapping too); unknown keys are a ``ValueError``."""
         data = dict(data)
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ValueError(f"unknown configuration keys {unknown}; known: {sorted(known)}")
         agent = AgentConfig.from_dict(data.pop("agent", {}))
         return cls(**data, agent=agent)
 
@@ -185,13 +190,18 @@ class Experiment:
         if not done:
             return None
         meta, arrays = load_directory(done[-1], _CHECKPOINT)
-        if ExperimentConfig.from_dict(meta["config"]) != self.config:
+        try:
+            config = ExperimentConfig.from_dict(meta["config"])
+            logs = [EpisodeLog.from_state(m, arrays, f"e{i}_") for i, m in enumerate(meta["logs"])]
+            learn_s = [float(s) for s in meta["learn_s"]]
+        except (KeyError, TypeError) as exc:  # a ValueError names its problem already
+            raise ValueError(f"{done[-1]}: corrupt checkpoint ({exc!r})") from exc
+        if config != self.config:
             raise ValueError(
                 f"{done[-1]} was written with another configuration; resume with the same "
                 "--seed/--episodes/--steps or use a new --out"
             )
-        logs = [EpisodeLog.from_state(m, arrays, f"e{i}_") for i, m in enumerate(meta["logs"])]
-        return IntegratedModel.load(done[-1] / "model"), logs, list(meta["learn_s"])
+        return IntegratedModel.load(done[-1] / "model"), logs, learn_s
 
     def run(self, resume: bool = False, progress: Progress = _silent) -> dict[str, Any]:
         """Run (or resume) the whole protocol; returns the results dictionary."""
@@ -199,10 +209,12 @@ class Experiment:
         if not resume and (self.checkpoint_dir.exists() or (self.out / "results.json").exists()):
             raise ValueError(f"{self.out} already holds a run; use --resume or another --out")
         t0 = time.perf_counter()
+        # Before the world is built (seconds of rendering): a checkpoint of another
+        # configuration must fail at once.
+        state = self._latest_checkpoint() if resume else None
         progress("phase", name="world")
         env = make_world(cfg.seed)
         obs, _ = env.reset(seed=cfg.seed)
-        state = self._latest_checkpoint() if resume else None
         if state is None:
             model = IntegratedModel(LEXICON.words, cfg.agent, random_state=cfg.seed)
             logs: list[EpisodeLog] = []

@@ -46,7 +46,13 @@ from scipy.special import gammaln
 
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, type_moves
 from cogarch.names import CONCEPTS
-from cogarch.persistence import as_generator, load_directory, save_directory
+from cogarch.persistence import (
+    as_generator,
+    generator_from_state,
+    generator_state,
+    load_directory,
+    save_directory,
+)
 
 __all__ = ["BHMM", "BOS", "FUNCTION_STATE"]
 
@@ -316,10 +322,17 @@ class BHMM:
         }
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Save as a model directory (``model.json`` + ``arrays.npz``), atomically."""
+        """Save as a model directory (``model.json`` + ``arrays.npz``), atomically.
+
+        A generator ``random_state`` is saved as its state (``"rng"``), so that a loaded model's
+        next :meth:`fit` draws the same numbers as the original's would (a resumed experiment
+        must end like an uninterrupted one).
+        """
         self._check_fitted()
+        rng = self.random_state
         meta: dict[str, Any] = {
             "params": self.get_params(),
+            "rng": generator_state(rng) if isinstance(rng, np.random.Generator) else None,
             "n_words": self.n_words_,
             "best_sweep": int(self.best_sweep_),
             "log_likelihood": [float(v) for v in self.log_likelihood_],
@@ -338,6 +351,8 @@ class BHMM:
         meta, arrays = load_directory(path, _KIND)
         try:
             model = cls(**meta["params"])
+            if meta.get("rng") is not None:  # absent in models saved before it was recorded
+                model.random_state = generator_from_state(meta["rng"])
             model._check_params()
             n_all, n_words = model.n_states + 2, int(meta["n_words"])
             words, offsets = arrays["words"].astype(np.int64), arrays["offsets"].astype(np.int64)

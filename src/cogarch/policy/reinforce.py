@@ -132,7 +132,9 @@ class Reinforce:
         """Load a policy saved by :meth:`save` (``ValueError`` if corrupt or foreign)."""
         meta, arrays = load_directory(path, _KIND)
         try:
-            model = cls(**meta["params"], random_state=generator_from_state(meta["rng"]))
+            model = cls(**meta["params"])
+            # after the constructor, which draws the initial weights from its generator
+            model._rng = model.random_state = generator_from_state(meta["rng"])
             weights = np.asarray(arrays["weights"], dtype=np.float64)
         except (KeyError, TypeError) as exc:
             raise ValueError(f"{path}: corrupt Reinforce model ({exc!r})") from exc

@@ -1,0 +1,436 @@
+"""Tests of the integrated model (issue 5 item 2): online learning, acting, language, persistence.
+
+Episodes are built directly, without the 3-D world: every object category has a planted visual
+prototype (its own block of features), the motions follow the desk protocol (pick up from the
+desk, then motions on the held object until it is cleaned up) and the simulated partner
+(:class:`cogarch.world.partner.Partner`) gives the rewards and the utterances, from the same
+grammar as the experiment's. The model is small (few sweeps, 8 top concepts) so that the whole
+module runs in seconds; the tests check the architecture's contracts, not its accuracy.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from dataclasses import asdict, fields
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from cogarch.agent import AgentConfig, IntegratedModel
+from cogarch.decision import choose_object, motion_distribution, predicted_lower
+from cogarch.experience import Episode
+from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
+from cogarch.world.partner import LEXICON, Partner
+
+DIM = 40
+BLOCK = DIM // len(CATEGORIES)
+CONFIG = AgentConfig(
+    n_top=8,
+    n_bhmm_states=12,
+    n_iter=20,
+    n_rounds=2,
+    bhmm_iter=10,
+    n_init=1,
+    n_recognition_iter=5,
+    n_recognition_rounds=1,
+)
+SENTENCES = (
+    "boru wo nigiru no ha ii ne",
+    "marakasu wo huru no ha dame desu",
+    "nuigurumi wo tsukame",
+)
+
+
+def prototypes() -> np.ndarray:
+    """One visual prototype per category, each on its own block of features (plus noise)."""
+    protos = np.full((len(CATEGORIES), DIM), 0.01)
+    for c in range(len(CATEGORIES)):
+        protos[c, c * BLOCK : (c + 1) * BLOCK] = 1.0
+    return protos / protos.sum(axis=1, keepdims=True)
+
+
+def view(category: int, rng: np.random.Generator, n_features: int = 60) -> np.ndarray:
+    """A visual feature histogram of an object of ``category``."""
+    return rng.multinomial(n_features, prototypes()[category])
+
+
+def make_episode(n_steps: int, seed: int) -> tuple[Episode, list[str]]:
+    """An episode of the desk protocol with random actions; the partner rewards and speaks.
+
+    Returns the episode and the true category of every step.
+    """
+    rng = np.random.default_rng(seed)
+    partner = Partner(random_state=seed)
+    vision, motion, reward, utterances, truth = [], [], [], [], []
+    held: int | None = None
+    done: list[str] = []
+    features = np.zeros(DIM, dtype=np.int64)
+    for _ in range(n_steps):
+        was_holding = held is not None
+        if held is None:
+            held, name, done = int(rng.integers(len(CATEGORIES))), "pick_up", []
+            features = view(held, rng)
+        else:
+            name = MOTIONS[int(rng.integers(len(MOTIONS)))]
+        feedback = partner.react(CATEGORIES[held], name, was_holding, done)
+        vision.append(features)
+        motion.append(MOTIONS.index(name))
+        reward.append(feedback.reward)
+        utterances.append(feedback.utterances)
+        truth.append(CATEGORIES[held])
+        if name == "clean_up":
+            held = None
+        elif was_holding and name != "pick_up":
+            done.append(name)
+    return Episode(np.stack(vision), motion, reward, utterances), truth
+
+
+def new_model(seed: int = 0, **changes) -> IntegratedModel:
+    config = AgentConfig(**{**asdict(CONFIG), **changes})
+    return IntegratedModel(LEXICON.words, config, random_state=seed)
+
+
+@pytest.fixture(scope="module")
+def episodes() -> list[tuple[Episode, list[str]]]:
+    return [make_episode(30, seed) for seed in (1, 2)]
+
+
+@pytest.fixture(scope="module")
+def learnt(episodes) -> IntegratedModel:
+    """A model that learnt both episodes online (read-only for the tests that use it)."""
+    model = new_model()
+    for episode, _ in episodes:
+        model.learn_episode(episode)
+    return model
+
+
+def candidates(seed: int = 7) -> np.ndarray:
+    """One object of every category on the desk, in category order."""
+    rng = np.random.default_rng(seed)
+    return np.stack([view(c, rng) for c in range(len(CATEGORIES))])
+
+
+# ---------------------------------------------------------------------------- learning
+
+
+def test_learn_episode_keeps_earlier_documents_fixed(episodes):
+    (first, _), (second, _) = episodes
+    model = new_model()
+    assert not model.is_fitted
+    model.learn_episode(first)
+    n = len(first)
+    concepts = model.concepts_
+    modules = {**concepts.lower_, "top": concepts.top_}
+    theta = {name: m.theta_.copy() for name, m in modules.items()}
+    assignments = {name: m.assignments_() for name, m in modules.items()}
+    weights = model.policy_.weights_.copy()
+
+    model.learn_episode(second)
+
+    assert len(model.episodes_) == 2
+    for name, m in modules.items():
+        assert m.theta_.shape[0] == n + len(second), name
+        np.testing.assert_array_equal(m.theta_[:n], theta[name][:n], err_msg=name)
+        tokens, z = assignments[name]
+        now_tokens, now_z = m.assignments_()
+        old = tokens.doc.size
+        np.testing.assert_array_equal(now_tokens.doc[:old], tokens.doc, err_msg=name)
+        np.testing.assert_array_equal(now_tokens.feat[:old], tokens.feat, err_msg=name)
+        np.testing.assert_array_equal(now_z[:old], z, err_msg=name)
+        assert np.all(now_tokens.doc[old:] >= n), f"{name}: new tokens belong to the new episode"
+    assert not np.allclose(model.policy_.weights_, weights), "REINFORCE took no step"
+
+
+def test_same_seed_same_top_concepts(episodes, learnt):
+    again = new_model()
+    for episode, _ in episodes:
+        again.learn_episode(episode)
+    np.testing.assert_array_equal(again.concepts_.top_.theta_, learnt.concepts_.top_.theta_)
+    np.testing.assert_array_equal(again.policy_.weights_, learnt.policy_.weights_)
+
+
+def test_fit_learns_the_planted_objects(episodes):
+    """Offline learning on both episodes recovers the planted categories (a sanity check)."""
+    model = new_model().fit([e for e, _ in episodes])
+    truth = [t for _, ts in episodes for t in ts]
+    predicted = model.concepts_.lower_["object"].theta_.argmax(axis=1)
+    agreement = np.zeros((len(CATEGORIES), CONFIG.n_object))
+    for name, k in zip(truth, predicted, strict=True):
+        agreement[CATEGORIES.index(name), k] += 1
+    from scipy.optimize import linear_sum_assignment
+
+    rows, cols = linear_sum_assignment(-agreement)
+    assert agreement[rows, cols].sum() / len(truth) >= 0.9
+
+
+def test_categorize_and_state_are_distributions(episodes, learnt):
+    episode, _ = episodes[0]
+    posteriors = learnt.categorize(episode)
+    expected = {"object": 4, "motion": 4, "reward": 3, "top": CONFIG.n_top}
+    for name, k in expected.items():
+        assert posteriors[name].shape == (len(episode), k), name
+        np.testing.assert_allclose(posteriors[name].sum(axis=1), 1.0, err_msg=name)
+    z = learnt.state(episode.vision[0], int(episode.motion[0]), 0.0, episode.utterances[0])
+    assert z.shape == (CONFIG.n_top,)
+    np.testing.assert_allclose(z.sum(), 1.0)
+    z_bar = learnt.next_concept(z)
+    assert z_bar.shape == (CONFIG.n_top,) and np.isclose(z_bar.sum(), 1.0)
+    np.testing.assert_allclose(learnt.next_concept(None), 1.0 / CONFIG.n_top)
+
+
+def test_unfitted_model_refuses_what_needs_learning():
+    model = new_model()
+    with pytest.raises(ValueError, match="learnt nothing"):
+        model.understand("boru wo tsukame")
+    with pytest.raises(ValueError, match="learnt nothing"):
+        model.describe(np.ones(DIM), 1, 1.0)
+    with pytest.raises(ValueError, match="learnt nothing"):
+        model.save("unused")
+
+
+# ---------------------------------------------------------------------------- acting (Fig. 5B)
+
+
+def test_act_unfitted_is_random_but_valid():
+    model = new_model()
+    uniform = model.next_concept(None)
+    desk = candidates()
+    picks = [model.act(uniform, desk, holding=False) for _ in range(40)]
+    assert all(0 <= i < len(desk) and m == MOTIONS.index("pick_up") for i, m in picks)
+    assert len({i for i, _ in picks}) > 1, "the object must be chosen at random"
+    motions = [model.act(uniform, None, holding=True) for _ in range(40)]
+    assert all(i == 0 and 0 <= m < len(MOTIONS) for i, m in motions)
+    assert len({m for _, m in motions}) > 1
+    with pytest.raises(ValueError, match="no candidate"):
+        model.act(uniform, desk[:0], holding=False)
+    with pytest.raises(ValueError, match="no candidate"):
+        model.act(uniform, None, holding=False)
+
+
+def test_act_from_uniform_prediction_is_random_but_valid(learnt):
+    uniform = learnt.next_concept(None)
+    desk = candidates()
+    picks = [learnt.act(uniform, desk, holding=False) for _ in range(40)]
+    assert all(0 <= i < len(desk) and m == MOTIONS.index("pick_up") for i, m in picks)
+    assert len({i for i, _ in picks}) > 1
+
+
+def test_act_holding_returns_a_motion(learnt, episodes):
+    episode, _ = episodes[0]
+    z = learnt.state(episode.vision[3], int(episode.motion[3]), 1.0, episode.utterances[3])
+    z_bar = learnt.next_concept(z)
+    for _ in range(20):
+        index, motion = learnt.act(z_bar, None, holding=True)
+        assert index == 0 and 0 <= motion < len(MOTIONS)
+
+
+def test_eq1_motion_distribution(learnt):
+    rng = np.random.default_rng(3)
+    for z_bar in [*np.eye(CONFIG.n_top), *rng.dirichlet(np.ones(CONFIG.n_top), size=5)]:
+        p = motion_distribution(learnt.concepts_, z_bar)
+        assert p.shape == (len(MOTIONS),)
+        assert np.all(p >= 0) and np.isclose(p.sum(), 1.0)
+    # act() samples from Eq. 1: a strongly predicted motion is the most frequent one.
+    top = learnt.concepts_.top_
+    k = int(
+        np.argmax(
+            [motion_distribution(learnt.concepts_, e).max() for e in np.eye(top.n_categories)]
+        )
+    )
+    z_bar = np.eye(CONFIG.n_top)[k]
+    p = motion_distribution(learnt.concepts_, z_bar)
+    drawn = np.bincount([learnt.act(z_bar, None, True)[1] for _ in range(300)], minlength=4)
+    assert p.max() > 0.5
+    assert np.argmax(drawn) == np.argmax(p)
+    assert abs(drawn.max() / 300 - p.max()) < 0.12
+
+
+def test_eq2_chooses_the_wanted_object(learnt):
+    """z̄ on a top concept that predicts object category c → the candidate seen as c."""
+    concepts = learnt.concepts_
+    desk = candidates()
+    spec = concepts.concept_specs_["object"]
+    seen = concepts.lower_["object"].transform(
+        [desk if m == "vision" else None for m in spec.modalities]
+    )
+    seen_category = seen.argmax(axis=1)
+    assert len(set(seen_category)) == len(CATEGORIES), "the planted objects must be told apart"
+    covered = set()
+    for k in range(CONFIG.n_top):
+        z_bar = np.full(CONFIG.n_top, 0.02 / (CONFIG.n_top - 1))
+        z_bar[k] = 0.98
+        wanted = predicted_lower(concepts, z_bar, "object")
+        assert np.isclose(wanted.sum(), 1.0)
+        if wanted.max() < 0.6:
+            continue  # this top concept does not say which object it wants
+        category = int(np.argmax(wanted))
+        index, motion = learnt.act(z_bar, desk, holding=False)
+        assert motion == MOTIONS.index("pick_up")
+        assert seen_category[index] == category, (k, wanted, seen[index])
+        chosen, cosine = choose_object(concepts, z_bar, desk)
+        assert chosen == index and cosine.shape == (len(desk),) and np.argmax(cosine) == index
+        covered.add(category)
+    assert len(covered) >= 2, "too few top concepts predict an object to test Eq. 2"
+
+
+# ---------------------------------------------------------------------------- language
+
+
+def test_understand_returns_canonical_labels(learnt):
+    results = learnt.understand(list(SENTENCES))
+    assert len(results) == len(SENTENCES)
+    for u in results:
+        assert u.motion.label in MOTIONS and u.motion.labels == MOTIONS
+        assert u.reward.label in REWARD_SIGNS and u.reward.labels == REWARD_SIGNS
+        for prediction in (u.object, u.motion, u.reward):
+            np.testing.assert_allclose(prediction.distribution.sum(), 1.0)
+            assert prediction.probability == pytest.approx(prediction.distribution.max())
+        assert u.unknown_words == ()
+    (single,) = learnt.understand(SENTENCES[0])
+    assert single.motion.label == results[0].motion.label
+
+
+def test_understand_with_object_names(episodes):
+    model = new_model()
+    model.learn_episode(episodes[0][0])
+    assert model.understand(SENTENCES[0])[0].object.label.startswith("category ")
+    model.name_objects(CATEGORIES)
+    (u,) = model.understand(SENTENCES[0])
+    assert u.object.label in CATEGORIES and u.object.labels == CATEGORIES
+    with pytest.raises(ValueError, match="3 names"):
+        model.name_objects(CATEGORIES[:3])
+
+
+def test_describe_returns_a_sentence(learnt, episodes):
+    episode, _ = episodes[0]
+    vocabulary = set(LEXICON.words)
+    for t in (0, 1, 2):
+        d = learnt.describe(episode.vision[t], int(episode.motion[t]), float(episode.reward[t]))
+        assert d.sentence.strip() and d.words
+        assert d.sentence.split() == list(d.words)
+        assert set(d.words) <= vocabulary
+
+
+def test_model2_has_no_bhmm_but_understands(episodes):
+    model = new_model(language=False)
+    model.learn_episode(episodes[0][0])
+    assert model.language_.bhmm is None
+    (u,) = model.understand(SENTENCES[0])
+    assert u.motion.label in MOTIONS and u.reward.label in REWARD_SIGNS
+
+
+# ---------------------------------------------------------------------------- persistence
+
+
+def test_save_load_roundtrip(learnt, episodes, tmp_path):
+    learnt.save(tmp_path / "model")
+    loaded = IntegratedModel.load(tmp_path / "model")
+    assert loaded.config == learnt.config
+    assert loaded.vocabulary == learnt.vocabulary
+    np.testing.assert_array_equal(loaded.policy_.weights_, learnt.policy_.weights_)
+    np.testing.assert_array_equal(loaded.concepts_.top_.theta_, learnt.concepts_.top_.theta_)
+    assert len(loaded.episodes_) == len(learnt.episodes_)
+    for a, b in zip(loaded.episodes_, learnt.episodes_, strict=True):
+        np.testing.assert_array_equal(a.vision, b.vision)
+        assert a.utterances == b.utterances
+    for a, b in zip(
+        loaded.understand(list(SENTENCES)), learnt.understand(list(SENTENCES)), strict=True
+    ):
+        for concept in ("object", "motion", "reward"):
+            pa, pb = getattr(a, concept), getattr(b, concept)
+            assert pa.label == pb.label and pa.labels == pb.labels
+            np.testing.assert_allclose(pa.distribution, pb.distribution)
+    # the random streams are saved too: the loaded model continues like the original
+    learnt.save(tmp_path / "again")
+    loaded = IntegratedModel.load(tmp_path / "again")
+    episode, _ = episodes[0]
+    args = (episode.vision[1], int(episode.motion[1]), float(episode.reward[1]))
+    assert loaded.describe(*args).sentence == learnt.describe(*args).sentence
+
+
+def test_loaded_model_continues_learning_like_the_original(episodes, tmp_path):
+    (first, _), (second, _) = episodes
+    original = new_model(seed=5)
+    original.learn_episode(first)
+    original.save(tmp_path / "model")
+    loaded = IntegratedModel.load(tmp_path / "model")
+    original.learn_episode(second)
+    loaded.learn_episode(second)
+    np.testing.assert_array_equal(loaded.concepts_.top_.theta_, original.concepts_.top_.theta_)
+    np.testing.assert_array_equal(loaded.policy_.weights_, original.policy_.weights_)
+
+
+def _edit_json(path: Path, change) -> None:
+    meta = json.loads(path.read_text())
+    change(meta)
+    path.write_text(json.dumps(meta))
+
+
+CORRUPTIONS = {
+    "garbage model.json": lambda d: (d / "model.json").write_text("garbage{"),
+    "truncated arrays": lambda d: (d / "arrays.npz").write_bytes(b"PK\x03\x04"),
+    "missing concepts": lambda d: shutil.rmtree(d / "concepts"),
+    "garbage policy": lambda d: (d / "policy" / "model.json").write_text("[]"),
+    "foreign kind": lambda d: _edit_json(d / "model.json", lambda m: m.update(kind="MLDA")),
+    "no config": lambda d: _edit_json(d / "model.json", lambda m: m.pop("config")),
+    "bad config": lambda d: _edit_json(d / "model.json", lambda m: m["config"].update(n_iter=-3)),
+    "episodes not a list": lambda d: _edit_json(d / "model.json", lambda m: m.update(episodes=5)),
+    "episodes dropped": lambda d: _edit_json(d / "model.json", lambda m: m.update(episodes=[])),
+}
+
+
+@pytest.mark.parametrize("corruption", sorted(CORRUPTIONS))
+def test_loading_a_corrupt_model_is_a_value_error(learnt, tmp_path_factory, corruption):
+    saved = tmp_path_factory.getbasetemp() / "agent_saved_model"
+    if not saved.exists():
+        learnt.save(saved)
+    target = tmp_path_factory.mktemp("corrupt") / "model"
+    shutil.copytree(saved, target)
+    CORRUPTIONS[corruption](target)
+    with pytest.raises(ValueError):
+        IntegratedModel.load(target)
+
+
+def test_loading_a_missing_directory_is_a_value_error(tmp_path):
+    with pytest.raises(ValueError, match="not a saved"):
+        IntegratedModel.load(tmp_path / "nothing")
+
+
+# ---------------------------------------------------------------------------- configuration
+
+
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("n_iter", 0),
+        ("n_top", -1),
+        ("alpha", 0.0),
+        ("lower_weight", -5.0),
+        ("learning_rate", float("nan")),
+        ("top_weight", float("inf")),
+        ("n_object", 2.5),
+        ("n_rounds", True),
+        ("n_iter", "10"),
+        ("language", "yes"),
+    ],
+)
+def test_agent_config_bad_values_are_named(key, value):
+    with pytest.raises(ValueError, match=key):
+        AgentConfig(**{key: value})
+    with pytest.raises(ValueError, match=key):
+        AgentConfig.from_dict({key: value})
+
+
+def test_agent_config_unknown_keys_are_named():
+    with pytest.raises(ValueError, match="n_iters") as info:
+        AgentConfig.from_dict({"n_iters": 3, "languge": False, "n_top": 5})
+    assert "languge" in str(info.value)
+
+
+def test_agent_config_from_dict_roundtrip():
+    config = AgentConfig.from_dict({**asdict(CONFIG), "language": False})
+    assert config.language is False and config.n_top == CONFIG.n_top
+    assert AgentConfig.from_dict(asdict(AgentConfig())) == AgentConfig()
+    assert {f.name for f in fields(AgentConfig)} == set(asdict(config))

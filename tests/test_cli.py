@@ -1,0 +1,193 @@
+"""Tests of the ``cogarch`` command line (issue 5 items 6–7), through the installed console script.
+
+``understand`` and ``describe`` work from the shared small run's directory; errors (bad
+arguments, missing or corrupt run directories, empty sentences) must exit with status 2 and
+print exactly one line on stderr, never a traceback. ``experiment`` itself is run once with the
+default model on a tiny protocol (1 episode × 2 steps).
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from cogarch.agent import IntegratedModel
+from cogarch.experiment.evaluate import label_probabilities
+from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
+from cogarch.world.lexicon import LEXICON
+
+pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
+
+COGARCH = Path(sys.executable).parent / "cogarch"
+VALUES = {"object": CATEGORIES, "motion": MOTIONS, "reward": REWARD_SIGNS}
+
+
+def cogarch(*args: str | Path, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [str(COGARCH), *map(str, args)], capture_output=True, text=True, timeout=timeout
+    )
+
+
+def assert_one_line_error(result: subprocess.CompletedProcess[str], match: str = "") -> str:
+    """Exit status 2, nothing on stdout, exactly one line on stderr, no traceback."""
+    assert result.returncode == 2, (result.returncode, result.stdout, result.stderr)
+    assert result.stdout == ""
+    lines = result.stderr.splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("error: ") and "Traceback" not in result.stderr
+    assert match.lower() in lines[0].lower(), lines[0]
+    return lines[0]
+
+
+def understanding(run_dir: Path, sentence: str) -> dict:
+    result = cogarch("understand", run_dir, sentence)
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert len(lines) == 1, result.stdout
+    return json.loads(lines[0])
+
+
+# ---------------------------------------------------------------------------- understand
+
+
+def test_understand_prints_one_json_object(small_run):
+    out = understanding(small_run.out, "boru wo nigiru no ha ii ne")
+    assert set(out) >= {"object", "motion", "reward", "probabilities"}
+    for concept, values in VALUES.items():
+        assert out[concept] in values
+        probabilities = out["probabilities"][concept]
+        assert set(probabilities) <= set(values) and out[concept] in probabilities
+        assert sum(probabilities.values()) == pytest.approx(1.0)
+        assert all(0.0 <= p <= 1.0 for p in probabilities.values())
+    assert list(out["probabilities"]["motion"]) == list(MOTIONS)
+    assert list(out["probabilities"]["reward"]) == list(REWARD_SIGNS)
+    assert out["unknown_words"] == []
+    # the same answer as the saved model gives in-process
+    (u,) = IntegratedModel.load(small_run.out / "model").understand("boru wo nigiru no ha ii ne")
+    assert (out["object"], out["motion"], out["reward"]) == (
+        u.object.label,
+        u.motion.label,
+        u.reward.label,
+    )
+    assert out["probabilities"]["motion"] == pytest.approx(label_probabilities(u.motion))
+    assert out["probabilities"]["object"] == pytest.approx(label_probabilities(u.object))
+
+
+def test_understand_accepts_kana_and_kanji(small_run):
+    kana = understanding(small_run.out, "ボールを掴め")
+    romanized = understanding(small_run.out, "boru wo tsukame")
+    assert kana == romanized
+
+
+def test_understand_reports_unknown_words(small_run):
+    out = understanding(small_run.out, "boru wo xyzzy tsukame")
+    assert out["unknown_words"] == ["xyzzy"]
+    assert out["motion"] in MOTIONS
+
+
+# ---------------------------------------------------------------------------- describe
+
+
+def test_describe_prints_a_sentence(small_run):
+    result = cogarch("describe", small_run.out, "--object", "ball_1", "--motion", "grasp")
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert len(lines) == 1 and lines[0].strip()
+    assert set(lines[0].split()) <= set(LEXICON.words)
+    assert result.stderr == ""
+
+
+# ---------------------------------------------------------------------------- errors
+
+
+@pytest.fixture(scope="module")
+def broken_dirs(small_run, tmp_path_factory) -> dict[str, Path]:
+    """Run directories that are wrong in one way each."""
+    root = tmp_path_factory.mktemp("cli_broken")
+    (root / "empty").mkdir()
+    corrupt = root / "corrupt"
+    shutil.copytree(small_run.out / "model", corrupt / "model")
+    shutil.copy(small_run.out / "results.json", corrupt / "results.json")
+    (corrupt / "model" / "model.json").write_text("garbage, not JSON {")
+    no_results = root / "no_results"
+    shutil.copytree(small_run.out / "model", no_results / "model")
+    return {"missing": root / "missing", "empty": root / "empty", "corrupt": corrupt,
+            "no_results": no_results}  # fmt: skip
+
+
+BALL_GRASP = ("--object", "ball_1", "--motion", "grasp")
+ERRORS = {
+    "understand, missing run dir": (("understand", "{missing}", "boru"), "not a directory"),
+    "understand, dir without model": (("understand", "{empty}", "boru"), "no learnt model"),
+    "understand, corrupt model": (("understand", "{corrupt}", "boru"), "corrupt"),
+    "understand, empty sentence": (("understand", "{run}", ""), "empty"),
+    "understand, blank sentence": (("understand", "{run}", "   "), "empty"),
+    "understand, no known word": (("understand", "{run}", "xyzzy plugh"), "no known word"),
+    "understand, no sentence": (("understand", "{run}"), "missing argument"),
+    "describe, missing run dir": (("describe", "{missing}", *BALL_GRASP), "not a directory"),
+    "describe, corrupt model": (("describe", "{corrupt}", *BALL_GRASP), "corrupt"),
+    "describe, no results.json": (("describe", "{no_results}", *BALL_GRASP), "configuration"),
+    "describe, unknown object": (
+        ("describe", "{run}", "--object", "ball_99", "--motion", "grasp"),
+        "unknown object",
+    ),
+    "describe, unknown motion": (
+        ("describe", "{run}", "--object", "ball_1", "--motion", "throw"),
+        "unknown motion",
+    ),
+    "describe, no object": (("describe", "{run}", "--motion", "grasp"), "--object"),
+    "experiment, no --out": (("experiment",), "--out"),
+    "experiment, --steps 1": (("experiment", "--out", "{empty}", "--steps", "1"), "--steps"),
+    "experiment, --episodes 0": (
+        ("experiment", "--out", "{empty}", "--episodes", "0"),
+        "--episodes",
+    ),
+    "experiment, bad --seed": (("experiment", "--out", "{empty}", "--seed", "x"), "--seed"),
+    "experiment, dir holds a run": (("experiment", "--out", "{run}"), "already holds a run"),
+    "experiment, resume another config": (
+        ("experiment", "--out", "{run}", "--resume"),
+        "another configuration",
+    ),
+    "unknown command": (("fly", "{run}"), "no such command"),
+}
+
+
+@pytest.mark.parametrize("case", list(ERRORS))
+def test_errors_exit_2_with_one_line(small_run, broken_dirs, case):
+    args, match = ERRORS[case]
+    dirs = {**broken_dirs, "run": small_run.out}
+    argv = [a.format(**{k: str(v) for k, v in dirs.items()}) for a in args]
+    assert_one_line_error(cogarch(*argv), match)
+    assert not (broken_dirs["empty"] / "results.json").exists()
+
+
+# ---------------------------------------------------------------------------- experiment
+
+
+def test_experiment_writes_a_run(tmp_path):
+    out = tmp_path / "run"
+    result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3")
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert len(lines) == 2, result.stdout  # the summary and the report's path; bars on stderr
+    assert lines[-1] == f"report: {out / 'report.html'}"
+    assert "Traceback" not in result.stderr
+    results = json.loads((out / "results.json").read_text())
+    assert results["seed"] == 3
+    assert results["config"]["episodes"] == 1 and results["config"]["steps"] == 2
+    assert len(results["episode_rewards"]) == 1 and results["generation"]["n"] == 2
+    for name in ("report.html", "model", "checkpoints/episode_001"):
+        assert (out / name).exists(), name
+    # a finished run resumes to the same results (but for timings)
+    again = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
+                    "--resume")  # fmt: skip
+    assert again.returncode == 0, again.stderr
+    resumed = json.loads((out / "results.json").read_text())
+    assert {k: v for k, v in resumed.items() if k != "timing"} == {
+        k: v for k, v in results.items() if k != "timing"
+    }
