@@ -55,7 +55,10 @@ class RichProgress:
             self._bars.reset(self._steps)
             self._bars.update(self._phase, description=f"episode {details['index'] + 1}")
         elif event == "phase":
+            total = self._bars.tasks[0].total
             if details["name"] == "test episode":
-                self._bars.update(self._episodes, completed=self._bars.tasks[0].total - 1)
+                self._bars.update(self._episodes, completed=total - 1)
                 self._bars.reset(self._steps)
+            elif details["name"].startswith("offline"):  # every episode is done
+                self._bars.update(self._episodes, completed=total)
             self._bars.update(self._phase, description=details["name"])
