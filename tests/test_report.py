@@ -23,20 +23,11 @@ from cogarch.experiment import figures, report
 from cogarch.experiment.figures import FIGURES, draw_all
 from cogarch.experiment.report import write_report
 from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS
+from cogarch.world.lexicon import table2_sentences
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 EVIL = "<script>alert('x')</script> wo tsukame"
 VOID = {"meta", "img", "br", "hr", "link", "input"}
-OBJECT_WORDS = {"stuffed_toy": "nuigurumi", "ball": "boru", "maraca": "marakasu"}
-OBJECT_WORDS["spray_can"] = "supure kan"
-PATTERNS = (
-    ("{} wo tsukame", "pick_up", "zero"),
-    ("{} wo katazukeru no ha ii ne", "clean_up", "positive"),
-    ("{} wo nigiru no ha ii ne", "grasp", "positive"),
-    ("{} wo nigiru no ha dame desu", "grasp", "negative"),
-    ("{} wo huru no ha ii ne", "shake", "positive"),
-    ("{} wo huru no ha dame desu", "shake", "negative"),
-)
 VALUES = {"object": CATEGORIES, "motion": MOTIONS, "reward": REWARD_SIGNS}
 VOCABULARY = ("nuigurumi", "boru", "wo", "tsukame", "huru", "no", "ha", "ii", "ne", "dame", "sore")
 
@@ -49,21 +40,19 @@ def _probabilities(rng: np.random.Generator, concept: str, peak: str) -> dict[st
 
 def _understanding(rng: np.random.Generator, error: float) -> dict[str, Any]:
     sentences = []
-    for category in CATEGORIES:
-        for pattern, motion, sign in PATTERNS:
-            truth = {"object": category, "motion": motion, "reward": sign}
-            predicted = {
-                c: str(rng.choice(VALUES[c])) if rng.random() < error else truth[c]
-                for c in CONCEPTS
+    for sentence, category, motion, sign in table2_sentences():
+        truth = {"object": category, "motion": motion, "reward": sign}
+        predicted = {
+            c: str(rng.choice(VALUES[c])) if rng.random() < error else truth[c] for c in CONCEPTS
+        }
+        sentences.append(
+            {
+                "sentence": sentence,
+                "truth": truth,
+                "predicted": predicted,
+                "probabilities": {c: _probabilities(rng, c, predicted[c]) for c in CONCEPTS},
             }
-            sentences.append(
-                {
-                    "sentence": pattern.format(OBJECT_WORDS[category]),
-                    "truth": truth,
-                    "predicted": predicted,
-                    "probabilities": {c: _probabilities(rng, c, predicted[c]) for c in CONCEPTS},
-                }
-            )
+        )
     sentences[0]["sentence"] = EVIL
     accuracy = {
         c: sum(s["predicted"][c] == s["truth"][c] for s in sentences) / len(sentences)
