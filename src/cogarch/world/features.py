@@ -50,17 +50,15 @@ class FeatureExtractor(Protocol):
 def nearest(points: np.ndarray, centres: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Index (n,) of the nearest centre of every point and the squared distance (n,) to it.
 
-    Uses OpenCV's ``batchDistance`` rather than a BLAS product: on a loaded 2-core machine
-    OpenBLAS threads make back-to-back small products up to ten times slower.
+    The cross products go through OpenCV's ``gemm`` rather than numpy's BLAS: on a loaded
+    2-core machine OpenBLAS threads make back-to-back small products over ten times slower.
     """
-    dist, index = cv2.batchDistance(
-        np.ascontiguousarray(points, dtype=np.float32),
-        np.ascontiguousarray(centres, dtype=np.float32),
-        cv2.CV_32F,
-        normType=cv2.NORM_L2SQR,
-        K=1,
-    )
-    return index.ravel().astype(np.int64), dist.ravel()
+    x = np.ascontiguousarray(points, dtype=np.float32)
+    c = np.ascontiguousarray(centres, dtype=np.float32)
+    dist = cv2.gemm(x, c, -2.0, None, 0.0, flags=cv2.GEMM_2_T) + np.einsum("ij,ij->i", c, c)
+    index = np.argmin(dist, axis=1)
+    closest = dist[np.arange(len(x)), index] + np.einsum("ij,ij->i", x, x)
+    return index, np.maximum(closest, 0.0)
 
 
 def kmeans(data: np.ndarray, k: int, rng: np.random.Generator, iterations: int = 30) -> np.ndarray:

@@ -96,10 +96,9 @@ def fit_plane(
         raise ValueError("no plane found in the depth image (degenerate points)")
     normals = normals[ok] / norms[ok, None]
     offsets = np.einsum("ij,ij->i", normals, triples[ok, 0])
-    # einsum, not a BLAS product: OpenBLAS threads stall small products on a loaded machine.
-    counts = (np.abs(np.einsum("ij,kj->ik", points, normals) - offsets) < tolerance).sum(axis=0)
+    counts = (np.abs(_times(points, normals.T) - offsets) < tolerance).sum(axis=0)
     k = int(np.argmax(counts))
-    best = np.abs(np.einsum("ij,j->i", points, normals[k]) - offsets[k]) < tolerance
+    best = np.abs(_times(points, normals[k]) - offsets[k]) < tolerance
     if best.sum() < 3:
         raise ValueError("no plane found in the depth image (is the table in view?)")
     inl = points[best]
@@ -127,9 +126,10 @@ class TabletopSegmenter:
         normal, offset = fit_plane(sample, cfg.plane_tolerance, cfg.ransac_iterations, rng)
         if normal @ np.asarray(self.camera.config.eye) + offset < 0.0:  # point up, to the camera
             normal, offset = -normal, -offset
-        height = np.einsum("hwk,k->hw", points, normal.astype(np.float32)) + np.float32(offset)
+        n = normal.astype(np.float32)
+        height = points[..., 0] * n[0] + points[..., 1] * n[1] + points[..., 2] * n[2] + offset
         above = valid & (height > cfg.min_height) & (height < cfg.max_height)
-        table = sample[np.abs(np.einsum("ij,j->i", sample, normal) + offset) < cfg.plane_tolerance]
+        table = sample[np.abs(_times(sample, normal) + offset) < cfg.plane_tolerance]
         above[above] = _over_hull(points[above], table, normal)
         mask = cv2.morphologyEx(above.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
         _, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
@@ -187,11 +187,21 @@ def _over_hull(points: np.ndarray, table: np.ndarray, normal: np.ndarray) -> np.
     u = np.cross(normal, [1.0, 0.0, 0.0] if abs(normal[0]) < 0.9 else [0.0, 1.0, 0.0])
     u /= np.linalg.norm(u)
     basis = np.stack([u, np.cross(normal, u)], axis=1)
-    flat = np.einsum("ij,jk->ik", table, basis).astype(np.float32)
-    hull = cv2.convexHull(flat).reshape(-1, 2).astype(np.float64)
-    query = np.einsum("ij,jk->ik", points, basis)
+    flat = _times(table, basis).astype(np.float32)
+    # A 2 mm simplification keeps the hull to a handful of edges.
+    hull = cv2.approxPolyDP(cv2.convexHull(flat), 0.002, True).reshape(-1, 2).astype(np.float64)
+    query = _times(points, basis)
     edges = np.roll(hull, -1, axis=0) - hull
     rel = query[:, None, :] - hull[None, :, :]
     cross = edges[None, :, 0] * rel[:, :, 1] - edges[None, :, 1] * rel[:, :, 0]
     # Inside a convex polygon: on the same side of every edge, whichever the orientation.
     return np.all(cross <= 0.0, axis=1) | np.all(cross >= 0.0, axis=1)
+
+
+def _times(points: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """``points @ matrix`` for (n, 3) points, written out: numpy's BLAS product of such thin
+    matrices stalls on OpenBLAS threads when the 2-core machine is loaded.
+    """
+    m = matrix.reshape(3, -1)
+    out = points[:, 0:1] * m[0] + points[:, 1:2] * m[1] + points[:, 2:3] * m[2]
+    return out if matrix.ndim == 2 else out[:, 0]
