@@ -92,7 +92,11 @@ def gibbs_sweeps(
             w = feat[i]
             b = beta[m]
             old = z[i]
+            q_kept = 0.0
+            inv_kept = 0.0
             if old >= 0:
+                q_kept = q[old]
+                inv_kept = inv_den[m, old]
                 n_dk[d, old] -= 1
                 if update_global:
                     n_wk[w, old] -= 1
@@ -113,6 +117,11 @@ def gibbs_sweeps(
             if update_global:
                 n_wk[w, new] += 1
                 n_mk[m, new] += 1
+            if new == old:  # the usual case once mixed: the counts are back, so are the terms
+                inv_den[m, new] = inv_kept
+                q[new] = q_kept
+                continue
+            if update_global:
                 inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
             q[new] = (n_dk[d, new] + alpha) * prior[d - prior_offset, new] * inv_den[m, new]
         if sweep >= burn_in:
