@@ -21,7 +21,6 @@ test: $(STAMP)
 
 experiment: $(STAMP)
 	$(BIN)/cogarch experiment --out $(OUT)
-	@echo "report: $(OUT)/report.html"
 
 bench: $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[ja,test,bench]'
