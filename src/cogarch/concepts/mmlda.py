@@ -21,6 +21,7 @@ import numpy as np
 from cogarch.concepts.mlda import MLDA
 from cogarch.concepts.modules import ConceptSpec, LowerConceptModule, Observations, TopConceptModule
 from cogarch.graph import Graph, Module
+from cogarch.names import TOP
 from cogarch.persistence import as_generator, load_directory, save_directory
 
 _KIND = "MultilayerMLDA"
@@ -227,7 +228,7 @@ class MultilayerMLDA:
         for _ in range(self.n_recognition_rounds):
             graph.run(schedule, 1)
         out = {name: graph.message(f"P1{name}").data for name in self.concept_specs_}
-        out["top"] = self._modules["top"].last_theta_
+        out[TOP] = self._modules["top"].last_theta_
         return out
 
     def predict_modality(self, data: Observations, concept: str, modality: str) -> np.ndarray:
@@ -247,7 +248,7 @@ class MultilayerMLDA:
         """The log joint of every MLDA after each of its sweeps (Fig. 11)."""
         self._check_fitted()
         out = {name: list(model.log_likelihood_) for name, model in self.lower_.items()}
-        out["top"] = list(self.top_.log_likelihood_)
+        out[TOP] = list(self.top_.log_likelihood_)
         return out
 
     # ------------------------------------------------------------------ persistence

@@ -28,6 +28,7 @@ import numpy as np
 from cogarch.concepts.mlda import MLDA
 from cogarch.concepts.tokens import scale_counts
 from cogarch.graph import Message, Module, Port
+from cogarch.names import TOP
 
 
 @dataclass(frozen=True)
@@ -198,7 +199,7 @@ class LowerConceptModule(Module):
 class TopConceptModule(Module):
     """The top MLDA on the graph: lower posteriors in (P1C), Eq. 9 predictions out (P2C)."""
 
-    def __init__(self, model: MLDA, concepts: Mapping[str, int], name: str = "top"):
+    def __init__(self, model: MLDA, concepts: Mapping[str, int], name: str = TOP):
         self.name = name
         self.model = model
         self.concepts = tuple(concepts)
