@@ -195,14 +195,25 @@ def pca3(points: np.ndarray) -> np.ndarray:
 def concept_space(
     model: IntegratedModel, sentences: Sequence[tuple[str, str, str, str]]
 ) -> dict[str, Any]:
-    """Fig. 13: the top-concept posteriors ``z*`` of the sentences (words only), PCA to 3-D."""
+    """Fig. 13: the concept posteriors ``z*`` of the sentences (words only), PCA to 3-D.
+
+    ``z*`` of a sentence is its object, motion and reward posteriors side by side (4 + 4 + 3
+    values): the figure asks whether sentences that name the same object, motion or reward land
+    together, and the lower concepts are the ones that name them (the top concept mixes all
+    three, so it cannot show which one a sentence is about). ``points`` projects ``z*``;
+    ``by_concept`` projects each concept's own posterior, so that the panel coloured by that
+    concept shows its clusters (with near one-hot posteriors the first three components of
+    ``z*`` hold motion and reward and leave the object to later components).
+    """
     language = model.language_
     words = np.stack(
         [language.vocabulary.counts(language.vocabulary.encode(s).ids) for s, *_ in sentences]
     )
-    top = model.concepts_.transform({"words": words}, [language])["top"]
+    posterior = model.concepts_.transform({"words": words}, [language])
+    z_star = np.hstack([posterior[c] for c in CONCEPTS])
     return {
-        "points": pca3(top).tolist(),
+        "points": pca3(z_star).tolist(),
+        "by_concept": {c: pca3(posterior[c]).tolist() for c in CONCEPTS},
         "sentences": [s for s, *_ in sentences],
         "object": [o for _, o, _, _ in sentences],
         "motion": [m for _, _, m, _ in sentences],

@@ -383,8 +383,13 @@ def _ordered_values(concept: str, values: Sequence[str]) -> list[str]:
 
 
 def _scatter_3d(ax: Axes, space: dict[str, Any], concept: str) -> None:
-    """One Fig. 13 panel: a model's PCA points coloured by the ``concept`` each sentence names."""
-    points = np.asarray(space["points"], dtype=float).reshape(-1, 3)
+    """One Fig. 13 panel: a model's PCA points coloured by the ``concept`` each sentence names.
+
+    The points are the projection of that concept's own posterior when the results have it
+    (``by_concept``), else of ``z*``. Sentences with the same posterior coincide.
+    """
+    own = space.get("by_concept", {}).get(concept)
+    points = np.asarray(space["points"] if own is None else own, dtype=float).reshape(-1, 3)
     names = [str(v) for v in space[concept]]
     for k, value in enumerate(_ordered_values(concept, names)):
         mask = np.array([n == value for n in names])
@@ -400,8 +405,9 @@ def _scatter_3d(ax: Axes, space: dict[str, Any], concept: str) -> None:
 def plot_concept_space(results: Results, path: Path) -> Path:
     """Fig. 13: 3-D PCA of the concept posteriors z* of the 24 Table 2 sentences.
 
-    One row per model (model 1 above model 2); the three columns show the same points coloured
-    by the object, the motion and the reward the sentence names.
+    One row per model (model 1 above model 2); the three columns colour the sentences by the
+    object, the motion and the reward they name (each column projecting that concept's
+    posterior when the results hold it).
     """
     space = results["concept_space"]
     models = _models(space)
