@@ -1,7 +1,5 @@
 """The crop features separate the categories and are deterministic from the seed."""
 
-from collections.abc import Iterator
-
 import numpy as np
 import pytest
 
@@ -11,18 +9,6 @@ from cogarch.world.env import fit_default_extractor
 from cogarch.world.features import BovwColourExtractor, FeatureExtractor, dense_sift, kmeans
 from cogarch.world.perception import TabletopSegmenter
 from cogarch.world.scene import Scene
-
-
-@pytest.fixture(scope="module")
-def scene() -> Iterator[Scene]:
-    s = Scene()
-    yield s
-    s.close()
-
-
-@pytest.fixture(scope="module")
-def segmenter(scene: Scene) -> TabletopSegmenter:
-    return TabletopSegmenter(scene.camera)
 
 
 @pytest.fixture(scope="module")

@@ -1,25 +1,11 @@
 """Segmentation from depth finds every toy on the desk (checked against the simulator's mask)."""
 
-from collections.abc import Iterator
-
 import numpy as np
 import pytest
 
 from cogarch.names import GROUPS
 from cogarch.world.perception import SegmenterConfig, TabletopSegmenter, fit_plane
 from cogarch.world.scene import Scene
-
-
-@pytest.fixture(scope="module")
-def scene() -> Iterator[Scene]:
-    s = Scene()
-    yield s
-    s.close()
-
-
-@pytest.fixture(scope="module")
-def segmenter(scene: Scene) -> TabletopSegmenter:
-    return TabletopSegmenter(scene.camera)
 
 
 @pytest.mark.parametrize("group", GROUPS)

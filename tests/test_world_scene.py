@@ -1,7 +1,5 @@
 """The scene renders, lays toys out reproducibly and fully visible, and the arm handles them."""
 
-from collections.abc import Iterator
-
 import numpy as np
 import pytest
 
@@ -9,13 +7,6 @@ from cogarch.names import CATEGORIES, GROUPS
 from cogarch.world.camera import CameraConfig
 from cogarch.world.objects import toy
 from cogarch.world.scene import TABLE_TOP, Scene
-
-
-@pytest.fixture(scope="module")
-def scene() -> Iterator[Scene]:
-    s = Scene()
-    yield s
-    s.close()
 
 
 def _layout(scene: Scene) -> dict[str, tuple[float, ...]]:
