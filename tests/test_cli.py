@@ -171,7 +171,10 @@ def test_errors_exit_2_with_one_line(small_run, broken_dirs, case):
 
 def test_experiment_writes_a_run(tmp_path):
     out = tmp_path / "run"
-    result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3")
+    overrides = tmp_path / "agent.json"
+    overrides.write_text('{"n_init": 1, "n_iter": 20}')
+    result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
+                     "--agent", overrides)  # fmt: skip
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
     assert len(lines) == 2, result.stdout  # the summary and the report's path; bars on stderr
@@ -180,14 +183,32 @@ def test_experiment_writes_a_run(tmp_path):
     results = json.loads((out / "results.json").read_text())
     assert results["seed"] == 3
     assert results["config"]["episodes"] == 1 and results["config"]["steps"] == 2
+    assert results["config"]["agent"]["n_init"] == 1 and results["config"]["agent"]["n_iter"] == 20
     assert len(results["episode_rewards"]) == 1 and results["generation"]["n"] == 2
     for name in ("report.html", "model", "checkpoints/episode_001"):
         assert (out / name).exists(), name
     # a finished run resumes to the same results (but for timings)
     again = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
-                    "--resume")  # fmt: skip
+                    "--agent", overrides, "--resume")  # fmt: skip
     assert again.returncode == 0, again.stderr
     resumed = json.loads((out / "results.json").read_text())
     assert {k: v for k, v in resumed.items() if k != "timing"} == {
         k: v for k, v in results.items() if k != "timing"
     }
+
+
+@pytest.mark.parametrize(
+    ("content", "match"),
+    [
+        ('{"n_init": 0}', "n_init"),
+        ('{"no_such_field": 1}', "unknown configuration keys"),
+        ("[1, 2]", "JSON object"),
+        ("{not json", "--agent"),
+    ],
+)
+def test_experiment_agent_overrides_are_checked(tmp_path, content, match):
+    bad = tmp_path / "agent.json"
+    bad.write_text(content)
+    out = tmp_path / "run"
+    assert_one_line_error(cogarch("experiment", "--out", out, "--agent", bad), match)
+    assert not out.exists()  # nothing was started

@@ -82,13 +82,25 @@ def experiment(
     episodes: Annotated[int, typer.Option(min=1, help="training episodes")] = 10,
     steps: Annotated[int, typer.Option(min=2, help="steps per episode")] = 50,
     resume: Annotated[bool, typer.Option(help="continue a killed run from its checkpoint")] = False,
+    agent: Annotated[
+        Path | None,
+        typer.Option(help='JSON file of AgentConfig overrides, e.g. {"n_init": 1}'),
+    ] = None,
 ) -> None:
     """Run the paper's experiment on the simulated world and write the report."""
     _import_world()
+    from cogarch.agent import AgentConfig
     from cogarch.experiment.progress import RichProgress
     from cogarch.experiment.protocol import Experiment, ExperimentConfig
 
-    config = ExperimentConfig(seed=seed, episodes=episodes, steps=steps)
+    try:
+        overrides = {} if agent is None else json.loads(agent.read_text())
+        if not isinstance(overrides, dict):
+            raise ValueError("it must hold a JSON object of AgentConfig fields")
+        agent_config = AgentConfig.from_dict(overrides)
+    except (OSError, ValueError, TypeError) as exc:
+        _fail(f"--agent {agent}: {' '.join(str(exc).split())}")
+    config = ExperimentConfig(seed=seed, episodes=episodes, steps=steps, agent=agent_config)
     try:
         with RichProgress(episodes, steps) as progress:
             results = Experiment(out, config).run(resume=resume, progress=progress)
