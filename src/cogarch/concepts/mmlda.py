@@ -38,9 +38,11 @@ DEFAULT_CONCEPTS: Mapping[str, ConceptSpec] = {
 class Coupling(Protocol):
     """Extra modules joined to the mMLDA graph (the BHMM and its messages, for instance).
 
-    ``schedule`` lists the coupled modules to update after the top in every round;
-    ``recognition_schedule`` those to update before the lower modules in recognition (e.g. the
-    module that sends the Eq. 11 word weights).
+    ``modules(phase)`` gives the modules for ``phase`` ("learn" or "recognize"), ``edges()``
+    the ``(name, source, target)`` edges that join them to the lower and top modules, and
+    ``schedule(phase)`` the coupled modules to update in every round: after the top when
+    learning, before the lower modules when recognising (so that, e.g., the Eq. 11 word weights
+    reach the lower MLDAs before they read the words).
     """
 
     def modules(self, phase: str) -> Sequence[Module]: ...
