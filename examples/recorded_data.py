@@ -1,0 +1,62 @@
+"""Use the architecture on your own robot's records instead of the simulated world.
+
+Each step of an episode is what the robot recorded: a non-negative integer feature histogram of
+the object it handled (any extractor: bag of visual words, CNN activations rounded to counts),
+the motion it did, the reward it got and what the partner said. Here a few synthetic steps stand
+in for real recordings.
+
+    python examples/recorded_data.py
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from cogarch.agent import AgentConfig, IntegratedModel
+from cogarch.experience import Episode
+from cogarch.names import CATEGORIES, MOTIONS
+
+#: A record: (object category, motion, reward, utterance). In a real set-up the category is
+#: unknown to the robot; it only shapes the synthetic features below.
+RECORDS = [
+    ("ball", "pick_up", 0.0, "boru wo tsukame"),
+    ("ball", "grasp", 1.0, "boru wo nigiru no ha ii ne"),
+    ("ball", "clean_up", 1.0, "boru wo katazukeru no ha ii ne"),
+    ("maraca", "pick_up", 0.0, "marakasu wo tsukame"),
+    ("maraca", "grasp", -1.0, "marakasu wo nigiru no ha dame desu"),
+    ("maraca", "shake", 1.0, "marakasu wo huru no ha ii ne"),
+    ("maraca", "clean_up", 1.0, "marakasu wo katazukeru no ha ii ne"),
+]
+
+
+def recorded_episode(rng: np.random.Generator, repeats: int = 6) -> Episode:
+    """An episode of ``repeats`` passes over :data:`RECORDS`, with synthetic 32-d features."""
+    prototypes = rng.dirichlet(np.full(32, 0.2), size=len(CATEGORIES))
+    steps = RECORDS * repeats
+    vision = np.stack([rng.multinomial(200, prototypes[CATEGORIES.index(c)]) for c, *_ in steps])
+    motions = [MOTIONS.index(m) for _, m, _, _ in steps]
+    rewards = [r for _, _, r, _ in steps]
+    return Episode(vision, motions, rewards, [(u,) for *_, u in steps])
+
+
+def main(config: AgentConfig | None = None) -> dict[str, str]:
+    rng = np.random.default_rng(0)
+    words = sorted({w for *_, u in RECORDS for w in u.split()})  # the recogniser's vocabulary
+    model = IntegratedModel(words, config or AgentConfig(n_top=8, n_bhmm_states=10), 0)
+    for _ in range(2):  # online: one learning call per episode (Algorithm 1)
+        model.learn_episode(recorded_episode(rng))
+    meaning = model.understand("boru wo huru no ha dame desu")[0]
+    step = recorded_episode(rng, repeats=1)
+    sentence = model.describe(step.vision[5], int(step.motion[5]), float(step.reward[5]))
+    out = {
+        "understood motion": meaning.motion.label,
+        "understood reward": meaning.reward.label,
+        "robot says": sentence.sentence,
+    }
+    for key, value in out.items():
+        print(f"{key}: {value}")
+    return out
+
+
+if __name__ == "__main__":
+    main()
