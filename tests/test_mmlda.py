@@ -124,13 +124,13 @@ def test_messages_on_the_graph_are_eqs_8_and_9() -> None:
     (Eq. 9), which the lower module uses as its prior in the next round (Eq. 10)."""
     mmlda, _ = fitted(0)
     test = multilayer_corpus(54, repeats=1)
-    graph, schedule = mmlda._graph("recognize", ())
+    graph, schedule, lower, top = mmlda._graph("recognize", ())
     assert schedule == [LOWER, "top"]  # the lower MLDAs update together, then the top
-    for module in mmlda._modules["lower"].values():
+    for module in lower.values():
         module.recognize(test.data)
-    mmlda._modules["top"].recognize()
+    top.recognize()
     graph.run(schedule, 1)
-    theta = mmlda._modules["top"].last_theta_
+    theta = top.last_theta_
     check_distribution(theta)
     for m, concept in enumerate(LOWER):
         up, down = graph.message(f"P1{concept}"), graph.message(f"P2{concept}")

@@ -9,23 +9,18 @@ Usage and input errors print one line on stderr and exit with status 2, never a 
 
 from __future__ import annotations
 
+import contextlib
+import json
 import os
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Annotated, NoReturn
 
-# One BLAS thread: the hot paths are small matrix products and our own threads use the cores;
-# on a loaded 2-core machine OpenBLAS threads made them over ten times slower (docs/world.md).
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+import typer
+from typer.exceptions import TyperException
 
-import contextlib  # noqa: E402
-import json  # noqa: E402
-import sys  # noqa: E402
-from collections.abc import Iterator  # noqa: E402
-from pathlib import Path  # noqa: E402
-from typing import Annotated, NoReturn  # noqa: E402
-
-import typer  # noqa: E402
-from typer.exceptions import TyperException  # noqa: E402
-
-from cogarch.names import MOTIONS  # noqa: E402
+from cogarch.names import MOTIONS
 
 app = typer.Typer(
     add_completion=False,
@@ -194,6 +189,10 @@ def _run_config(run_dir: Path):
 
 def main() -> None:
     """Entry point: usage errors become one line on stderr and exit status 2."""
+    # One BLAS thread, set before any command imports numpy: the hot paths are small matrix
+    # products and our own threads use the cores; on a loaded 2-core machine OpenBLAS threads
+    # made them over ten times slower (docs/world.md).
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:
         code = app(standalone_mode=False)  # returns the code of a typer.Exit
     except typer.Exit as exc:

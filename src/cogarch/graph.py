@@ -50,13 +50,17 @@ class Port:
                 f"port {self.name!r}: unknown kind {self.kind!r}; use one of {sorted(KINDS)}"
             )
 
-    def check(self, data: np.ndarray, where: str) -> None:
-        """Raise ``ValueError`` if ``data`` does not fit this port's shape or kind."""
+    def check_shape(self, data: np.ndarray, where: str) -> None:
+        """Raise ``ValueError`` if ``data`` does not have this port's shape."""
         if data.ndim != len(self.shape) or any(
             want is not None and want != got
             for want, got in zip(self.shape, data.shape, strict=True)
         ):
             raise ValueError(f"{where}: shape {data.shape} does not match port shape {self.shape}")
+
+    def check(self, data: np.ndarray, where: str) -> None:
+        """Raise ``ValueError`` if ``data`` does not fit this port's shape or kind."""
+        self.check_shape(data, where)
         if not np.all(np.isfinite(data)):
             raise ValueError(f"{where}: message contains NaN or infinite values")
         if self.kind != "weights" and np.any(data < 0):
@@ -245,7 +249,9 @@ class Graph:
             port = module.outputs[src_port]
             data = np.asarray(sent[src_port])
             port.check(data, f"edge {edge.name!r} ({edge.source} -> {edge.target})")
-            self._port(edge.target, "inputs").check(data, f"edge {edge.name!r} at {edge.target}")
+            # Validation made both ends' kinds agree: the values need checking only once.
+            target = self._port(edge.target, "inputs")
+            target.check_shape(data, f"edge {edge.name!r} at {edge.target}")
             self._mailbox[edge.name] = Message(edge.name, port.kind, data, edge.source, edge.target)
 
     def message(self, edge: str) -> Message:

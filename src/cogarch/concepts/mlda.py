@@ -131,8 +131,7 @@ class MLDA:
         """Learn from scratch on ``X`` (list of ``(n_docs, dim_m)`` arrays) from a random start."""
         X_checked, n_docs = check_histograms(X, None, allow_missing=False)
         self._check_params(len(X_checked))
-        self.dims_ = np.array([b.shape[1] for b in X_checked], dtype=np.int64)
-        self.offsets_ = np.concatenate([[0], np.cumsum(self.dims_)]).astype(np.int64)
+        self._set_dims([b.shape[1] for b in X_checked])
         self.beta_ = np.broadcast_to(
             np.asarray(self.beta, dtype=np.float64), (len(X_checked),)
         ).copy()
@@ -151,14 +150,23 @@ class MLDA:
         self.__dict__.update(best[1])
         return self
 
-    def _random_start(self, n_docs: int) -> None:
-        """Uniformly random assignments and their counts (the start of a chain)."""
-        t, k, n_mod = self._tokens, self.n_categories, len(self.dims_)
-        self._z = self._rng.integers(0, k, size=t.size).astype(np.int32)
+    def _set_dims(self, dims: Sequence[int]) -> None:
+        """The modalities' dimensions and their offsets in the flat feature index."""
+        self.dims_ = np.asarray(dims, dtype=np.int64)
+        self.offsets_ = np.concatenate([[0], np.cumsum(self.dims_)]).astype(np.int64)
+
+    def _recount(self, n_docs: int) -> None:
+        """``N_jk``, ``N_mkw``, ``N_mk`` from the tokens' assignments ``_z``."""
+        t, k = self._tokens, self.n_categories
         self._n_dk = np.zeros((n_docs, k), dtype=np.int32)
         self._n_wk = np.zeros((int(self.offsets_[-1]), k), dtype=np.int32)
-        self._n_mk = np.zeros((n_mod, k), dtype=np.int32)
+        self._n_mk = np.zeros((len(self.dims_), k), dtype=np.int32)
         accumulate_counts(t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, 1)
+
+    def _random_start(self, n_docs: int) -> None:
+        """Uniformly random assignments and their counts (the start of a chain)."""
+        self._z = self._rng.integers(0, self.n_categories, size=self._tokens.size).astype(np.int32)
+        self._recount(n_docs)
         self.log_likelihood_: list[float] = []
 
     def _chain(self) -> dict[str, Any]:
@@ -284,7 +292,16 @@ class MLDA:
     def theta_(self) -> np.ndarray:
         """``θ_jk = (N_jk + α) / (N_j + Kα)`` for every document seen (paper-notes §3.1)."""
         self._check_fitted()
-        n = self._n_dk.astype(np.float64) + self.alpha
+        return self._theta(self._n_dk)
+
+    @property
+    def active_theta_(self) -> np.ndarray:
+        """``θ`` of the documents of the latest learning call (Eq. 8's ``ẑ^C``)."""
+        self._check_fitted()
+        return self._theta(self._n_dk[self._first_active_doc :])
+
+    def _theta(self, n_dk: np.ndarray) -> np.ndarray:
+        n = n_dk.astype(np.float64) + self.alpha
         return n / n.sum(axis=1, keepdims=True)
 
     @property
@@ -299,10 +316,12 @@ class MLDA:
     def feature_counts_(self) -> list[np.ndarray]:
         """``N_mkw``, one ``(K, dim_m)`` integer array per modality (for P3C, §3.4.1)."""
         self._check_fitted()
-        return [
-            self._n_wk[self.offsets_[m] : self.offsets_[m + 1]].T.astype(np.int64)
-            for m in range(len(self.dims_))
-        ]
+        return [self.modality_counts(m) for m in range(len(self.dims_))]
+
+    def modality_counts(self, m: int) -> np.ndarray:
+        """``N_mkw`` of modality ``m`` alone, ``(K, dim_m)``."""
+        self._check_fitted()
+        return self._n_wk[self.offsets_[m] : self.offsets_[m + 1]].T.astype(np.int64)
 
     def assignments_(self) -> tuple[Tokens, np.ndarray]:
         """The token arrays and their category assignments (copies)."""
@@ -406,8 +425,7 @@ class MLDA:
         params = meta["params"]
         model = cls(**params)
         model.beta_ = np.asarray(params["beta"], dtype=np.float64)
-        model.dims_ = np.asarray(meta["dims"], dtype=np.int64)
-        model.offsets_ = np.concatenate([[0], np.cumsum(model.dims_)]).astype(np.int64)
+        model._set_dims(meta["dims"])
         model._rng = generator_from_state(meta["rng"])
         tokens = Tokens(
             arrays["doc"].astype(np.int32),
@@ -431,12 +449,7 @@ class MLDA:
             # Negative indices would silently wrap around in the numba kernels.
             raise ValueError("token arrays out of range")
         model._tokens, model._z = tokens, z
-        model._n_dk = np.zeros((n_docs, k), dtype=np.int32)
-        model._n_wk = np.zeros((int(model.offsets_[-1]), k), dtype=np.int32)
-        model._n_mk = np.zeros((len(model.dims_), k), dtype=np.int32)
-        accumulate_counts(
-            tokens.doc, tokens.feat, tokens.mod, z, model._n_dk, model._n_wk, model._n_mk, 1
-        )
+        model._recount(n_docs)
         model._first_active_doc = int(meta["first_active_doc"])
         model._first_active_token = int(meta["first_active_token"])
         model._prior = np.asarray(arrays["prior"], dtype=np.float64)

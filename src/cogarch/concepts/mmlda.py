@@ -142,8 +142,11 @@ class MultilayerMLDA:
         )  # fmt: skip
         self.vocabulary_size_: int | None = None
 
-    def _graph(self, phase: str, couplings: Sequence[Coupling]) -> tuple[Graph, list]:
-        """The graph of Fig. 4A for ``phase`` ('learn' or 'recognize') and its round schedule."""
+    def _graph(
+        self, phase: str, couplings: Sequence[Coupling]
+    ) -> tuple[Graph, list, dict[str, LowerConceptModule], TopConceptModule]:
+        """The graph of Fig. 4A for ``phase`` ('learn' or 'recognize'), its round schedule, and
+        its lower and top modules."""
         specs = self.concept_specs_
         graph = Graph(max_workers=self.n_jobs or os.cpu_count() or 1)
         lower = {
@@ -167,8 +170,7 @@ class MultilayerMLDA:
                 after.extend(coupling.schedule(phase))
             else:
                 before.extend(coupling.schedule(phase))
-        self._modules = {"lower": lower, "top": top}
-        return graph, [*before, tuple(specs), "top", *after]
+        return graph, [*before, tuple(specs), "top", *after], lower, top
 
     def _check_words(self, data: Observations) -> None:
         sizes = {
@@ -202,10 +204,10 @@ class MultilayerMLDA:
         if not hasattr(self, "lower_"):
             self._build()
         self._check_words(data)
-        graph, schedule = self._graph("learn", couplings)
-        for module in self._modules["lower"].values():
+        graph, schedule, lower, top = self._graph("learn", couplings)
+        for module in lower.values():
             module.learn(data)
-        self._modules["top"].learn()
+        top.learn()
         graph.run(schedule, self.n_rounds)
         return self
 
@@ -223,14 +225,13 @@ class MultilayerMLDA:
         """
         self._check_fitted()
         self._check_words(data)
-        graph, schedule = self._graph("recognize", couplings)
-        for module in self._modules["lower"].values():
+        graph, schedule, lower, top = self._graph("recognize", couplings)
+        for module in lower.values():
             module.recognize(data)
-        self._modules["top"].recognize()
-        for _ in range(self.n_recognition_rounds):
-            graph.run(schedule, 1)
+        top.recognize()
+        graph.run(schedule, self.n_recognition_rounds)
         out = {name: graph.message(f"P1{name}").data for name in self.concept_specs_}
-        out[TOP] = self._modules["top"].last_theta_
+        out[TOP] = top.last_theta_
         return out
 
     def predict_modality(self, data: Observations, concept: str, modality: str) -> np.ndarray:

@@ -8,7 +8,8 @@ Ports of a lower concept module (object, motion, reward):
   concept's word modality becomes ``w^{wC} = w^w · weight``; absent means ``w^{wC} = w^w``;
 - out ``posterior`` (categorical, ``(n, K_C)``): Eq. 8's ``ẑ^C`` of the documents being learnt or
   recognised (message P1C);
-- out ``word_counts`` (counts, ``(V, K_C)``): ``N_vk`` of the word modality, for P3C.
+- out ``word_counts`` (counts, ``(V, K_C)``): ``N_vk`` of the word modality, for P3C (sent
+  while learning; recognition leaves the counts as they are).
 
 The top module has one input and one output per lower concept: in, the lower posterior (P1C);
 out, ``P(z^C | ẑ^O, ẑ^M, ẑ^R) = Σ_z φ^{top,C}_{zk} θ^{top}_z`` (Eq. 9, message P2C).
@@ -64,10 +65,16 @@ class ConceptSpec:
             raise ValueError("retain_word_mass needs weights (the word modality's ω)")
 
     @property
+    def word_index(self) -> int:
+        """Index of the word modality among ``modalities``."""
+        assert self.word_modality is not None
+        return self.modalities.index(self.word_modality)
+
+    @property
     def word_tokens(self) -> float:
         """ω of the word modality."""
-        assert self.weights is not None and self.word_modality is not None
-        return self.weights[self.modalities.index(self.word_modality)]
+        assert self.weights is not None
+        return self.weights[self.word_index]
 
 
 Observations = Mapping[str, np.ndarray | None]
@@ -82,14 +89,6 @@ def n_docs(data: Observations) -> int:
             f"documents, got {sorted(sizes)}"
         )
     return sizes.pop()
-
-
-def _active_theta(model: MLDA) -> np.ndarray:
-    """``θ`` of the documents of the latest learning call (Eq. 8's ``ẑ^C``).
-
-    Sliced from the front: ``theta_[-n:]`` would return every row for an empty episode (n = 0).
-    """
-    return model.theta_[model.n_docs_ - model.n_active_docs_ :]
 
 
 class _Staged:
@@ -145,7 +144,7 @@ class LowerConceptModule(Module):
         spec = self.spec
         if spec.word_modality is None:
             return data
-        m = spec.modalities.index(spec.word_modality)
+        m = spec.word_index
         out = list(data)
         if out[m] is None:
             return out
@@ -164,8 +163,7 @@ class LowerConceptModule(Module):
         """The ω the concept's MLDA applies itself (none on pre-scaled words)."""
         if spec.weights is None or spec.word_modality is None or not spec.retain_word_mass:
             return spec.weights
-        m = spec.modalities.index(spec.word_modality)
-        return tuple(None if i == m else w for i, w in enumerate(spec.weights))
+        return tuple(None if i == spec.word_index else w for i, w in enumerate(spec.weights))
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         if self._staged is None:
@@ -173,26 +171,23 @@ class LowerConceptModule(Module):
         prior = inbox["prior"].data if "prior" in inbox else None
         weights = inbox["word_weights"].data if "word_weights" in inbox else None
         staged = self._staged
-        data = self._weighted(staged.data, weights)
         if staged.mode == "recognize":
+            data = self._weighted(staged.data, weights)
             if prior is None and all(block is None for block in data):
                 prior = np.ones((staged.n_docs, self.spec.n_categories))
-            posterior = self.model.transform(data, prior)
+            return {"posterior": self.model.transform(data, prior)}
+        if staged.mode == "learn":
+            self.model.partial_fit(self._weighted(staged.data, weights), prior)
+            staged.mode = "resample"
         else:
-            if staged.mode == "learn":
-                self.model.partial_fit(data, prior)
-                staged.mode = "resample"
-            else:
-                if weights is not None and self._applied_weights is not weights:
-                    m = self.spec.modalities.index(self.spec.word_modality)
-                    self.model.replace_modality(m, data[m])
-                self.model.resample(prior)
-            self._applied_weights = weights
-            posterior = _active_theta(self.model)
-        sent = {"posterior": posterior}
-        if "word_counts" in self.outputs:
-            m = self.spec.modalities.index(self.spec.word_modality)
-            sent["word_counts"] = self.model.feature_counts_[m].T
+            if weights is not None and self._applied_weights is not weights:
+                m = self.spec.word_index
+                self.model.replace_modality(m, self._weighted(staged.data, weights)[m])
+            self.model.resample(prior)
+        self._applied_weights = weights
+        sent = {"posterior": self.model.active_theta_}
+        if "word_counts" in self.outputs:  # P3C, for the BHMM's learning
+            sent["word_counts"] = self.model.modality_counts(self.spec.word_index).T
         return sent
 
 
@@ -224,11 +219,11 @@ class TopConceptModule(Module):
         elif self._mode == "learn":
             self.model.partial_fit(data)
             self._mode = "resample"
-            theta = _active_theta(self.model)
+            theta = self.model.active_theta_
         else:
             for m, block in enumerate(data):
                 self.model.replace_modality(m, block)
             self.model.resample()
-            theta = _active_theta(self.model)
+            theta = self.model.active_theta_
         self.last_theta_ = theta
         return {c: theta @ phi for c, phi in zip(self.concepts, self.model.phi_, strict=True)}

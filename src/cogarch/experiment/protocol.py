@@ -34,6 +34,7 @@ from cogarch.world.lexicon import LEXICON
 from cogarch.world.partner import parse, table2_sentences
 
 _CHECKPOINT = "Checkpoint"
+_EPISODE_LOG = "EpisodeLog"
 
 #: ``progress(event, **details)``: events ``episode`` (index, total), ``step``, ``phase`` (name).
 Progress = Callable[..., None]
@@ -143,7 +144,7 @@ def run_episode(
 
 def load_episode_log(path: str | Path) -> EpisodeLog:
     """The test episode a run saved in ``DIR/test_episode`` (observations and ground truth)."""
-    meta, arrays = load_directory(path, "EpisodeLog")
+    meta, arrays = load_directory(path, _EPISODE_LOG)
     try:
         return EpisodeLog.from_state(meta, arrays, "")
     except (KeyError, TypeError, ValueError) as exc:
@@ -310,6 +311,6 @@ class Experiment:
         for key, m in offline.items():
             m.save(self.out / key)
         meta, arrays = test_log.to_state("")
-        save_directory(self.out / "test_episode", "EpisodeLog", meta, arrays)
+        save_directory(self.out / "test_episode", _EPISODE_LOG, meta, arrays)
         write_atomically(self.out / "results.json", json.dumps(results, indent=1).encode())
         write_report(results, self.out)
