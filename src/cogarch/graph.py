@@ -21,9 +21,17 @@ from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from enum import StrEnum
 from functools import lru_cache
 
 import numpy as np
+
+class Phase(StrEnum):
+    """What a graph run does: learn new documents (Algorithm 1) or recognise (Appendix B)."""
+
+    LEARN = "learn"
+    RECOGNIZE = "recognize"
+
 
 #: The message kinds a port may declare.
 KINDS = frozenset({"categorical", "counts", "weights"})
