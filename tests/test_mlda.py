@@ -285,7 +285,7 @@ def test_partial_fit_improves_on_new_data() -> None:
     held_out = redraw(planted, 1, np.arange(30) % 3, (40, 15))
 
     def words_log_prob() -> float:
-        p = model.predict_modality([held_out.X[0], None], 1)
+        p = model.predict_modality(1, model.transform([held_out.X[0], None]))
         return float(np.mean((held_out.X[1] * np.log(p)).sum(axis=1) / held_out.X[1].sum(axis=1)))
 
     before = words_log_prob()
@@ -396,12 +396,12 @@ def test_missing_modality_is_predicted() -> None:
     """Appendix B step 5: P(w^m | observed) = Σ_k φ_mk θ_k — words from vision and back."""
     model, planted = fitted(1)
     test = redraw(planted, 4, np.arange(30) % 3, (40, 15))
-    words = model.predict_modality([test.X[0], None], 1)
+    words = model.predict_modality(1, model.transform([test.X[0], None]))
     assert words.shape == (30, 9)
     check_distribution(words)
     for row, k in zip(words.argmax(axis=1), test.labels, strict=True):
         assert row in set(planted.owned[1][k])
-    vision = model.predict_modality([None, test.X[1]], 0)
+    vision = model.predict_modality(0, model.transform([None, test.X[1]]))
     assert vision.shape == (30, 12)
     for row, k in zip(vision.argmax(axis=1), test.labels, strict=True):
         assert row in set(planted.owned[0][k])
@@ -522,7 +522,7 @@ def test_transform_rejects_bad_data(small_model) -> None:
     with pytest.raises(ValueError, match="modality 1 contains NaN"):
         model.transform([None, planted.X[1] * np.nan])
     with pytest.raises(ValueError, match="modality index 5 out of range"):
-        model.predict_modality(planted.X, 5)
+        model.predict_modality(5, model.transform(planted.X))
 
 
 def test_partial_fit_rejects_bad_data(small_model) -> None:

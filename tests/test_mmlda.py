@@ -206,7 +206,7 @@ def test_vision_alone_predicts_the_object_its_words_and_the_top_down_motion() ->
     # objects 2 and 3 occur with one motion only, so their motion is predicted from vision.
     unique = np.isin(test.object, [2, 3])
     assert accuracy(out["motion"][unique], maps["motion"], test.motion[unique]) >= 0.95
-    words = mmlda.predict_modality(vision, "object", "words")
+    words = mmlda.predict_modality("object", "words", out["object"])
     assert words.shape == (18, VOCABULARY)
     check_distribution(words)
     # The argmax word is one the object's documents use (its name, or a motion or reward word
@@ -340,7 +340,7 @@ def test_not_fitted_and_bad_parameters() -> None:
         model(0, n_top=0).fit(multilayer_corpus(0).data)
     mmlda, episode = fitted(0, n_rounds=1, n_iter=2, restarts=1)
     with pytest.raises(ValueError, match="concept 'object' has no modality 'motion'"):
-        mmlda.predict_modality({"vision": episode.data["vision"]}, "object", "motion")
+        mmlda.predict_modality("object", "motion", np.full((1, 4), 0.25))
 
 
 def test_concept_spec_validation() -> None:

@@ -69,7 +69,8 @@ def test_mlda_round_trip_gives_identical_predictions(tmp_path: Path) -> None:
     # Both carry the same generator state, so they continue the same random stream.
     np.testing.assert_array_equal(loaded.transform(X), model.transform(X))
     np.testing.assert_array_equal(
-        loaded.predict_modality([X[0], None], 1), model.predict_modality([X[0], None], 1)
+        loaded.predict_modality(1, loaded.transform([X[0], None])),
+        model.predict_modality(1, model.transform([X[0], None])),
     )
     assert leftovers(tmp_path) == []
 
@@ -331,7 +332,7 @@ def test_mmlda_damage(tmp_path: Path) -> None:
             MultilayerMLDA.load(path)
     model.save(path)
     edit_meta(path, lambda meta: meta["concepts"][2].__setitem__("n_categories", 5))
-    with pytest.raises(ValueError, match="the saved MLDAs do not match the concepts"):
+    with pytest.raises(ValueError, match="the saved models do not match the concepts"):
         MultilayerMLDA.load(path)
     model.save(path)
     data = (path / "top" / "arrays.npz").read_bytes()

@@ -42,7 +42,7 @@ def test_n_init_finds_the_planted_categories_where_single_chains_fail() -> None:
     X = [np.eye(4)[labels], words]
 
     def accuracy(n_init: int, seed: int) -> float:
-        model = MLDA(4, [100.0, 100.0], n_iter=20, n_init=n_init, random_state=seed).fit(X)
+        model = MLDA(4, weights=[100.0, 100.0], n_iter=20, n_init=n_init, random_state=seed).fit(X)
         return matched_accuracy(labels, model.theta_.argmax(axis=1))
 
     assert min(accuracy(1, s) for s in range(10)) < 0.9  # some single chain gets stuck
@@ -77,7 +77,7 @@ def test_retained_mass_rounding(rows: list[list[int]], weight: float, seed: int)
 
 def _module(retain: bool) -> LowerConceptModule:
     spec = ConceptSpec(2, ("motion", "words"), (20.0, 10.0), "words", retain)
-    return LowerConceptModule("motion", spec, MLDA(2, LowerConceptModule.mlda_weights(spec)), 3)
+    return LowerConceptModule("motion", spec, MLDA(2, weights=spec.model_weights), 3)
 
 
 def test_retained_word_mass_keeps_the_share_the_weights_keep() -> None:
@@ -100,9 +100,9 @@ def test_a_sentence_without_concept_words_gives_no_tokens() -> None:
 
 def test_mlda_weights_leave_prescaled_words_alone() -> None:
     spec = ConceptSpec(2, ("motion", "words"), (20.0, 10.0), "words", True)
-    assert LowerConceptModule.mlda_weights(spec) == (20.0, None)
+    assert spec.model_weights == (20.0, None)
     author = ConceptSpec(2, ("motion", "words"), (20.0, 10.0), "words", False)
-    assert LowerConceptModule.mlda_weights(author) == (20.0, 10.0)
+    assert author.model_weights == (20.0, 10.0)
     with pytest.raises(ValueError, match="retain_word_mass"):
         ConceptSpec(2, ("motion", "words"), None, "words", True)
 

@@ -10,20 +10,22 @@ describe (D), and learns online, episode by episode, with Algorithm 1.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from cogarch.concepts import ConceptSpec, MultilayerMLDA
-from cogarch.decision import choose_object, motion_distribution
+from cogarch.agent_config import AgentConfig
+from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA
+from cogarch.errors import InputError, ModelFileError, NotFittedError
 from cogarch.experience import Episode
-from cogarch.language import BHMM, Description, Language, Understanding, Vocabulary
-from cogarch.language import describe as describe_sentences
-from cogarch.language import understand as understand_sentences
-from cogarch.names import MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.inference import Description, Understanding, choose_object, motion_distribution
+from cogarch.inference import describe as describe_sentences
+from cogarch.inference import understand as understand_sentences
+from cogarch.inference.understand import sentence_posteriors
+from cogarch.language import BHMM, Language, Vocabulary
+from cogarch.names import MOTIONS, TOP
 from cogarch.persistence import (
     as_generator,
     generator_from_state,
@@ -33,93 +35,24 @@ from cogarch.persistence import (
 )
 from cogarch.policy import Reinforce
 
+__all__ = ["AgentConfig", "IntegratedModel"]
+
 _KIND = "IntegratedModel"
 
 
-@dataclass(frozen=True)
-class AgentConfig:
-    """Hyperparameters of the whole architecture (paper-notes §5.6; defaults are the paper's).
-
-    ``lower_weight``, ``word_weight`` and ``top_weight`` are the token masses ω of the lower
-    sensors, of the words and of the top's inputs. paper-notes §2 reports 1000 in the author's
-    configuration files and 50 or 100 in other scripts of his; we take ω = 100 for the sensors
-    and 50 for the words (measured on the simulated run, see docs/tuning.md): with 1000 tokens a
-    document is so sticky that Gibbs rarely leaves a bad mode, and with words as heavy as the
-    sensor the motion and reward concepts split by sentence template instead of by motion.
-    ``language=False`` builds the paper's model 2 (no BHMM: ``w^{wC} = w^w``). ``n_init`` is
-    the number of chains each MLDA runs when it starts from scratch, keeping the most probable
-    (:class:`~cogarch.concepts.MLDA`; 1 = the paper). The REINFORCE step η is unknown in the
-    paper; with Eq. 6's sum over every transition of the episodes so far, η = 1 makes the reward
-    rise within the 10 episodes, 0.1 barely moves it and 2 is unstable (docs/tuning.md).
-    """
-
-    n_object: int = 4
-    n_motion: int = 4
-    n_reward: int = 3
-    n_top: int = 24
-    n_bhmm_states: int = 24
-    n_iter: int = 100
-    n_recognition_iter: int = 20
-    n_rounds: int = 5
-    n_recognition_rounds: int = 2
-    bhmm_iter: int = 100
-    alpha: float = 1.0
-    beta: float = 1.0
-    lower_weight: float = 100.0
-    word_weight: float = 50.0
-    top_weight: float = 100.0
-    learning_rate: float = 1.0
-    mi_threshold: float = 0.008
-    n_init: int = 4
-    retain_word_mass: bool = False
-    language: bool = True
-
-    def __post_init__(self) -> None:
-        """Check every field: counts positive ``int``, reals positive and finite, switches ``bool``.
-
-        A wrong value or type (from a JSON file or a caller) is a ``ValueError`` naming the
-        field here, not a failure deep inside a sampler.
-        """
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.type == "bool" and not isinstance(value, bool | np.bool_):
-                raise ValueError(f"{f.name} must be true or false, got {value!r}")
-            if f.type not in ("int", "float"):
-                continue
-            kinds = (int, np.integer) if f.type == "int" else (int, float, np.integer, np.floating)
-            if (
-                isinstance(value, bool | np.bool_)
-                or not isinstance(value, kinds)
-                or not (np.isfinite(value) and value > 0)
-            ):
-                kind = "integer" if f.type == "int" else "finite number"
-                raise ValueError(f"{f.name} must be a positive {kind}, got {value!r}")
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> AgentConfig:
-        """Build from a mapping; unknown keys are a ``ValueError`` naming them."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ValueError(f"unknown configuration keys {unknown}; known: {sorted(known)}")
-        return cls(**data)
-
-    def concepts(self) -> dict[str, ConceptSpec]:
-        """The lower concepts: each its sensor modality plus the words (Fig. 4A)."""
-        w, keep = (self.lower_weight, self.word_weight), self.retain_word_mass
-        return {
-            "object": ConceptSpec(self.n_object, ("vision", "words"), w, "words", keep),
-            "motion": ConceptSpec(self.n_motion, ("motion", "words"), w, "words", keep),
-            "reward": ConceptSpec(self.n_reward, ("reward", "words"), w, "words", keep),
-        }
-
-
-def _observations(episode: Episode, words: np.ndarray) -> dict[str, np.ndarray]:
+def concept_specs(config: AgentConfig) -> dict[str, ConceptSpec]:
+    """The lower concepts of a configuration as the mMLDA's specs (Fig. 4A)."""
+    keep = config.language.retain_word_mass
     return {
-        "vision": episode.vision,
-        "motion": episode.motion_onehot,
-        "reward": episode.reward_onehot,
-        "words": words,
+        name: ConceptSpec(
+            c.n_categories,
+            tuple(c.modalities),
+            tuple(c.modalities.values()),
+            c.word_modality,
+            keep and c.word_modality is not None,
+            c.model,
+        )
+        for name, c in config.concepts.items()
     }
 
 
@@ -132,10 +65,14 @@ class IntegratedModel:
         The words the robot's speech recogniser can output (the size of the word modality).
         Words outside it are left out with a warning.
     config:
-        :class:`AgentConfig`; ``config.language=False`` is model 2.
+        :class:`~cogarch.agent_config.AgentConfig`: the concepts and every module's settings;
+        ``config.language.enabled = False`` is the paper's model 2.
     random_state:
         Seed or generator; every module gets its own stream spawned from it, so a saved model
         continues exactly where it stopped.
+    lower_factory, top_factory:
+        Optional factories of the concept models (:class:`~cogarch.concepts.MultilayerMLDA`);
+        by default each concept's configured ``model`` is looked up in the registry.
     """
 
     def __init__(
@@ -143,28 +80,73 @@ class IntegratedModel:
         vocabulary: Vocabulary | Sequence[str],
         config: AgentConfig | None = None,
         random_state: int | np.random.Generator | None = None,
+        *,
+        lower_factory: ConceptFactory | None = None,
+        top_factory: ConceptFactory | None = None,
     ) -> None:
         self.config = AgentConfig() if config is None else config
         self.vocabulary = (
             vocabulary if isinstance(vocabulary, Vocabulary) else Vocabulary(vocabulary)
         )
         self.random_state = random_state
+        self.lower_factory = lower_factory
+        self.top_factory = top_factory
         self._reset(as_generator(random_state))
 
     def _reset(self, rng: np.random.Generator) -> None:
         c = self.config
         concepts_rng, bhmm_rng, policy_rng, self._rng = rng.spawn(4)
+        s = c.sampler
         self.concepts_ = MultilayerMLDA(
-            c.concepts(), c.n_top, c.top_weight, c.n_rounds, c.n_iter, c.n_recognition_iter,
-            c.n_recognition_rounds, c.alpha, c.beta, concepts_rng, n_init=c.n_init,
-        )  # fmt: skip
-        bhmm = (
-            BHMM(c.n_bhmm_states, n_iter=c.bhmm_iter, random_state=bhmm_rng) if c.language else None
+            concept_specs(c),
+            n_top=c.top.n_categories,
+            top_weight=c.top.weight,
+            n_rounds=s.n_rounds,
+            n_iter=s.n_iter,
+            n_recognition_iter=s.n_recognition_iter,
+            n_recognition_rounds=s.n_recognition_rounds,
+            alpha=s.alpha,
+            beta=s.beta,
+            random_state=concepts_rng,
+            n_init=s.n_init,
+            top_model=c.top.model,
+            lower_factory=self.lower_factory,
+            top_factory=self.top_factory,
         )
-        self.language_ = Language(self.vocabulary, bhmm, threshold=c.mi_threshold)
-        self.policy_ = Reinforce(c.n_top, c.learning_rate, random_state=policy_rng)
+        self.language_ = self._language(bhmm_rng)
+        self.policy_ = Reinforce(
+            c.top.n_categories,
+            learning_rate=c.policy.learning_rate,
+            init_scale=c.policy.init_scale,
+            random_state=policy_rng,
+        )
         self.episodes_: list[Episode] = []
-        self.object_names_: tuple[str, ...] | None = None
+        self.category_names_: dict[str, tuple[str, ...]] = {}
+
+    def _language(self, rng: np.random.Generator) -> Language:
+        """The language module: a BHMM over the concepts that hold words, or none (model 2)."""
+        c, lang = self.config, self.config.language
+        with_words = tuple(n for n, spec in c.concepts.items() if spec.word_modality is not None)
+        bhmm = None
+        if lang.enabled and with_words:
+            bhmm = BHMM(
+                n_states=lang.n_states,
+                gamma=lang.gamma,
+                delta=lang.delta,
+                n_iter=lang.n_iter,
+                n_type_moves=lang.n_type_moves,
+                concepts=with_words,
+                random_state=rng,
+            )
+        return Language(
+            self.vocabulary,
+            bhmm=bhmm,
+            threshold=lang.mi_threshold,
+            weighting=lang.weighting,
+            epsilon=lang.epsilon,
+            link_threshold=lang.link_threshold,
+            modality=lang.word_modality,
+        )
 
     # ------------------------------------------------------------------ learning
     @property
@@ -172,17 +154,38 @@ class IntegratedModel:
         """Whether at least one episode has been learnt."""
         return bool(self.episodes_)
 
+    def _observations(self, episode: Episode, words: np.ndarray | None) -> dict[str, np.ndarray]:
+        """The episode's rows of every modality the concepts read (the words from speech)."""
+        config = self.config
+        missing = [m for m in config.sensor_modalities() if m not in episode.observations]
+        if missing:
+            raise InputError(
+                f"the episode has no {', '.join(map(repr, missing))} observations; it records "
+                f"{', '.join(episode.modalities)}"
+            )
+        data = {m: episode.observations[m] for m in config.sensor_modalities()}
+        if config.word_modality is not None and words is not None:
+            data[config.word_modality] = words
+        return data
+
+    def _words(self, episode: Episode, learn: bool) -> np.ndarray | None:
+        if self.config.word_modality is None:
+            return None
+        if learn:
+            return self.language_.learn(episode.utterances)
+        return self.language_.encode(episode.utterances)[0]
+
     def learn_episode(self, episode: Episode) -> IntegratedModel:
         """Algorithm 1 on one episode with the paper's online rule, then the policy update.
 
-        The mMLDA keeps the assignments of earlier episodes fixed and samples this episode's
-        data; the BHMM is re-learnt on every utterance heard; REINFORCE then takes one step on
-        the transitions of all episodes so far (Eqs. 6–7).
+        Every concept model keeps the assignments of earlier episodes fixed and samples this
+        episode's data; REINFORCE then takes one step on the transitions of all episodes so far
+        (Eqs. 6–7), when the episode records rewards.
         """
         if not self.episodes_:
             return self.fit([episode])
-        words = self.language_.learn(episode.utterances)
-        self.concepts_.partial_fit(_observations(episode, words), self._couplings())
+        data = self._observations(episode, self._words(episode, learn=True))
+        self.concepts_.partial_fit(data, self._couplings())
         self.episodes_.append(episode)
         self._update_policy()
         return self
@@ -191,28 +194,33 @@ class IntegratedModel:
         """Learning from scratch on every step of ``episodes`` at once (the evaluation models)."""
         self._reset(self._rng)
         everything = Episode.concatenate(episodes)
-        words = self.language_.learn(everything.utterances)
-        self.concepts_.fit(_observations(everything, words), self._couplings())
+        data = self._observations(everything, self._words(everything, learn=True))
+        self.concepts_.fit(data, self._couplings())
         self.episodes_ = list(episodes)
         self._update_policy()
         return self
 
     def _couplings(self) -> list[Language]:
-        return [self.language_]
+        return [self.language_] if self.config.word_modality is not None else []
 
     def _update_policy(self) -> None:
         """P5 then Eqs. 6–7: ``ẑ_t`` of every step learnt so far, transitions within episodes."""
-        theta = self.concepts_.top_.theta_
+        if any(e.reward is None for e in self.episodes_):
+            return  # recorded data without rewards: nothing to reinforce
+        theta = self.concepts_.posteriors()[TOP]
         states, nexts, rewards = [], [], []
         start = 0
         for episode in self.episodes_:
             stop = start + len(episode)
             states.append(theta[start : stop - 1])
             nexts.append(theta[start + 1 : stop])
+            assert episode.reward is not None
             rewards.append(episode.reward[1:])
             start = stop
         if start != theta.shape[0]:
-            raise ValueError(f"{start} steps recorded but the top MLDA holds {theta.shape[0]}")
+            raise ModelFileError(
+                f"{start} steps recorded but the top concept holds {theta.shape[0]}"
+            )
         if sum(len(r) for r in rewards):
             self.policy_.update(
                 np.concatenate(states), np.concatenate(nexts), np.concatenate(rewards)
@@ -220,22 +228,48 @@ class IntegratedModel:
 
     # ------------------------------------------------------------------ Fig. 5A / 5B
     def categorize(self, episode: Episode) -> dict[str, np.ndarray]:
-        """Posteriors of every concept and the top for each step of ``episode`` (Fig. 5A)."""
+        """Posteriors of every concept and the top for each step of ``episode`` (Fig. 5A).
+
+        Modalities the episode lacks are left out (recognition from the others)."""
         self._check_fitted()
-        words, _ = self.language_.encode(episode.utterances)
-        return self.concepts_.transform(_observations(episode, words), self._couplings())
+        words = self._words(episode, learn=False)
+        data = {m: episode.observations[m] for m in self.config.sensor_modalities()
+                if m in episode.observations}  # fmt: skip
+        if self.config.word_modality is not None:
+            data[self.config.word_modality] = words
+        return self.concepts_.transform(data, self._couplings())
+
+    def learnt_posteriors(self) -> dict[str, np.ndarray]:
+        """``P(z | step)`` of every step learnt, per lower concept and for the top."""
+        self._check_fitted()
+        return self.concepts_.posteriors()
+
+    def predict_modalities(self, episode: Episode) -> dict[str, np.ndarray]:
+        """``P(w^m | observed)`` of every modality of the concepts, for each step of ``episode``.
+
+        A modality read by several concepts (the words) is predicted by the mean of their
+        predictions.
+        """
+        posterior = self.categorize(episode)
+        sums: dict[str, list[np.ndarray]] = {}
+        for concept, spec in self.concepts_.concept_specs_.items():
+            for modality in spec.modalities:
+                p = self.concepts_.predict_modality(concept, modality, posterior[concept])
+                sums.setdefault(modality, []).append(p)
+        return {m: np.mean(ps, axis=0) for m, ps in sums.items()}
 
     def state(
-        self, vision: np.ndarray, motion: int, reward: float, utterances: Sequence[str] = ()
+        self, observation: Mapping[str, np.ndarray], utterances: Sequence[str] = ()
     ) -> np.ndarray:
         """``ẑ_t`` (Eq. 3): the top-concept posterior of one step's observations."""
-        step = Episode(np.asarray(vision)[None, :], [motion], [reward], [tuple(utterances)])
-        return self.categorize(step)["top"][0]
+        rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
+        return self.categorize(Episode(rows, [tuple(utterances)]))[TOP][0]
 
     def next_concept(self, state: np.ndarray | None) -> np.ndarray:
         """``z̄_{t+1} = π(· | ẑ_t)`` (Eq. 4); uniform at an episode's first step (no ``ẑ_0``)."""
+        k = self.config.top.n_categories
         if state is None or not self.is_fitted:
-            return np.full(self.config.n_top, 1.0 / self.config.n_top)
+            return np.full(k, 1.0 / k)
         return self.policy_.policy(state)
 
     def act(
@@ -245,59 +279,83 @@ class IntegratedModel:
 
         Holding: the motion is sampled from Eq. 1. Not holding: the object is chosen by Eq. 2
         and picked up. Before anything is learnt, and from a uniform ``z̄``, the object is
-        chosen at random (paper-notes §4).
+        chosen at random (the robot has no preference yet).
         """
+        action = self.config.action
         if holding:
             if not self.is_fitted:
                 return 0, int(self._rng.integers(len(MOTIONS)))
-            p = motion_distribution(self.concepts_, z_bar)
-            return 0, int(self._rng.choice(len(MOTIONS), p=p))
+            p = motion_distribution(self.concepts_, z_bar, action)
+            return 0, int(self._rng.choice(len(p), p=p))
         if candidates is None or len(candidates) == 0:
-            raise ValueError("not holding and no candidate object on the desk")
+            raise InputError("not holding and no candidate object on the desk")
         uniform = np.allclose(z_bar, z_bar[0])
         if not self.is_fitted or uniform:
             return int(self._rng.integers(len(candidates))), MOTIONS.index("pick_up")
-        index, _ = choose_object(self.concepts_, z_bar, candidates)
+        index, _ = choose_object(self.concepts_, z_bar, candidates, action)
         return index, MOTIONS.index("pick_up")
 
     # ------------------------------------------------------------------ Fig. 5C / 5D
     def understand(self, sentences: str | Sequence[str]) -> list[Understanding]:
-        """Fig. 5C: object category, motion and reward sign meant by each sentence."""
+        """Fig. 5C: what each sentence means for every lower concept."""
         self._check_fitted()
         batch = [sentences] if isinstance(sentences, str) else list(sentences)
-        return understand_sentences(self.concepts_, self.language_, batch, self.object_names_)
+        return understand_sentences(
+            self.concepts_, self.language_, batch, self.category_names_, self.config.labels
+        )
 
-    def describe(self, vision: np.ndarray, motion: int, reward: float) -> Description:
-        """Fig. 5D: the robot's sentence about one observation (object, motion, reward)."""
+    def sentence_posteriors(self, sentences: Sequence[str]) -> dict[str, np.ndarray]:
+        """Every concept's posterior from the words of each sentence alone (Fig. 13's ``z*``)."""
         self._check_fitted()
-        sign = np.eye(len(REWARD_SIGNS))[REWARD_SIGNS.index(reward_sign(reward))]
-        observation = {
-            "vision": np.asarray(vision)[None, :],
-            "motion": np.eye(len(MOTIONS))[[motion]],
-            "reward": sign[None, :],
-        }
+        return sentence_posteriors(self.concepts_, self.language_, list(sentences))[0]
+
+    def describe(self, observation: Mapping[str, np.ndarray]) -> Description:
+        """Fig. 5D: the robot's sentence about one observation (a row per sensor modality)."""
+        self._check_fitted()
+        rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
+        g = self.config.generation
         return describe_sentences(
-            self.concepts_, self.language_, observation, random_state=self._rng
+            self.concepts_,
+            self.language_,
+            rows,
+            n_best=g.n_best,
+            n_samples=g.n_samples,
+            n_draws=g.n_draws,
+            max_length=g.max_length,
+            random_state=self._rng,
         )[0]
 
-    def name_objects(self, names: Sequence[str]) -> None:
-        """Name the object categories (for reports; the robot itself never needs names)."""
-        if len(names) != self.config.n_object:
-            raise ValueError(f"{len(names)} names for {self.config.n_object} object categories")
-        self.object_names_ = tuple(names)
+    def name_categories(self, concept: str, names: Sequence[str]) -> None:
+        """Name a concept's categories (for reports; the robot itself never needs names)."""
+        if concept not in self.config.concepts:
+            raise InputError(f"unknown concept {concept!r}")
+        k = self.config.concepts[concept].n_categories
+        if len(names) != k:
+            raise InputError(f"{len(names)} names for the {k} categories of {concept!r}")
+        self.category_names_[concept] = tuple(names)
+
+    @property
+    def log_likelihood_(self) -> dict[str, list[float]]:
+        """Per sweep, the log joint of every concept model and the BHMM's (Fig. 11)."""
+        out = self.concepts_.log_likelihood_
+        if self.language_.bhmm is not None:
+            out["bhmm"] = list(self.language_.log_likelihood_)
+        return out
 
     def _check_fitted(self) -> None:
         if not self.is_fitted:
-            raise ValueError("the model has learnt nothing yet; call learn_episode or fit first")
+            raise NotFittedError(
+                "the model has learnt nothing yet; call learn_episode or fit first"
+            )
 
     # ------------------------------------------------------------------ persistence
     def save(self, path: str | os.PathLike[str]) -> None:
         """Save as a model directory: ``model.json`` + concepts/, language/, policy/."""
         self._check_fitted()
         meta: dict[str, Any] = {
-            "config": asdict(self.config),
+            "config": self.config.to_dict(),
             "vocabulary": self.vocabulary.to_dict(),
-            "object_names": None if self.object_names_ is None else list(self.object_names_),
+            "category_names": {c: list(n) for c, n in self.category_names_.items()},
             "rng": generator_state(self._rng),
             "episodes": [e.to_state()[0] for e in self.episodes_],
         }
@@ -314,30 +372,34 @@ class IntegratedModel:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> IntegratedModel:
-        """Load a model saved by :meth:`save` (``ValueError`` for a corrupt or foreign one)."""
+        """Load a model saved by :meth:`save` (ModelFileError for a corrupt or foreign one)."""
         meta, arrays = load_directory(path, _KIND)
         root = Path(path)
         try:
             config = AgentConfig.from_dict(meta["config"])
             model = cls(Vocabulary.from_dict(meta["vocabulary"]), config)
             model._rng = generator_from_state(meta["rng"])
-            names = meta["object_names"]
-            model.object_names_ = None if names is None else tuple(names)
+            model.category_names_ = {c: tuple(n) for c, n in meta["category_names"].items()}
             model.episodes_ = [
                 Episode.from_state(
-                    state, {k: arrays[f"episode{i}_{k}"] for k in ("vision", "motion", "reward")}
-                )
+                    state,
+                    {
+                        k[len(f"episode{i}_") :]: v
+                        for k, v in arrays.items()
+                        if k.startswith(f"episode{i}_")
+                    },
+                )  # fmt: skip
                 for i, state in enumerate(meta["episodes"])
             ]
-        except (KeyError, TypeError) as exc:
-            raise ValueError(f"{path}: corrupt IntegratedModel ({exc!r})") from exc
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ModelFileError(f"{path}: corrupt IntegratedModel ({exc})") from exc
         model.concepts_ = MultilayerMLDA.load(root / "concepts")
         model.language_ = Language.load(root / "language")
         model.vocabulary = model.language_.vocabulary
         model.policy_ = Reinforce.load(root / "policy")
         steps = sum(len(e) for e in model.episodes_)
         if steps != model.concepts_.top_.n_docs_:
-            raise ValueError(
+            raise ModelFileError(
                 f"{path}: corrupt IntegratedModel ({steps} steps recorded, the concepts learnt "
                 f"{model.concepts_.top_.n_docs_})"
             )

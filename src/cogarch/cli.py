@@ -115,7 +115,6 @@ def understand(
     sentence: Annotated[str, typer.Argument(help="romanized or kana/kanji Japanese")],
 ) -> None:
     """Print what a sentence means to the robot, as one JSON object (Fig. 5C)."""
-    from cogarch.experiment.evaluate import label_probabilities
     from cogarch.language import tokenize
 
     model = _load_model(run_dir)
@@ -126,20 +125,9 @@ def understand(
         (result,) = model.understand(" ".join(words))
     except (ValueError, ImportError) as exc:
         _fail(str(exc).splitlines()[0])
-    out = {
-        "object": result.object.label,
-        "motion": result.motion.label,
-        "reward": result.reward.label,
-        "probabilities": {
-            name: label_probabilities(p)  # two categories may share a name: summed
-            for name, p in (
-                ("object", result.object),
-                ("motion", result.motion),
-                ("reward", result.reward),
-            )
-        },
-        "unknown_words": list(result.unknown_words),
-    }
+    out: dict = {concept: p.label for concept, p in result.concepts.items()}
+    out["probabilities"] = {concept: p.by_label() for concept, p in result.concepts.items()}
+    out["unknown_words"] = list(result.unknown_words)
     typer.echo(json.dumps(out))
 
 
@@ -161,19 +149,22 @@ def describe(
     model = _load_model(run_dir)
     _import_world()
     from cogarch.experiment.protocol import make_world
+    from cogarch.world.sensors import StepFacts
 
     config = _run_config(run_dir)
-    env = make_world(config.seed)
-    try:
-        vision = env.observe_object(object_id)
-    finally:
-        env.close()
+    env = make_world(config.seed, model.config)
     # The partner's reward for this motion: pick-up from the desk, the other motions on the held
     # toy; clean-up as the end of the rewarded cycle (after the right motion).
     category = ids[object_id].category
     done = (RIGHT_MOTION[category],) if motion == "clean_up" else ()
-    reward = reward_for(category, motion, motion != "pick_up", done)
-    description = model.describe(vision, MOTIONS.index(motion), float(reward))
+    was_holding = motion != "pick_up"
+    reward = float(reward_for(category, motion, was_holding, done))
+    try:
+        features = env.observe_object(object_id)
+        observation = env.sense(StepFacts(object_id, motion, reward, features, was_holding))
+    finally:
+        env.close()
+    description = model.describe(observation)
     typer.echo(description.sentence)
 
 

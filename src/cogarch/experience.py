@@ -1,85 +1,101 @@
-"""What the robot records in an episode, and how it becomes the modalities of the mMLDA.
+"""What the robot records in an episode: observations keyed by modality, speech and rewards.
 
-One step t gives (paper-notes §2, §5.3): ``w^O_t`` the visual features of the object handled,
-``w^M_t`` the motion done (one-hot of 4), ``R_t`` the reward (its sign one-hot of 3 is
-``w^R_t``), and what the partner said (0–2 utterances, a bag of words ``w^w_t`` and word
-sequences for the BHMM). Ground truth is *not* part of an episode: the robot never sees it.
+One step t gives one row of every sensor modality (in the paper's experiment, §4.1: ``w^O_t``
+the visual features of the object handled, ``w^M_t`` the motion done, ``w^R_t`` the sign of the
+reward), what the partner said (zero or more utterances, which the language module turns into
+the word modality) and the scalar reward ``R_t`` that REINFORCE learns from (Eq. 6; absent for
+recorded data without rewards). Ground truth is *not* part of an episode: the robot never sees
+it.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from cogarch.names import MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.errors import DataError
+
+__all__ = ["Episode"]
 
 
 @dataclass
 class Episode:
-    """The robot's record of consecutive steps."""
+    """The robot's record of consecutive steps.
 
-    vision: np.ndarray
-    motion: np.ndarray
-    reward: np.ndarray
+    ``observations`` maps a modality name to its ``(n_steps, dim)`` non-negative rows;
+    ``utterances`` holds the utterances heard at each step; ``reward`` the scalar reward of each
+    step, or ``None``.
+    """
+
+    observations: dict[str, np.ndarray]
     utterances: list[tuple[str, ...]] = field(default_factory=list)
+    reward: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        self.vision = np.asarray(self.vision)
-        self.motion = np.asarray(self.motion, dtype=np.int64)
-        self.reward = np.asarray(self.reward, dtype=np.float64)
-        n = self.vision.shape[0] if self.vision.ndim == 2 else -1
-        if n < 1:
-            raise ValueError(
-                f"vision must be a non-empty (n_steps, dim) array, got {self.vision.shape}"
-            )
-        if not np.all(np.isfinite(self.vision)) or np.any(self.vision < 0):
-            raise ValueError("vision features must be finite and non-negative")
-        if self.motion.shape != (n,) or np.any((self.motion < 0) | (self.motion >= len(MOTIONS))):
-            raise ValueError(f"motion must be {n} indices in 0..{len(MOTIONS) - 1}")
-        if self.reward.shape != (n,) or not np.all(np.isfinite(self.reward)):
-            raise ValueError(f"reward must be {n} finite numbers")
+        if not isinstance(self.observations, Mapping) or not self.observations:
+            raise DataError("an episode needs at least one modality of observations")
+        rows = {}
+        for name, block in self.observations.items():
+            arr = np.asarray(block, dtype=np.float64)
+            if arr.ndim != 2 or arr.shape[0] < 1:
+                raise DataError(f"modality {name!r} must be a non-empty (n_steps, dim) array")
+            if not np.all(np.isfinite(arr)) or np.any(arr < 0):
+                raise DataError(f"modality {name!r} must be finite and non-negative")
+            rows[str(name)] = arr
+        sizes = {name: a.shape[0] for name, a in rows.items()}
+        if len(set(sizes.values())) != 1:
+            raise DataError(f"modalities disagree in their number of steps: {sizes}")
+        self.observations = rows
+        n = len(self)
+        if not self.utterances:
+            self.utterances = [()] * n
         if len(self.utterances) != n:
-            raise ValueError(f"utterances must list {n} steps, got {len(self.utterances)}")
+            raise DataError(f"utterances must list {n} steps, got {len(self.utterances)}")
         self.utterances = [tuple(str(u) for u in step) for step in self.utterances]
+        if self.reward is not None:
+            self.reward = np.asarray(self.reward, dtype=np.float64)
+            if self.reward.shape != (n,) or not np.all(np.isfinite(self.reward)):
+                raise DataError(f"reward must be {n} finite numbers")
 
     def __len__(self) -> int:
-        return int(self.vision.shape[0])
+        return int(next(iter(self.observations.values())).shape[0])
 
     @property
-    def motion_onehot(self) -> np.ndarray:
-        """``w^M``, shape ``(n, 4)``."""
-        return np.eye(len(MOTIONS))[self.motion]
-
-    @property
-    def reward_onehot(self) -> np.ndarray:
-        """``w^R``: the reward's sign (r < 0, r = 0, r > 0) one-hot, shape ``(n, 3)``."""
-        index = [REWARD_SIGNS.index(reward_sign(r)) for r in self.reward]
-        return np.eye(len(REWARD_SIGNS))[index]
+    def modalities(self) -> tuple[str, ...]:
+        """The modalities recorded."""
+        return tuple(self.observations)
 
     @staticmethod
     def concatenate(episodes: Sequence[Episode]) -> Episode:
         """All steps of ``episodes`` as one episode (for offline learning)."""
         if not episodes:
-            raise ValueError("no episodes to concatenate")
+            raise DataError("no episodes to concatenate")
+        names = episodes[0].modalities
+        if any(e.modalities != names for e in episodes):
+            raise DataError("episodes disagree in their modalities")
+        with_reward = [e.reward is not None for e in episodes]
         return Episode(
-            np.concatenate([e.vision for e in episodes]),
-            np.concatenate([e.motion for e in episodes]),
-            np.concatenate([e.reward for e in episodes]),
+            {m: np.concatenate([e.observations[m] for e in episodes]) for m in names},
             [u for e in episodes for u in e.utterances],
+            np.concatenate([e.reward for e in episodes]) if all(with_reward) else None,
         )
 
     def to_state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         """JSON part and arrays part, for checkpoints."""
-        return {"utterances": [list(u) for u in self.utterances]}, {
-            "vision": self.vision,
-            "motion": self.motion,
-            "reward": self.reward,
+        arrays = {f"obs_{m}": block for m, block in self.observations.items()}
+        if self.reward is not None:
+            arrays["reward"] = self.reward
+        meta = {
+            "utterances": [list(u) for u in self.utterances],
+            "modalities": list(self.modalities),
         }
+        return meta, arrays
 
     @classmethod
-    def from_state(cls, meta: dict[str, Any], arrays: dict[str, np.ndarray]) -> Episode:
+    def from_state(cls, meta: dict[str, Any], arrays: Mapping[str, np.ndarray]) -> Episode:
         """Inverse of :meth:`to_state`."""
-        return cls(arrays["vision"], arrays["motion"], arrays["reward"], meta["utterances"])
+        observations = {m: arrays[f"obs_{m}"] for m in meta["modalities"]}
+        return cls(observations, meta["utterances"], arrays.get("reward"))

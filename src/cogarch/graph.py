@@ -26,6 +26,7 @@ from functools import lru_cache
 
 import numpy as np
 
+
 class Phase(StrEnum):
     """What a graph run does: learn new documents (Algorithm 1) or recognise (Appendix B)."""
 

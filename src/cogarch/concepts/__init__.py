@@ -1,15 +1,33 @@
-"""Concept formation: multimodal LDA and the multilayer mMLDA (paper-notes §3.1–3.3)."""
+"""Concept formation: multimodal LDA, the multilayer mMLDA, and the concept-model protocol.
 
+Paper §3.1–3.3: MLDA (Nakamura et al. 2009) per concept and the mMLDA's Eqs. 8–10.
+"""
+
+from cogarch.concepts.base import (
+    ConceptFactory,
+    ConceptModel,
+    ConceptSpec,
+    SamplerSettings,
+    concept_model_class,
+    register_concept_model,
+    registered_concept_models,
+)
 from cogarch.concepts.mlda import MLDA
 from cogarch.concepts.mmlda import DEFAULT_CONCEPTS, Coupling, MultilayerMLDA
-from cogarch.concepts.modules import ConceptSpec, LowerConceptModule, TopConceptModule
+from cogarch.concepts.modules import LowerConceptModule, TopConceptModule
 
 __all__ = [
     "DEFAULT_CONCEPTS",
     "MLDA",
+    "ConceptFactory",
+    "ConceptModel",
     "ConceptSpec",
     "Coupling",
     "LowerConceptModule",
     "MultilayerMLDA",
+    "SamplerSettings",
     "TopConceptModule",
+    "concept_model_class",
+    "register_concept_model",
+    "registered_concept_models",
 ]

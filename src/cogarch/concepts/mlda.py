@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 
 from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint
+from cogarch.concepts.base import SamplerSettings, register_concept_model
 from cogarch.concepts.tokens import Tokens, check_histograms, scale_counts, tokenize
+from cogarch.errors import InputError, ModelFileError, NotFittedError
 from cogarch.persistence import (
     as_generator,
     generator_from_state,
@@ -37,6 +39,7 @@ def _kernel_seed(rng: np.random.Generator) -> np.ndarray:
     return rng.integers(1, np.iinfo(np.uint64).max, size=4, dtype=np.uint64, endpoint=True)
 
 
+@register_concept_model("mlda")
 class MLDA:
     """Multimodal LDA (paper-notes §3.1) with the Eq. 10 prior message and online learning.
 
@@ -66,7 +69,8 @@ class MLDA:
     def __init__(
         self,
         n_categories: int,
-        weights: Sequence[float] | None = None,
+        *,
+        weights: Sequence[float | None] | None = None,
         alpha: float = 1.0,
         beta: float | Sequence[float] = 1.0,
         n_iter: int = 100,
@@ -83,29 +87,49 @@ class MLDA:
         self.n_recognition_iter = n_recognition_iter
         self.n_init = n_init
 
+    @classmethod
+    def from_settings(
+        cls,
+        n_categories: int,
+        weights: Sequence[float | None] | None,
+        settings: SamplerSettings,
+        random_state: int | np.random.Generator | None = None,
+    ) -> MLDA:
+        """An MLDA with the mMLDA's shared sampler settings (the concept registry's factory)."""
+        return cls(
+            n_categories,
+            weights=weights,
+            alpha=settings.alpha,
+            beta=settings.beta,
+            n_iter=settings.n_iter,
+            random_state=random_state,
+            n_recognition_iter=settings.n_recognition_iter,
+            n_init=settings.n_init,
+        )
+
     # ------------------------------------------------------------------ validation & set-up
     def _check_params(self, n_modalities: int) -> None:
         k = self.n_categories
         if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 1:
-            raise ValueError(f"n_categories must be an integer >= 1, got {k!r}")
+            raise InputError(f"n_categories must be an integer >= 1, got {k!r}")
         if not self.alpha > 0:
-            raise ValueError(f"alpha must be > 0, got {self.alpha!r}")
+            raise InputError(f"alpha must be > 0, got {self.alpha!r}")
         if np.ndim(self.beta) and np.shape(self.beta) != (n_modalities,):
-            raise ValueError(f"beta has {np.size(self.beta)} values for {n_modalities} modalities")
+            raise InputError(f"beta has {np.size(self.beta)} values for {n_modalities} modalities")
         betas = np.broadcast_to(np.asarray(self.beta, dtype=np.float64), (n_modalities,))
         if not np.all(betas > 0):
-            raise ValueError(f"beta must be > 0, got {self.beta!r}")
+            raise InputError(f"beta must be > 0, got {self.beta!r}")
         if self.weights is not None:
             if np.ndim(self.weights) != 1:
-                raise ValueError(f"weights must be a list, one per modality, got {self.weights!r}")
+                raise InputError(f"weights must be a list, one per modality, got {self.weights!r}")
             if len(self.weights) != n_modalities:
-                raise ValueError(
+                raise InputError(
                     f"weights has {len(self.weights)} values for {n_modalities} modalities"
                 )
             if not all(w is None or w > 0 for w in self.weights):
-                raise ValueError(f"weights must be > 0, got {self.weights!r}")
+                raise InputError(f"weights must be > 0, got {self.weights!r}")
         if self.n_iter < 1 or self.n_recognition_iter < 1 or self.n_init < 1:
-            raise ValueError("n_iter, n_recognition_iter and n_init must be >= 1")
+            raise InputError("n_iter, n_recognition_iter and n_init must be >= 1")
 
     def _counts(self, X: Sequence[np.ndarray | None]) -> list[np.ndarray | None]:
         weights = self.weights if self.weights is not None else [None] * len(X)
@@ -117,13 +141,13 @@ class MLDA:
             return np.ones((n_docs, self.n_categories))
         arr = np.asarray(prior, dtype=np.float64)
         if arr.shape != (n_docs, self.n_categories):
-            raise ValueError(
+            raise InputError(
                 f"prior message has shape {arr.shape}, expected {(n_docs, self.n_categories)}"
             )
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-            raise ValueError("prior message must be finite and non-negative")
+            raise InputError("prior message must be finite and non-negative")
         if np.any(arr.sum(axis=1) <= 0):
-            raise ValueError("prior message has a row that sums to zero")
+            raise InputError("prior message has a row that sums to zero")
         return arr / arr.sum(axis=1, keepdims=True)
 
     # ------------------------------------------------------------------ learning
@@ -220,11 +244,11 @@ class MLDA:
         """
         self._check_fitted()
         if not 0 <= m < len(self.dims_):
-            raise ValueError(f"modality index {m} out of range for {len(self.dims_)} modalities")
+            raise InputError(f"modality index {m} out of range for {len(self.dims_)} modalities")
         dim = int(self.dims_[m])
         X_checked, n = check_histograms([X_m], [dim], allow_missing=False)
         if n != self.n_active_docs_:
-            raise ValueError(f"modality {m} data has {n} documents, expected {self.n_active_docs_}")
+            raise InputError(f"modality {m} data has {n} documents, expected {self.n_active_docs_}")
         weight = None if self.weights is None else self.weights[m]
         new_counts = scale_counts(X_checked[0], weight)
         a, t, d0 = self._first_active_token, self._tokens, self._first_active_doc
@@ -274,7 +298,7 @@ class MLDA:
 
     def _check_fitted(self) -> None:
         if not hasattr(self, "_tokens"):
-            raise ValueError("this MLDA is not fitted yet; call fit first")
+            raise NotFittedError("this MLDA is not fitted yet; call fit first")
 
     # ------------------------------------------------------------------ learnt state
     @property
@@ -299,6 +323,10 @@ class MLDA:
         """``θ`` of the documents of the latest learning call (Eq. 8's ``ẑ^C``)."""
         self._check_fitted()
         return self._theta(self._n_dk[self._first_active_doc :])
+
+    def posterior(self, latest: bool = False) -> np.ndarray:
+        """``θ`` of every document learnt, or of the latest learning call's only."""
+        return self.active_theta_ if latest else self.theta_
 
     def _theta(self, n_dk: np.ndarray) -> np.ndarray:
         n = n_dk.astype(np.float64) + self.alpha
@@ -348,12 +376,12 @@ class MLDA:
         X_checked, n = check_histograms(X, self.dims_, allow_missing=True)
         if n is None:
             if prior is None:
-                raise ValueError("every modality is missing and no prior message is given")
+                raise InputError("every modality is missing and no prior message is given")
             n = np.shape(prior)[0]
         prior_arr = self._check_prior(prior, n)
         sweeps = self.n_recognition_iter if n_iter is None else n_iter
         if sweeps < 1:
-            raise ValueError(f"n_iter must be >= 1, got {sweeps}")
+            raise InputError(f"n_iter must be >= 1, got {sweeps}")
         t = tokenize(self._counts(X_checked), self.offsets_, 0)
         z = np.full(t.size, -1, dtype=np.int32)
         n_dk = np.zeros((n, self.n_categories), dtype=np.int32)
@@ -370,14 +398,20 @@ class MLDA:
         theta[empty] = prior_arr[empty]
         return theta
 
-    def predict_modality(
-        self, X: Sequence[np.ndarray | None], m: int, prior: np.ndarray | None = None
-    ) -> np.ndarray:
-        """``P(w^m = v | observed) = Σ_k φ_mkv θ_k`` (Appendix B step 5), shape ``(n, dim_m)``."""
+    def predict_modality(self, m: int, posterior: np.ndarray) -> np.ndarray:
+        """``P(w^m = v | ·) = Σ_k φ_mkv posterior_k`` (Appendix B step 5), shape ``(n, dim_m)``.
+
+        ``posterior`` is ``(n, K)`` (or ``(K,)``), e.g. from :meth:`transform` or a message.
+        """
         self._check_fitted()
         if not 0 <= m < len(self.dims_):
-            raise ValueError(f"modality index {m} out of range for {len(self.dims_)} modalities")
-        return self.transform(X, prior) @ self.phi_[m]
+            raise InputError(f"modality index {m} out of range for {len(self.dims_)} modalities")
+        posterior = np.asarray(posterior, dtype=np.float64)
+        if posterior.shape[-1] != self.n_categories:
+            raise InputError(
+                f"posterior has {posterior.shape[-1]} categories, the model {self.n_categories}"
+            )
+        return posterior @ self.phi_[m]
 
     # ------------------------------------------------------------------ persistence
     def _state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
@@ -417,8 +451,8 @@ class MLDA:
         meta, arrays = load_directory(path, _KIND)
         try:
             return cls._from_state(meta, arrays)
-        except (KeyError, TypeError, IndexError) as exc:
-            raise ValueError(f"{path}: corrupt MLDA model ({exc!r})") from exc
+        except (KeyError, TypeError, IndexError, ValueError) as exc:
+            raise ModelFileError(f"{path}: corrupt MLDA model ({exc})") from exc
 
     @classmethod
     def _from_state(cls, meta: dict[str, Any], arrays: dict[str, np.ndarray]) -> MLDA:
@@ -435,7 +469,7 @@ class MLDA:
         z = arrays["z"].astype(np.int32)
         n_docs, k = int(meta["n_docs"]), int(params["n_categories"])
         if z.shape != tokens.doc.shape or tokens.feat.shape != tokens.doc.shape:
-            raise ValueError("token arrays disagree in length")
+            raise InputError("token arrays disagree in length")
         if tokens.size and (
             tokens.doc.min() < 0
             or tokens.doc.max() >= n_docs
@@ -447,7 +481,7 @@ class MLDA:
             or tokens.mod.max() >= len(model.dims_)
         ):
             # Negative indices would silently wrap around in the numba kernels.
-            raise ValueError("token arrays out of range")
+            raise InputError("token arrays out of range")
         model._tokens, model._z = tokens, z
         model._recount(n_docs)
         model._first_active_doc = int(meta["first_active_doc"])

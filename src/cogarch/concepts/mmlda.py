@@ -1,6 +1,7 @@
 """Multilayer multimodal LDA (mMLDA) by message passing (paper Eqs. 8–10, Algorithm 1).
 
-Lower MLDAs (object, motion, reward by default) categorise their own modalities; a top MLDA
+Lower concept models (object, motion, reward by default; MLDAs in the paper, any registered
+:class:`~cogarch.concepts.ConceptModel` here) categorise their own modalities; a top MLDA
 takes their posteriors as its modalities (Eq. 8) and sends each lower concept its prediction back
 (Eq. 9), which the lower MLDA multiplies into its Gibbs conditional (Eq. 10). The modules are
 joined by a :class:`~cogarch.graph.Graph`; a round updates the lower modules, then the top, then
@@ -18,16 +19,25 @@ from typing import Any, Protocol
 
 import numpy as np
 
-from cogarch.concepts.mlda import MLDA
-from cogarch.concepts.modules import ConceptSpec, LowerConceptModule, Observations, TopConceptModule
-from cogarch.graph import Graph, Module
+from cogarch.concepts.base import (
+    ConceptFactory,
+    ConceptModel,
+    ConceptSpec,
+    SamplerSettings,
+    concept_model_class,
+    registered_name,
+    registry_factory,
+)
+from cogarch.concepts.modules import LowerConceptModule, Observations, TopConceptModule
+from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
+from cogarch.graph import Graph, Module, Phase
 from cogarch.names import TOP
 from cogarch.persistence import as_generator, load_directory, save_directory
 
 _KIND = "MultilayerMLDA"
 
-#: The paper's three lower concepts (paper-notes §1.2, §5.6): 4 objects, 4 motions, 3 rewards;
-#: sensors scaled to ω = 100 tokens and words to 50 (see :class:`cogarch.agent.AgentConfig`).
+#: The paper's three lower concepts (§4.1): 4 objects, 4 motions, 3 rewards; sensors scaled to
+#: ω = 100 tokens and words to 50 (see :class:`cogarch.agent_config.AgentConfig`).
 DEFAULT_CONCEPTS: Mapping[str, ConceptSpec] = {
     "object": ConceptSpec(4, ("vision", "words"), (100.0, 50.0)),
     "motion": ConceptSpec(4, ("motion", "words"), (100.0, 50.0)),
@@ -38,27 +48,28 @@ DEFAULT_CONCEPTS: Mapping[str, ConceptSpec] = {
 class Coupling(Protocol):
     """Extra modules joined to the mMLDA graph (the BHMM and its messages, for instance).
 
-    ``modules(phase)`` gives the modules for ``phase`` ("learn" or "recognize"), ``edges()``
+    ``modules(phase)`` gives the modules for ``phase`` (:class:`~cogarch.graph.Phase`), ``edges()``
     the ``(name, source, target)`` edges that join them to the lower and top modules, and
     ``schedule(phase)`` the coupled modules to update in every round: after the top when
     learning, before the lower modules when recognising (so that, e.g., the Eq. 11 word weights
     reach the lower MLDAs before they read the words).
     """
 
-    def modules(self, phase: str) -> Sequence[Module]: ...
+    def modules(self, phase: Phase) -> Sequence[Module]: ...
 
     def edges(self) -> Sequence[tuple[str, str, str]]: ...
 
-    def schedule(self, phase: str) -> Sequence[str]: ...
+    def schedule(self, phase: Phase) -> Sequence[str]: ...
 
 
 class MultilayerMLDA:
-    """mMLDA: lower MLDAs + a top MLDA on a message-passing graph (Eqs. 8–10).
+    """mMLDA: lower concept models + a top one on a message-passing graph (Eqs. 8–10).
 
     Parameters
     ----------
     concepts:
-        Lower concepts by name (``DEFAULT_CONCEPTS``: object / motion / reward).
+        Lower concepts by name (``DEFAULT_CONCEPTS``: object / motion / reward); each spec's
+        ``model`` names its registered concept model.
     n_top:
         Categories of the top-level concept (24 in the paper).
     top_weight:
@@ -80,11 +91,19 @@ class MultilayerMLDA:
         top's message); ``None`` uses every core. Results do not depend on it.
     n_init:
         Chains each MLDA runs when it learns from scratch (:class:`MLDA`); the best is kept.
+    top_model:
+        The registered concept model of the top concept (``"mlda"``, the paper's).
+    lower_factory, top_factory:
+        Build a concept's model, ``factory(name, spec, settings, rng)``; by default the class
+        registered under the spec's ``model`` name (:func:`~cogarch.concepts.registry_factory`).
+        A factory's models are saved with their class's registered name, so that
+        :meth:`load` finds the class again.
     """
 
     def __init__(
         self,
         concepts: Mapping[str, ConceptSpec] | None = None,
+        *,
         n_top: int = 24,
         top_weight: float = 100.0,
         n_rounds: int = 5,
@@ -96,6 +115,9 @@ class MultilayerMLDA:
         random_state: int | np.random.Generator | None = None,
         n_jobs: int | None = None,
         n_init: int = 1,
+        top_model: str = "mlda",
+        lower_factory: ConceptFactory | None = None,
+        top_factory: ConceptFactory | None = None,
     ) -> None:
         self.concepts = concepts
         self.n_top = n_top
@@ -109,6 +131,9 @@ class MultilayerMLDA:
         self.random_state = random_state
         self.n_jobs = n_jobs
         self.n_init = n_init
+        self.top_model = top_model
+        self.lower_factory = lower_factory
+        self.top_factory = top_factory
 
     # ------------------------------------------------------------------ construction
     @property
@@ -116,37 +141,43 @@ class MultilayerMLDA:
         """The lower concepts in use."""
         return dict(DEFAULT_CONCEPTS if self.concepts is None else self.concepts)
 
+    @property
+    def top_spec_(self) -> ConceptSpec:
+        """The top concept: its modalities are the lower concepts' posteriors (Eq. 8)."""
+        names = tuple(self.concept_specs_)
+        return ConceptSpec(
+            self.n_top, names, (self.top_weight,) * len(names), None, model=self.top_model
+        )
+
+    @property
+    def settings_(self) -> SamplerSettings:
+        """The sampler settings every concept model is built with."""
+        return SamplerSettings(
+            self.alpha, self.beta, self.n_iter, self.n_recognition_iter, self.n_init
+        )
+
     def _build(self) -> None:
         specs = self.concept_specs_
         if not specs:
-            raise ValueError("at least one lower concept is needed")
+            raise ConfigError("at least one lower concept is needed")
         if self.n_rounds < 1 or self.n_recognition_rounds < 1:
-            raise ValueError("n_rounds and n_recognition_rounds must be >= 1")
+            raise ConfigError("n_rounds and n_recognition_rounds must be >= 1")
         streams = as_generator(self.random_state).spawn(len(specs) + 1)
-        self.lower_ = {
-            name: MLDA(
-                spec.n_categories,
-                LowerConceptModule.mlda_weights(spec),
-                self.alpha,
-                self.beta,
-                self.n_iter,
-                streams[i],
-                self.n_recognition_iter,
-                self.n_init,
-            )  # fmt: skip
+        lower_factory = self.lower_factory or registry_factory
+        top_factory = self.top_factory or registry_factory
+        settings = self.settings_
+        self.lower_: dict[str, ConceptModel] = {
+            name: lower_factory(name, spec, settings, streams[i])
             for i, (name, spec) in enumerate(specs.items())
         }
-        self.top_ = MLDA(
-            self.n_top, [self.top_weight] * len(specs), self.alpha, self.beta, self.n_iter,
-            streams[-1], self.n_recognition_iter, self.n_init,
-        )  # fmt: skip
+        self.top_: ConceptModel = top_factory(TOP, self.top_spec_, settings, streams[-1])
         self.vocabulary_size_: int | None = None
 
     def _graph(
-        self, phase: str, couplings: Sequence[Coupling]
+        self, phase: Phase, couplings: Sequence[Coupling]
     ) -> tuple[Graph, list, dict[str, LowerConceptModule], TopConceptModule]:
-        """The graph of Fig. 4A for ``phase`` ('learn' or 'recognize'), its round schedule, and
-        its lower and top modules."""
+        """The graph of Fig. 4A for ``phase``, its round schedule, and its lower and top
+        modules."""
         specs = self.concept_specs_
         graph = Graph(max_workers=self.n_jobs or os.cpu_count() or 1)
         lower = {
@@ -166,7 +197,7 @@ class MultilayerMLDA:
                 graph.add(module)
             for edge in coupling.edges():
                 graph.connect(*edge)
-            if phase == "learn":
+            if phase is Phase.LEARN:
                 after.extend(coupling.schedule(phase))
             else:
                 before.extend(coupling.schedule(phase))
@@ -179,11 +210,11 @@ class MultilayerMLDA:
             if s.word_modality is not None and data.get(s.word_modality) is not None
         }
         if len(sizes) > 1:
-            raise ValueError(f"word modalities disagree in vocabulary size: {sorted(sizes)}")
+            raise InputError(f"word modalities disagree in vocabulary size: {sorted(sizes)}")
         if sizes:
             size = sizes.pop()
             if self.vocabulary_size_ is not None and size != self.vocabulary_size_:
-                raise ValueError(
+                raise InputError(
                     f"words have vocabulary size {size}, the model was learnt with "
                     f"{self.vocabulary_size_}"
                 )
@@ -204,11 +235,12 @@ class MultilayerMLDA:
         if not hasattr(self, "lower_"):
             self._build()
         self._check_words(data)
-        graph, schedule, lower, top = self._graph("learn", couplings)
+        graph, schedule, lower, top = self._graph(Phase.LEARN, couplings)
         for module in lower.values():
             module.learn(data)
         top.learn()
         graph.run(schedule, self.n_rounds)
+        self._fitted = True
         return self
 
     # ------------------------------------------------------------------ recognition
@@ -225,7 +257,7 @@ class MultilayerMLDA:
         """
         self._check_fitted()
         self._check_words(data)
-        graph, schedule, lower, top = self._graph("recognize", couplings)
+        graph, schedule, lower, top = self._graph(Phase.RECOGNIZE, couplings)
         for module in lower.values():
             module.recognize(data)
         top.recognize()
@@ -234,17 +266,47 @@ class MultilayerMLDA:
         out[TOP] = top.last_theta_
         return out
 
-    def predict_modality(self, data: Observations, concept: str, modality: str) -> np.ndarray:
-        """``P(w^m | observed)`` of one lower concept's modality after message passing."""
-        posterior = self.transform(data)[concept]
-        spec = self.concept_specs_[concept]
-        if modality not in spec.modalities:
-            raise ValueError(f"concept {concept!r} has no modality {modality!r}")
-        return posterior @ self.lower_[concept].phi_[spec.modalities.index(modality)]
+    def predict_modality(self, concept: str, modality: str, posterior: np.ndarray) -> np.ndarray:
+        """``P(w^m | ·)`` of one modality of a lower concept, from a posterior over its
+        categories (Appendix B step 5), ``(n, dim_m)``."""
+        return self.lower_[concept].predict_modality(self._index(concept, modality), posterior)
+
+    def predict_concept(self, concept: str, top_posterior: np.ndarray) -> np.ndarray:
+        """``P(z^C | z̄) = Σ_k z̄_k φ^{top,C}_k`` (Eq. 9; Eq. 1's and Eq. 2's inner term)."""
+        if concept not in self.concept_specs_:
+            raise InputError(
+                f"unknown concept {concept!r}; known: {', '.join(self.concept_specs_)}"
+            )
+        index = list(self.concept_specs_).index(concept)
+        return self.top_.predict_modality(index, top_posterior)
+
+    def recognize_concept(self, concept: str, data: Observations) -> np.ndarray:
+        """``P(z^C | observed)`` of one lower concept from its own modalities alone, without the
+        top's message (Eq. 2's ``ẑ^O_ID``); missing modalities are left out."""
+        self._check_fitted()
+        specs = self.concept_specs_
+        if concept not in specs:
+            raise InputError(f"unknown concept {concept!r}; known: {', '.join(specs)}")
+        return self.lower_[concept].transform([data.get(m) for m in specs[concept].modalities])
+
+    def posteriors(self) -> dict[str, np.ndarray]:
+        """``P(z | row)`` of every row learnt, per lower concept and for the top, ``(n, K)``."""
+        self._check_fitted()
+        out = {name: model.posterior() for name, model in self.lower_.items()}
+        out[TOP] = self.top_.posterior()
+        return out
+
+    def _index(self, concept: str, modality: str) -> int:
+        specs = self.concept_specs_
+        if concept not in specs:
+            raise InputError(f"unknown concept {concept!r}; known: {', '.join(specs)}")
+        if modality not in specs[concept].modalities:
+            raise InputError(f"concept {concept!r} has no modality {modality!r}")
+        return specs[concept].modalities.index(modality)
 
     def _check_fitted(self) -> None:
-        if not hasattr(self, "lower_") or not hasattr(self.top_, "_tokens"):
-            raise ValueError("this MultilayerMLDA is not fitted yet; call fit first")
+        if not hasattr(self, "lower_") or not getattr(self, "_fitted", False):
+            raise NotFittedError("this MultilayerMLDA is not fitted yet; call fit first")
 
     @property
     def log_likelihood_(self) -> dict[str, list[float]]:
@@ -266,6 +328,7 @@ class MultilayerMLDA:
             "alpha": self.alpha,
             "beta": self.beta,
             "n_init": self.n_init,
+            "top_model": self.top_model,
         }
 
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -279,13 +342,15 @@ class MultilayerMLDA:
             "concepts": concepts,
             "vocabulary_size": self.vocabulary_size_,
         }
+        meta["models"] = {name: registered_name(m) for name, m in self.lower_.items()}
+        meta["models"][TOP] = registered_name(self.top_)
         children = {f"lower_{name}": model.save for name, model in self.lower_.items()}
         children["top"] = self.top_.save
         save_directory(path, _KIND, meta, {}, children)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> MultilayerMLDA:
-        """Load a model saved by :meth:`save` (``ValueError`` for a corrupt or foreign one)."""
+        """Load a model saved by :meth:`save` (ModelFileError for a corrupt or foreign one)."""
         meta, _ = load_directory(path, _KIND)
         try:
             concepts = {
@@ -295,21 +360,23 @@ class MultilayerMLDA:
                     None if c["weights"] is None else tuple(c["weights"]),
                     c["word_modality"],
                     bool(c["retain_word_mass"]),
+                    str(c["model"]),
                 )
                 for c in meta["concepts"]
             }
-            model = cls(concepts=concepts, **meta["params"])
+            model = cls(concepts, **meta["params"])
             model.vocabulary_size_ = meta["vocabulary_size"]
-        except (KeyError, TypeError, AttributeError) as exc:
-            raise ValueError(f"{path}: corrupt MultilayerMLDA model ({exc!r})") from exc
+            classes = {name: concept_model_class(kind) for name, kind in meta["models"].items()}
+        except (KeyError, TypeError, AttributeError, ValueError) as exc:
+            raise ModelFileError(f"{path}: corrupt MultilayerMLDA model ({exc})") from exc
         root = Path(path)
-        model.lower_ = {name: MLDA.load(root / f"lower_{name}") for name in concepts}
-        model.top_ = MLDA.load(root / "top")
-        sizes = [spec.n_categories for spec in concepts.values()]
-        if model.top_.dims_.tolist() != sizes or any(
+        model.lower_ = {name: classes[name].load(root / f"lower_{name}") for name in concepts}
+        model.top_ = classes[TOP].load(root / "top")
+        model._fitted = True
+        if model.top_.n_categories != model.n_top or any(
             model.lower_[name].n_categories != spec.n_categories for name, spec in concepts.items()
         ):
-            raise ValueError(
-                f"{path}: corrupt MultilayerMLDA model (the saved MLDAs do not match the concepts)"
+            raise ModelFileError(
+                f"{path}: corrupt MultilayerMLDA model (the saved models do not match the concepts)"
             )
         return model

@@ -1,4 +1,4 @@
-"""The paper's evaluations (paper §4, paper-notes §5.7), each a function of models and records.
+"""The paper's evaluations (paper §4), each a function of models and records.
 
 - :func:`matched_accuracy` — Table 1: Hungarian-matched accuracy of a concept's categories;
 - :func:`understanding` — Table 2 / Fig. 12: the 24 sentences → object, motion, reward;
@@ -16,9 +16,11 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from cogarch.agent import IntegratedModel
+from cogarch.errors import InputError
 from cogarch.experience import Episode
-from cogarch.language import BHMM, Prediction
-from cogarch.names import CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.inference.understand import labelled_modality
+from cogarch.language import BHMM
+from cogarch.names import CONCEPTS
 
 Parse = Callable[[str], Any]
 
@@ -29,7 +31,7 @@ def matching(
     labels: Sequence[str],
     n_categories: int | None = None,
 ) -> list[str]:
-    """The one-to-one naming of categories that maximises agreement (Hungarian; §5.7).
+    """The one-to-one naming of categories that maximises agreement (Hungarian method).
 
     Returns a name per category index, for ``n_categories`` categories (default: the largest
     index in ``predicted`` + 1; give the concept's K, so that a category no training step fell
@@ -40,7 +42,7 @@ def matching(
     n_k = int(max(predicted.max() + 1, 1)) if predicted.size else 1
     if n_categories is not None:
         if n_categories < n_k:
-            raise ValueError(f"category index {n_k - 1} out of range for {n_categories}")
+            raise InputError(f"category index {n_k - 1} out of range for {n_categories}")
         n_k = n_categories
     table = np.zeros((len(labels), n_k))
     index = {name: i for i, name in enumerate(labels)}
@@ -56,31 +58,36 @@ def matching(
 def matched_accuracy(truth: Sequence[str], predicted: np.ndarray, names: Sequence[str]) -> float:
     """Share of steps whose category, named by ``names``, equals the truth."""
     if len(truth) == 0:
-        raise ValueError("no steps to score")
+        raise InputError("no steps to score")
     return float(np.mean([names[int(k)] == t for t, k in zip(truth, predicted, strict=True)]))
 
 
-def concept_truth(categories: Sequence[str], episode: Episode) -> dict[str, list[str]]:
-    """The ground truth of every step for the three lower concepts (Fig. 6)."""
-    return {
-        "object": list(categories),
-        "motion": [MOTIONS[m] for m in episode.motion],
-        "reward": [reward_sign(r) for r in episode.reward],
-    }
+def concept_labels(model: IntegratedModel, concept: str, truth: Sequence[str]) -> list[str]:
+    """The names a concept's categories can take: its labelled modality's values (motions,
+    reward signs), in their index order, or else the true labels seen."""
+    modality = labelled_modality(model.concepts_, concept, model.config.labels)
+    return list(model.config.labels[modality]) if modality else sorted(set(truth))
 
 
-def concept_names(posteriors: dict[str, np.ndarray], truth: dict[str, list[str]]) -> dict:
+def scored_concepts(model: IntegratedModel, truth: dict[str, list[str]]) -> list[str]:
+    """The model's lower concepts that have a ground truth to score against."""
+    return [c for c in model.config.concepts if c in truth]
+
+
+def concept_names(
+    model: IntegratedModel, posteriors: dict[str, np.ndarray], truth: dict[str, list[str]]
+) -> dict[str, list[str]]:
     """Hungarian naming of each lower concept's categories from training steps."""
-    labels = {"object": None, "motion": MOTIONS, "reward": REWARD_SIGNS}
     out = {}
-    for concept in CONCEPTS:
-        known = labels[concept] or sorted(set(truth[concept]))
+    for concept in scored_concepts(model, truth):
         post = posteriors[concept]
-        out[concept] = matching(truth[concept], post.argmax(axis=1), known, post.shape[1])
+        labels = concept_labels(model, concept, truth[concept])
+        out[concept] = matching(truth[concept], post.argmax(axis=1), labels, post.shape[1])
     return out
 
 
 def table1(
+    model: IntegratedModel,
     train: dict[str, np.ndarray],
     train_truth: dict[str, list[str]],
     test: dict[str, np.ndarray],
@@ -91,9 +98,9 @@ def table1(
     The categories are named once, on the training steps, and the test episode is scored with
     those names (a stricter test than matching the test episode on its own).
     """
-    names = concept_names(train, train_truth)
-    result = {"train": {}, "test": {}}
-    for concept in CONCEPTS:
+    names = concept_names(model, train, train_truth)
+    result: dict[str, dict[str, float]] = {"train": {}, "test": {}}
+    for concept in names:
         result["train"][concept] = matched_accuracy(
             train_truth[concept], train[concept].argmax(axis=1), names[concept]
         )
@@ -103,17 +110,12 @@ def table1(
     return result, names
 
 
-def label_probabilities(prediction: Prediction) -> dict[str, float]:
-    """A prediction's distribution by label name, summed over categories of the same name.
-
-    Two categories of a concept may be named by the same label (:func:`matching` names a
-    category left unmatched by the label it overlaps most); a plain ``dict(zip(labels, p))``
-    would keep only the last one and no longer sum to one.
-    """
-    out: dict[str, float] = {}
-    for label, p in zip(prediction.labels, prediction.distribution, strict=True):
-        out[label] = out.get(label, 0.0) + float(p)
-    return out
+def name_unlabelled(model: IntegratedModel, names: dict[str, list[str]]) -> None:
+    """Give the model the names of the categories of its concepts without a labelled modality
+    (the object categories), for understanding (Fig. 5C) and the report."""
+    for concept, concept_names in names.items():
+        if labelled_modality(model.concepts_, concept, model.config.labels) is None:
+            model.name_categories(concept, concept_names)
 
 
 def understanding(
@@ -121,29 +123,23 @@ def understanding(
 ) -> dict[str, Any]:
     """Table 2 / Fig. 12: each sentence → predicted object, motion and reward, and accuracy."""
     results = model.understand([s for s, *_ in sentences])
-    rows, hits = [], {c: 0 for c in CONCEPTS}
-    for (sentence, obj, motion, reward), u in zip(sentences, results, strict=True):
-        truth = {"object": obj, "motion": motion, "reward": reward}
-        predicted = {"object": u.object.label, "motion": u.motion.label, "reward": u.reward.label}
-        for c in CONCEPTS:
+    concepts = [c for c in CONCEPTS if c in model.config.concepts]
+    rows, hits = [], {c: 0 for c in concepts}
+    for (sentence, *labels), u in zip(sentences, results, strict=True):
+        truth = {c: label for c, label in zip(CONCEPTS, labels, strict=True) if c in concepts}
+        predicted = {c: u[c].label for c in concepts}
+        for c in concepts:
             hits[c] += predicted[c] == truth[c]
         rows.append(
             {
                 "sentence": sentence,
                 "truth": truth,
                 "predicted": predicted,
-                "probabilities": {
-                    c: label_probabilities(pred)
-                    for c, pred in (
-                        ("object", u.object),
-                        ("motion", u.motion),
-                        ("reward", u.reward),
-                    )
-                },
+                "probabilities": {c: u[c].by_label() for c in concepts},
             }
         )
     n = len(sentences)
-    return {**{c: hits[c] / n for c in CONCEPTS}, "n": n, "sentences": rows}
+    return {**{c: hits[c] / n for c in concepts}, "n": n, "sentences": rows}
 
 
 def judge(sentence: str, truth: dict[str, str], parse: Parse) -> dict[str, Any]:
@@ -159,13 +155,14 @@ def judge(sentence: str, truth: dict[str, str], parse: Parse) -> dict[str, Any]:
 
 
 def generation(
-    model: IntegratedModel, episode: Episode, categories: Sequence[str], parse: Parse
+    model: IntegratedModel, episode: Episode, truth: dict[str, list[str]], parse: Parse
 ) -> dict[str, Any]:
-    """Fig. 10: one sentence per step of ``episode`` from (w^O, w^M, w^R), judged by ``parse``."""
-    truth = concept_truth(categories, episode)
+    """Fig. 10: one sentence per step of ``episode`` from its sensor rows (w^O, w^M, w^R in the
+    paper's set-up), judged by ``parse``."""
     examples = []
+    sensors = [m for m in model.config.sensor_modalities() if m in episode.observations]
     for t in range(len(episode)):
-        description = model.describe(episode.vision[t], int(episode.motion[t]), episode.reward[t])
+        description = model.describe({m: episode.observations[m][t] for m in sensors})
         step_truth = {c: truth[c][t] for c in CONCEPTS}
         examples.append(
             {"observation": step_truth, **judge(description.sentence, step_truth, parse)}
@@ -205,11 +202,7 @@ def concept_space(
     concept shows its clusters (with near one-hot posteriors the first three components of
     ``z*`` hold motion and reward and leave the object to later components).
     """
-    language = model.language_
-    words = np.stack(
-        [language.vocabulary.counts(language.vocabulary.encode(s).ids) for s, *_ in sentences]
-    )
-    posterior = model.concepts_.transform({"words": words}, [language])
+    posterior = model.sentence_posteriors([s for s, *_ in sentences])
     z_star = np.hstack([posterior[c] for c in CONCEPTS])
     return {
         "points": pca3(z_star).tolist(),

@@ -16,18 +16,19 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from cogarch.agent import AgentConfig, IntegratedModel
+from cogarch.config import bounded, check, from_mapping, to_mapping
+from cogarch.errors import InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.experiment import evaluate
 from cogarch.experiment.figures import write_atomically
 from cogarch.experiment.report import write_report
-from cogarch.names import MOTIONS
 from cogarch.persistence import load_directory, save_directory
 from cogarch.world import TabletopEnv
 from cogarch.world.lexicon import LEXICON
@@ -46,32 +47,23 @@ def _silent(event: str, **details: Any) -> None:
 
 @dataclass(frozen=True)
 class ExperimentConfig:
-    """The protocol's settings (paper-notes §5.6); ``agent`` holds the model's."""
+    """The protocol's settings (§4.1: 10 episodes of 50 steps); ``agent`` holds the model's."""
 
-    seed: int = 0
-    episodes: int = 10
-    steps: int = 50
+    seed: int = bounded(0, low=0)
+    episodes: int = bounded(10, low=1)
+    steps: int = bounded(50, low=2)
     agent: AgentConfig = field(default_factory=AgentConfig)
 
     def __post_init__(self) -> None:
-        if self.episodes < 1 or self.steps < 2:
-            raise ValueError(
-                f"need at least 1 episode of at least 2 steps, got {self.episodes} × {self.steps}"
-            )
+        check(self)
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        return to_mapping(self)
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ExperimentConfig:
-        """Build from a mapping (``agent`` a mapping too); unknown keys are a ``ValueError``."""
-        data = dict(data)
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(data) - known)
-        if unknown:
-            raise ValueError(f"unknown configuration keys {unknown}; known: {sorted(known)}")
-        agent = AgentConfig.from_dict(data.pop("agent", {}))
-        return cls(**data, agent=agent)
+        """Build from a mapping (``agent`` a mapping too); a bad key is a ConfigError."""
+        return from_mapping(cls, data)
 
 
 @dataclass
@@ -80,28 +72,31 @@ class EpisodeLog:
 
     episode: Episode
     actions: list[tuple[int, int]]
-    categories: list[str]
+    truth: dict[str, list[str]]  # the true category of each concept at each step
     decision_ms: list[float]
 
     def to_state(self, prefix: str) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         meta, arrays = self.episode.to_state()
-        meta = {**meta, "categories": self.categories, "decision_ms": self.decision_ms}
+        meta = {**meta, "truth": self.truth, "decision_ms": self.decision_ms}
         arrays = {f"{prefix}{k}": v for k, v in arrays.items()}
         arrays[f"{prefix}actions"] = np.asarray(self.actions, dtype=np.int64).reshape(-1, 2)
         return meta, arrays
 
     @classmethod
     def from_state(cls, meta: dict[str, Any], arrays: dict[str, np.ndarray], prefix: str):
-        episode = Episode.from_state(
-            meta, {k: arrays[f"{prefix}{k}"] for k in ("vision", "motion", "reward")}
-        )
-        actions = [tuple(int(v) for v in a) for a in arrays[f"{prefix}actions"]]
-        return cls(episode, actions, list(meta["categories"]), list(meta["decision_ms"]))
+        own = {k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)}
+        episode = Episode.from_state(meta, own)
+        actions = [tuple(int(v) for v in a) for a in own["actions"]]
+        truth = {c: list(v) for c, v in meta["truth"].items()}
+        return cls(episode, actions, truth, list(meta["decision_ms"]))
 
 
-def make_world(seed: int) -> TabletopEnv:
-    """The simulated world of the experiment, its feature codebook learnt with ``seed``."""
-    return TabletopEnv(random_state=seed)
+def make_world(seed: int, config: AgentConfig | None = None) -> TabletopEnv:
+    """The simulated world of the experiment, its feature codebook learnt with ``seed``, with a
+    sensor for every modality the agent's concepts read (but the words, which come from
+    speech)."""
+    config = AgentConfig() if config is None else config
+    return TabletopEnv(random_state=seed, sensors=tuple(config.sensor_modalities()))
 
 
 def run_episode(
@@ -112,7 +107,9 @@ def run_episode(
     progress: Progress = _silent,
 ) -> tuple[EpisodeLog, dict[str, Any]]:
     """Fig. 7B for ``steps`` steps: decide, act, hear the partner, infer ``ẑ_t``, predict."""
-    vision, motions, rewards, utterances, categories = [], [], [], [], []
+    rows: dict[str, list[np.ndarray]] = {}
+    rewards, utterances = [], []
+    truth: dict[str, list[str]] = {}
     actions: list[tuple[int, int]] = []
     decision_ms: list[float] = []
     z_bar = model.next_concept(None)
@@ -122,24 +119,22 @@ def run_episode(
         candidates = obs["candidates"][obs["mask"] == 1]
         action = model.act(z_bar, None if holding else candidates, holding)
         decision_ms.append((time.perf_counter() - start) * 1e3)
-        before = obs
         obs, reward, _, _, info = env.step(np.asarray(action, dtype=np.int64))
-        motion = MOTIONS.index(info["motion"])
-        seen = before["held"] if holding else obs["held"]  # w^O_t (paper-notes §5.3)
-        vision.append(seen)
-        motions.append(motion)
+        for modality, row in info["observations"].items():
+            rows.setdefault(modality, []).append(row)
         rewards.append(float(reward))
         utterances.append(tuple(info["utterances"]))
-        categories.append(info["category"])
+        for concept, label in info["truth"].items():
+            truth.setdefault(concept, []).append(label)
         actions.append((int(action[0]), int(action[1])))
         start = time.perf_counter()
         if model.is_fitted:
-            z_hat = model.state(seen, motion, float(reward), info["utterances"])
+            z_hat = model.state(info["observations"], info["utterances"])
             z_bar = model.next_concept(z_hat)
         decision_ms[-1] += (time.perf_counter() - start) * 1e3
         progress("step")
-    episode = Episode(np.stack(vision), motions, rewards, utterances)
-    return EpisodeLog(episode, actions, categories, decision_ms), obs
+    episode = Episode({m: np.stack(r) for m, r in rows.items()}, utterances, rewards)
+    return EpisodeLog(episode, actions, truth, decision_ms), obs
 
 
 def load_episode_log(path: str | Path) -> EpisodeLog:
@@ -148,7 +143,7 @@ def load_episode_log(path: str | Path) -> EpisodeLog:
     try:
         return EpisodeLog.from_state(meta, arrays, "")
     except (KeyError, TypeError, ValueError) as exc:
-        raise ValueError(f"{path}: corrupt episode log ({exc})") from exc
+        raise ModelFileError(f"{path}: corrupt episode log ({exc})") from exc
 
 
 def _replay(env: TabletopEnv, logs: list[EpisodeLog]) -> dict[str, Any]:
@@ -158,7 +153,9 @@ def _replay(env: TabletopEnv, logs: list[EpisodeLog]) -> dict[str, Any]:
         for action, reward in zip(log.actions, log.episode.reward, strict=True):
             obs, got, *_ = env.step(np.asarray(action, dtype=np.int64))
             if got != reward:
-                raise ValueError("the world did not replay the checkpointed run (reward differs)")
+                raise ModelFileError(
+                    "the world did not replay the checkpointed run (reward differs)"
+                )
     assert obs is not None
     return obs
 
@@ -196,9 +193,9 @@ class Experiment:
             logs = [EpisodeLog.from_state(m, arrays, f"e{i}_") for i, m in enumerate(meta["logs"])]
             learn_s = [float(s) for s in meta["learn_s"]]
         except (KeyError, TypeError) as exc:  # a ValueError names its problem already
-            raise ValueError(f"{done[-1]}: corrupt checkpoint ({exc!r})") from exc
+            raise ModelFileError(f"{done[-1]}: corrupt checkpoint ({exc!r})") from exc
         if config != self.config:
-            raise ValueError(
+            raise InputError(
                 f"{done[-1]} was written with another configuration; resume with the same "
                 "--seed/--episodes/--steps or use a new --out"
             )
@@ -208,13 +205,13 @@ class Experiment:
         """Run (or resume) the whole protocol; returns the results dictionary."""
         cfg = self.config
         if not resume and (self.checkpoint_dir.exists() or (self.out / "results.json").exists()):
-            raise ValueError(f"{self.out} already holds a run; use --resume or another --out")
+            raise InputError(f"{self.out} already holds a run; use --resume or another --out")
         t0 = time.perf_counter()
         # Before the world is built (seconds of rendering): a checkpoint of another
         # configuration must fail at once.
         state = self._latest_checkpoint() if resume else None
         progress("phase", name="world")
-        env = make_world(cfg.seed)
+        env = make_world(cfg.seed, cfg.agent)
         obs, _ = env.reset(seed=cfg.seed)
         if state is None:
             model = IntegratedModel(LEXICON.words, cfg.agent, random_state=cfg.seed)
@@ -256,23 +253,22 @@ class Experiment:
     ) -> tuple[dict[str, Any], dict[str, IntegratedModel]]:
         """Every evaluation of the paper; also returns the offline models 1 and 2."""
         cfg = self.config
-        train = Episode.concatenate([log.episode for log in logs])
-        train_cats = [c for log in logs for c in log.categories]
-        train_truth = evaluate.concept_truth(train_cats, train)
-        test_truth = evaluate.concept_truth(test_log.categories, test_log.episode)
-        train_post = {c: m.theta_ for c, m in model.concepts_.lower_.items()}
+        train_truth = {c: [label for log in logs for label in log.truth[c]] for c in logs[0].truth}
+        test_truth = test_log.truth
         test_post = model.categorize(test_log.episode)
-        table1, names = evaluate.table1(train_post, train_truth, test_post, test_truth)
-        model.name_objects(names["object"])
+        table1, names = evaluate.table1(
+            model, model.learnt_posteriors(), train_truth, test_post, test_truth
+        )
+        evaluate.name_unlabelled(model, names)
         sentences = table2_sentences()
         offline = {}
         for key, language in (("model1", True), ("model2", False)):
             progress("phase", name=f"offline {key}")
-            agent = AgentConfig.from_dict({**asdict(cfg.agent), "language": language})
+            agent = cfg.agent.with_changes({"language": {"enabled": language}})
             m = IntegratedModel(LEXICON.words, agent, random_state=cfg.seed + 1)
             m.fit([log.episode for log in logs])
-            posts = {c: mm.theta_ for c, mm in m.concepts_.lower_.items()}
-            m.name_objects(evaluate.concept_names(posts, train_truth)["object"])
+            posts = m.learnt_posteriors()
+            evaluate.name_unlabelled(m, evaluate.concept_names(m, posts, train_truth))
             offline[key] = m
         progress("phase", name="evaluation")
         model1 = offline["model1"]
@@ -284,19 +280,12 @@ class Experiment:
             "test_episode_reward": float(test_log.episode.reward.sum()),
             "understanding": {k: evaluate.understanding(m, sentences) for k, m in offline.items()}
             | {"online": evaluate.understanding(model, sentences)},
-            "generation": evaluate.generation(model1, test_log.episode, test_log.categories, parse),
-            "log_likelihood": {
-                k: {**m.concepts_.log_likelihood_, **self._bhmm_ll(m)} for k, m in offline.items()
-            },
+            "generation": evaluate.generation(model1, test_log.episode, test_log.truth, parse),
+            "log_likelihood": {k: m.log_likelihood_ for k, m in offline.items()},
             "concept_space": {k: evaluate.concept_space(m, sentences) for k, m in offline.items()},
             "bhmm_graph": evaluate.bhmm_graph(model1.language_.bhmm, model1.vocabulary.words),
         }
         return results, offline
-
-    @staticmethod
-    def _bhmm_ll(model: IntegratedModel) -> dict[str, list[float]]:
-        bhmm = model.language_.bhmm
-        return {} if bhmm is None else {"bhmm": [float(v) for v in bhmm.log_likelihood_]}
 
     def _write(
         self,

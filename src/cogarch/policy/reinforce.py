@@ -41,7 +41,8 @@ class Reinforce:
     n_states:
         K, the number of top-level concepts (24 in the paper).
     learning_rate:
-        η of Eq. 6 (unknown in the paper; 0.1 as proposed in paper-notes §5.6).
+        η of Eq. 6 (the paper does not give it; :class:`~cogarch.agent_config.PolicyConfig`
+        takes 1.0, measured in docs/tuning.md).
     init_scale:
         Standard deviation of λ's random initialisation (Algorithm 1 initialises λ at random).
     random_state:
@@ -51,6 +52,7 @@ class Reinforce:
     def __init__(
         self,
         n_states: int = 24,
+        *,
         learning_rate: float = 0.1,
         init_scale: float = 0.01,
         random_state: int | np.random.Generator | None = None,

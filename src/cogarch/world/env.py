@@ -26,8 +26,10 @@ Observation (a ``Dict`` space; ``D = feature_dim``, ``N = max_candidates``):
   not holding; paper-notes §5.3, w^O_t = w^O_{t-1});
 - ``holding`` int: 1 while an object is held.
 
-``info`` carries ``reward_sign`` (canonical), ``utterances`` (tuple of str), and, for evaluation
-only, the ground truth: ``object_id``, ``category`` and ``motion`` of the step, the ``group`` on
+``info`` carries ``observations`` (the row of every sensor modality, :mod:`cogarch.world.sensors`),
+``reward_sign`` (canonical), ``utterances`` (tuple of str), and, for evaluation
+only, the ground truth: ``object_id``, ``category`` and ``motion`` of the step, ``truth`` (the
+true category of each of the paper's concepts: object, motion, reward), the ``group`` on
 the desk and ``candidate_ids`` (the toy under every candidate). The episode never terminates;
 wrap it in ``gymnasium.wrappers.TimeLimit`` for the paper's 50-step episodes.
 """
@@ -48,6 +50,7 @@ from cogarch.world.objects import toy
 from cogarch.world.partner import Feedback, Partner
 from cogarch.world.perception import Candidate, SegmenterConfig, TabletopSegmenter
 from cogarch.world.scene import Scene
+from cogarch.world.sensors import DEFAULT_SENSORS, StepFacts, make_sensor
 
 __all__ = ["TabletopEnv", "fit_default_extractor"]
 
@@ -84,6 +87,8 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         max_candidates: rows of the candidate observation (the desk holds 8 toys).
         max_utterances: at most this many partner sentences per step.
         render_mode: ``None`` or ``"rgb_array"`` (the head camera's last image).
+        sensors: the modalities the robot records each step (:mod:`cogarch.world.sensors`);
+            their rows are ``info["observations"]``.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
@@ -97,6 +102,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         max_candidates: int = 8,
         max_utterances: int = 2,
         render_mode: str | None = None,
+        sensors: tuple[str, ...] = DEFAULT_SENSORS,
     ) -> None:
         if max_candidates < 8:
             raise ValueError(
@@ -132,6 +138,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self._features = np.zeros((0, d), dtype=np.int64)
         self._held_features = np.zeros(d, dtype=np.int64)
         self._motions_done: list[str] = []
+        self.sensors = {name: make_sensor(name, self) for name in sensors}
 
     # -- Gymnasium API -----------------------------------------------------------------------
 
@@ -160,6 +167,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         index, motion_index = self._parse_action(action)
         was_holding = self.scene.held is not None
         laid_out = False
+        seen = self._held_features.copy()  # w^O_t of a motion on the held toy
         if not was_holding:
             if index >= len(self._candidates):
                 raise ValueError(
@@ -171,6 +179,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             feedback = self._react(object_id, motion, was_holding)
             self.scene.pick_up(object_id)
             self._held_features = self._features[index].copy()
+            seen = self._held_features.copy()
             self._motions_done = []
         else:
             motion = MOTIONS[motion_index]
@@ -198,6 +207,14 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             "was_holding": was_holding,
             "group": self._group,
             "candidate_ids": self._candidate_ids(),
+            "truth": {
+                "object": toy(object_id).category,
+                "motion": motion,
+                "reward": reward_sign(feedback.reward),
+            },
+            "observations": self.sense(
+                StepFacts(object_id, motion, float(feedback.reward), seen, was_holding)
+            ),
         }
         return self._observation(), float(feedback.reward), False, False, info
 
@@ -222,6 +239,10 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
     def group(self) -> str:
         """The group currently on the desk."""
         return self._group
+
+    def sense(self, facts: StepFacts) -> dict[str, np.ndarray]:
+        """Every sensor's row for a step (``info["observations"]``)."""
+        return {name: sensor.read(facts) for name, sensor in self.sensors.items()}
 
     def observe_object(self, object_id: str, yaw: float = 0.0) -> np.ndarray:
         """Features (feature_dim,) int64 of ``object_id`` rendered alone on the desk.

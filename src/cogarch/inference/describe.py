@@ -1,15 +1,16 @@
 """Sentence generation from an observation (paper Fig. 5D; paper-notes §3.5, Appendix D).
 
-For one observation (w^O, w^M, w^R), without words:
+For one observation (every sensor modality, e.g. w^O, w^M, w^R), without words:
 
 1. **Concepts by message passing.** The mMLDA recognises ``P(z^C | obs)`` for every lower
    concept C (Appendix B; the inference is done by message passing, as the paper stresses).
 2. **Word scores per state.** With ``k̂_C = argmax_k P(z^C = k | obs)``, a state s linked to
    concept C (``BHMM.state_concepts_``: its designated state and the other states linked to it)
    scores word v by ``P(s | v) P(z^C = k̂_C | obs) P(v | z^C = k̂_C)``: ``P(s | v)`` the
-   state-normalised BHMM weight of §3.4.3, ``P(v | k)`` the word modality's φ of MLDA_C. A
+   state-normalised BHMM weight of §3.4.3, ``P(v | k)`` the word modality's prediction by
+   concept C given category k (φ of MLDA_C). A
    function-word state scores v by ``P(s | v)``. The ``n_best`` best words of each state are kept.
-3. **State sequences** are drawn from the BHMM transitions from BOS until EOS. The author's code
+3. **State sequences** are drawn from the BHMM transitions from BOS until EOS. The authors' code
    draws each transition ``n_draws = 10`` times and keeps the most frequent state; that nearly
    always follows the most frequent transition, so a rarer sentence form that the observation
    needs ("X wo tsukame" for a pick-up) is hardly ever proposed (measured on the test grammar:
@@ -22,6 +23,9 @@ For one observation (w^O, w^M, w^R), without words:
    Viterbi score plus the log probability of its state sequence; shorter sentences are
    credited, as in the author's code, with ``(maxLen − len) ×`` the mean score per word over the
    samples, and the best is kept.
+
+The settings (``n_best``, ``n_samples``, ``n_draws``, ``max_length``) are the configuration's
+:class:`~cogarch.agent_config.GenerationConfig`.
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from cogarch.concepts import MultilayerMLDA
+from cogarch.errors import InputError
 from cogarch.language.bhmm import BHMM, BOS
 from cogarch.language.coupling import Language
 from cogarch.persistence import as_generator
@@ -74,10 +79,11 @@ def _state_word_scores(
     log_scores[1 : bhmm.n_states + 1] = np.log(p_state)
     for c, concept in enumerate(bhmm.concepts):
         spec = model.concept_specs_[concept]
-        phi = model.lower_[concept].phi_[spec.modalities.index(spec.word_modality)]
         k = int(np.argmax(posterior[concept]))
+        chosen = np.eye(spec.n_categories)[k]
+        p_word = model.predict_modality(concept, str(spec.word_modality), chosen)
         linked = np.flatnonzero(bhmm.state_concepts_ == c)
-        log_scores[linked] += np.log(posterior[concept][k]) + np.log(phi[k])[None, :]
+        log_scores[linked] += np.log(posterior[concept][k]) + np.log(p_word)[None, :]
     return log_scores
 
 
@@ -125,16 +131,17 @@ def describe(
 ) -> list[Description]:
     """One sentence per observation (Fig. 5D), by the steps of the module docstring.
 
-    ``observations`` maps the mMLDA's sensor modalities (``vision``, ``motion``, ``reward``) to
-    ``(n, dim)`` arrays; words must not be given. ``language`` is a learnt model-1 module.
+    ``observations`` maps the mMLDA's sensor modalities (``vision``, ``motion``, ``reward`` in
+    the paper's set-up) to ``(n, dim)`` arrays; words must not be given. ``language`` is a learnt
+    model-1 module.
     """
     bhmm = language.bhmm
     if bhmm is None or not hasattr(bhmm, "state_concepts_"):
-        raise ValueError("generation needs a learnt BHMM (model 1 with a fitted language module)")
+        raise InputError("generation needs a learnt BHMM (model 1 with a fitted language module)")
     if observations.get(language.modality) is not None:
-        raise ValueError(f"observations for generation must not contain {language.modality!r}")
+        raise InputError(f"observations for generation must not contain {language.modality!r}")
     if min(n_best, n_samples, n_draws, max_length) < 1:
-        raise ValueError("n_best, n_samples, n_draws and max_length must be >= 1")
+        raise InputError("n_best, n_samples, n_draws and max_length must be >= 1")
     rng = as_generator(random_state)
     posterior = model.transform(dict(observations))
     bigram = word_bigram(language.sequences_, len(language.vocabulary))
@@ -152,7 +159,7 @@ def describe(
             score += float(np.sum(np.log(bhmm.transition_[states[:-1], states[1:]])))
             samples.append((words, states, score))
         if not samples:
-            raise ValueError("the BHMM produced only empty sentences; is it learnt?")
+            raise InputError("the BHMM produced only empty sentences; is it learnt?")
         per_word = sum(s for _, _, s in samples) / sum(len(w) for w, _, _ in samples)
         longest = max(len(w) for w, _, _ in samples)
         words, states, score = max(

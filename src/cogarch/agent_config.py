@@ -1,0 +1,261 @@
+"""The architecture's configuration: concepts declared as data, and every setting of the modules.
+
+The defaults reproduce the paper's model (Fig. 4: object, motion and reward concepts under a top
+concept of 24 categories; §4 and Algorithm 1 for the sampler) with the departures that
+docs/tuning.md measures. A configuration loads from TOML or JSON (:meth:`AgentConfig.load`);
+an unknown key, a wrong type or an out-of-range value is a :class:`~cogarch.errors.ConfigError`
+naming the key. Example (``examples/tabletop_dataset/agent.toml`` has a whole one)::
+
+    [concepts.object]
+    n_categories = 4
+    modalities = { vision = 100.0, touch = 100.0, words = 50.0 }
+
+    [language]
+    enabled = false
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cogarch.config import bounded, check, from_mapping, load_mapping, to_mapping
+from cogarch.errors import ConfigError
+from cogarch.names import MOTIONS, REWARD_SIGNS, TOP
+
+__all__ = [
+    "PAPER_CONCEPTS",
+    "ActionConfig",
+    "AgentConfig",
+    "ConceptConfig",
+    "GenerationConfig",
+    "LanguageConfig",
+    "PolicyConfig",
+    "SamplerConfig",
+    "TopConfig",
+]
+
+
+@dataclass(frozen=True)
+class ConceptConfig:
+    """A lower concept: categories, modalities with their token mass ω, and its model.
+
+    ``modalities`` maps each modality to ω: a row of that modality is normalised and scaled to
+    ω tokens (Eq. 8's input; docs/tuning.md for the values). ``word_modality`` names the one
+    that holds the words (re-weighted by Eq. 11), or is ``None``. ``model`` names a registered
+    concept model (:func:`cogarch.concepts.register_concept_model`; ``"mlda"`` by default).
+    """
+
+    n_categories: int = bounded(4, low=1)
+    modalities: dict[str, float] = bounded({}, low=0.0, strict=True)
+    word_modality: str | None = "words"
+    model: str = "mlda"
+
+    def __post_init__(self) -> None:
+        check(self)
+        if not self.modalities:
+            raise ConfigError("modalities: a concept needs at least one modality")
+        if self.word_modality is not None and self.word_modality not in self.modalities:
+            raise ConfigError(
+                f"word_modality: {self.word_modality!r} is not among the modalities "
+                f"{', '.join(self.modalities)}"
+            )
+
+
+#: Fig. 4's lower concepts: each its sensor plus the words; ω = 100 for sensors, 50 for words.
+PAPER_CONCEPTS: dict[str, ConceptConfig] = {
+    "object": ConceptConfig(4, {"vision": 100.0, "words": 50.0}),
+    "motion": ConceptConfig(4, {"motion": 100.0, "words": 50.0}),
+    "reward": ConceptConfig(3, {"reward": 100.0, "words": 50.0}),
+}
+
+
+@dataclass(frozen=True)
+class TopConfig:
+    """The top-level concept (Eq. 8): its categories, the ω of each lower posterior, its model."""
+
+    n_categories: int = bounded(24, low=1)
+    weight: float = bounded(100.0, low=0.0, strict=True)
+    model: str = "mlda"
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True)
+class SamplerConfig:
+    """Gibbs settings of every MLDA and of the message passing (Algorithm 1, Appendix B).
+
+    ``n_init`` chains from random starts, keeping the most probable, where an MLDA learns from
+    scratch (1 = the paper; docs/tuning.md shows why 4).
+    """
+
+    alpha: float = bounded(1.0, low=0.0, strict=True)
+    beta: float = bounded(1.0, low=0.0, strict=True)
+    n_iter: int = bounded(100, low=1)
+    n_recognition_iter: int = bounded(20, low=1)
+    n_rounds: int = bounded(5, low=1)
+    n_recognition_rounds: int = bounded(2, low=1)
+    n_init: int = bounded(4, low=1)
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True)
+class LanguageConfig:
+    """The language module: the BHMM (§3.4.2), P3C (§3.4.1) and the Eq. 11 weighting (§3.4.3).
+
+    ``enabled = false`` is the paper's model 2 (no BHMM). ``gamma`` ``None`` takes
+    ``0.1 / (S + 2)``. ``weighting`` is ``"state"`` (the probability that a word is in a state of
+    the concept) or ``"word"`` (the emission probability of the concept's states).
+    ``retain_word_mass`` keeps the share of a sentence's ω that the weights retain instead of
+    normalising each weighted row back to ω (:class:`cogarch.concepts.ConceptSpec`).
+    """
+
+    enabled: bool = True
+    word_modality: str = "words"
+    n_states: int = bounded(24, low=1)
+    n_iter: int = bounded(100, low=1)
+    gamma: float | None = bounded(None, low=0.0, strict=True)
+    delta: float = bounded(0.1, low=0.0, strict=True)
+    n_type_moves: int = bounded(2, low=0)
+    mi_threshold: float = bounded(0.008, low=0.0)
+    weighting: str = bounded("state", choices=("state", "word"))
+    epsilon: float = bounded(0.01, low=0.0, strict=True)
+    link_threshold: float = bounded(0.5, low=0.0, high=1.0)
+    retain_word_mass: bool = False
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True)
+class GenerationConfig:
+    """Sentence generation (Fig. 5D): n-best words per state, samples, draws per transition."""
+
+    n_best: int = bounded(10, low=1)
+    n_samples: int = bounded(30, low=1)
+    n_draws: int = bounded(1, low=1)
+    max_length: int = bounded(20, low=1)
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True)
+class PolicyConfig:
+    """REINFORCE (Eqs. 4–7): the step η and the scale of λ's random initialisation."""
+
+    learning_rate: float = bounded(1.0, low=0.0, strict=True)
+    init_scale: float = bounded(0.01, low=0.0)
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True)
+class ActionConfig:
+    """Which concepts and modalities choose the robot's actions (Eqs. 1–2).
+
+    The motion is drawn from ``P(motion_modality | z̄)`` through ``motion_concept`` (Eq. 1);
+    the object is the candidate whose ``object_modality`` is closest, through
+    ``object_concept``, to the predicted object concept (Eq. 2).
+    """
+
+    motion_concept: str = "motion"
+    motion_modality: str = "motion"
+    object_concept: str = "object"
+    object_modality: str = "vision"
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True)
+class AgentConfig:
+    """Everything the architecture needs: the concepts and the settings of every module.
+
+    ``labels`` names the values of modalities whose dimensions mean something (a one-hot
+    motion or reward sign): understanding (Fig. 5C) reads a concept's meaning as the predicted
+    value of such a modality, and a concept without one by its category names.
+    """
+
+    concepts: dict[str, ConceptConfig] = bounded(PAPER_CONCEPTS)
+    top: TopConfig = bounded(TopConfig())
+    sampler: SamplerConfig = bounded(SamplerConfig())
+    language: LanguageConfig = bounded(LanguageConfig())
+    generation: GenerationConfig = bounded(GenerationConfig())
+    policy: PolicyConfig = bounded(PolicyConfig())
+    action: ActionConfig = bounded(ActionConfig())
+    labels: dict[str, tuple[str, ...]] = bounded({"motion": MOTIONS, "reward": REWARD_SIGNS})
+
+    def __post_init__(self) -> None:
+        check(self)
+        if not self.concepts:
+            raise ConfigError("concepts: at least one lower concept is needed")
+        if TOP in self.concepts:
+            raise ConfigError(f"concepts.{TOP}: the name {TOP!r} is the top concept's")
+        words = {c.word_modality for c in self.concepts.values()} - {None}
+        if len(words) > 1:
+            raise ConfigError(f"concepts: word modalities disagree: {sorted(words)}")
+        if words and words != {self.language.word_modality}:
+            raise ConfigError(
+                f"language.word_modality: {self.language.word_modality!r}, but the concepts' "
+                f"word modality is {words.pop()!r}"
+            )
+        for modality, names in self.labels.items():
+            if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
+                raise ConfigError(f"labels.{modality}: must be distinct strings")
+
+    @property
+    def word_modality(self) -> str | None:
+        """The modality that holds the words, or ``None`` when no concept has words."""
+        words = {c.word_modality for c in self.concepts.values()} - {None}
+        return words.pop() if words else None
+
+    def modalities(self) -> list[str]:
+        """Every modality the concepts read, in order of first mention (the words included)."""
+        seen: dict[str, None] = {}
+        for concept in self.concepts.values():
+            seen.update(dict.fromkeys(concept.modalities))
+        return list(seen)
+
+    def sensor_modalities(self) -> list[str]:
+        """The modalities that come from sensors (all but the words)."""
+        return [m for m in self.modalities() if m != self.word_modality]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain values, for JSON and TOML."""
+        return to_mapping(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> AgentConfig:
+        """Build from nested mappings; a bad key is a ConfigError naming its path."""
+        return from_mapping(cls, data)
+
+    @classmethod
+    def load(cls, path: str | Path) -> AgentConfig:
+        """Load a ``.toml`` or ``.json`` file; errors name the file and the key."""
+        try:
+            return cls.from_dict(load_mapping(path))
+        except ConfigError as exc:
+            message = str(exc)
+            raise ConfigError(
+                message if message.startswith(str(path)) else f"{path}: {message}"
+            ) from None
+
+    def with_changes(self, overrides: dict[str, Any]) -> AgentConfig:
+        """A copy with ``overrides`` merged in (nested tables merge key by key)."""
+        return AgentConfig.from_dict(_merge(self.to_dict(), overrides))
+
+
+def _merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    out = dict(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict) and key != "concepts":
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out

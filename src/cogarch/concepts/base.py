@@ -1,0 +1,217 @@
+"""What a concept model must offer the mMLDA graph, and the registry that names the models.
+
+A lower or top concept of the mMLDA (Fig. 4A, Eqs. 8–10) is any :class:`ConceptModel`: it
+learns new rows online, resamples them given a prior message over its categories (Eq. 10),
+recognises new rows, predicts a modality from a category posterior, reports its log-likelihood
+after each sweep (Fig. 11) and saves itself as a model directory. :class:`~cogarch.concepts.MLDA`
+is the paper's model; :func:`register_concept_model` adds another (a Gaussian mixture over a
+continuous sensor, a neural topic model) under a name that a configuration can use
+(``model = "..."`` of a concept), with no edit elsewhere in the package.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol, Self, runtime_checkable
+
+import numpy as np
+
+from cogarch.errors import ConfigError
+
+__all__ = [
+    "ConceptFactory",
+    "ConceptSpec",
+    "ConceptModel",
+    "SamplerSettings",
+    "concept_model_class",
+    "register_concept_model",
+    "registered_concept_models",
+    "registered_name",
+    "registry_factory",
+]
+
+Rows = Sequence[np.ndarray | None]
+
+
+@runtime_checkable
+class ConceptModel(Protocol):
+    """A concept over one or more modalities, with categories shared by all of them.
+
+    ``X`` is a list with one ``(n, dim_m)`` array per modality, in the order of the concept's
+    modalities (``None`` marks a modality missing from recognition); ``prior`` an ``(n, K)``
+    message over the categories (Eq. 10), uniform when ``None``.
+    """
+
+    n_categories: int
+    log_likelihood_: list[float]
+
+    def partial_fit(self, X: Rows, prior: np.ndarray | None = None) -> Self:
+        """Learn new rows; earlier rows keep their latent variables (the paper's online rule).
+
+        The first call learns from scratch."""
+        ...
+
+    def resample(self, prior: np.ndarray | None = None) -> Self:
+        """Resample the rows of the latest learning call given a new prior message."""
+        ...
+
+    def replace_modality(self, m: int, X_m: np.ndarray) -> Self:
+        """Replace modality ``m`` of the latest rows (new Eq. 11 weights, new lower posteriors)."""
+        ...
+
+    def posterior(self, latest: bool = False) -> np.ndarray:
+        """``P(z | row)`` of every row learnt (or of the latest call's rows only), ``(n, K)``."""
+        ...
+
+    def transform(self, X: Rows, prior: np.ndarray | None = None) -> np.ndarray:
+        """Recognise new rows with frozen parameters: ``P(z | observed)``, ``(n, K)``."""
+        ...
+
+    def predict_modality(self, m: int, posterior: np.ndarray) -> np.ndarray:
+        """``P(w^m | ·) = Σ_k P(w^m | z = k) posterior_k`` for ``(n, K)`` posteriors."""
+        ...
+
+    def modality_counts(self, m: int) -> np.ndarray:
+        """``N_mkw`` of a count modality, ``(K, dim_m)`` (the word counts of P3C)."""
+        ...
+
+    @property
+    def n_docs_(self) -> int:
+        """Rows learnt so far."""
+        ...
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Save as a model directory, atomically."""
+        ...
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Self:
+        """Load what :meth:`save` wrote (ModelFileError for a corrupt or foreign directory)."""
+        ...
+
+
+@dataclass(frozen=True)
+class SamplerSettings:
+    """The settings the mMLDA passes to every concept model it builds (Algorithm 1)."""
+
+    alpha: float = 1.0
+    beta: float = 1.0
+    n_iter: int = 100
+    n_recognition_iter: int = 20
+    n_init: int = 1
+
+
+#: Builds the model of one concept: ``factory(name, spec, settings, rng)``.
+ConceptFactory = Callable[[str, "ConceptSpec", SamplerSettings, np.random.Generator], ConceptModel]
+
+
+@dataclass(frozen=True)
+class ConceptSpec:
+    """One concept: its category count, its modalities (in order), their ω, and its model.
+
+    ``word_modality`` names the modality that holds the words (re-weighted by Eq. 11), or
+    ``None`` for a concept without words. ``model`` names a registered concept model.
+
+    ``retain_word_mass`` decides how the Eq. 11 weights ``w^{wC} = w^w · weight`` become tokens.
+    The authors' code normalises each weighted row back to ω tokens, so only the relative
+    weights within a sentence count and a sentence with no word of concept C ("sore ha ii ne"
+    for the motion) still gives C ω tokens of its least unlikely word. With
+    ``retain_word_mass`` a row keeps the share of its mass that the weights retain, ``ω Σ_v w_v
+    weight_v / Σ_v w_v`` tokens: the expected number of concept-C words, as ``weight_v =
+    P(s_C | v)`` is the probability that word v belongs to concept C. Without a weight message
+    both agree. The authors' normalisation is the default: on the simulated run it gave the
+    better object concept (docs/tuning.md).
+    """
+
+    n_categories: int
+    modalities: tuple[str, ...]
+    weights: tuple[float, ...] | None = None
+    word_modality: str | None = "words"
+    retain_word_mass: bool = False
+    model: str = "mlda"
+
+    def __post_init__(self) -> None:
+        if self.word_modality is not None and self.word_modality not in self.modalities:
+            raise ConfigError(
+                f"word modality {self.word_modality!r} is not among {self.modalities}"
+            )
+        if self.weights is not None and len(self.weights) != len(self.modalities):
+            raise ConfigError(f"{len(self.weights)} weights for {len(self.modalities)} modalities")
+        if self.retain_word_mass and self.word_modality is not None and self.weights is None:
+            raise ConfigError("retain_word_mass needs weights (the word modality's ω)")
+
+    @property
+    def word_index(self) -> int:
+        """Index of the word modality among ``modalities``."""
+        assert self.word_modality is not None
+        return self.modalities.index(self.word_modality)
+
+    @property
+    def word_tokens(self) -> float:
+        """ω of the word modality."""
+        assert self.weights is not None
+        return self.weights[self.word_index]
+
+    @property
+    def model_weights(self) -> tuple[float | None, ...] | None:
+        """The ω the concept's model applies itself (none on words scaled beforehand)."""
+        if self.weights is None or self.word_modality is None or not self.retain_word_mass:
+            return self.weights
+        return tuple(None if i == self.word_index else w for i, w in enumerate(self.weights))
+
+
+_REGISTRY: dict[str, type] = {}
+
+
+def register_concept_model(name: str) -> Callable[[type], type]:
+    """Class decorator: make a concept model available as ``model = name`` in configurations.
+
+    The class needs ``from_settings(n_categories, weights, settings, random_state)`` and
+    ``load(path)`` besides the :class:`ConceptModel` methods.
+    """
+
+    def register(cls: type) -> type:
+        for method in ("from_settings", "load"):
+            if not callable(getattr(cls, method, None)):
+                raise TypeError(f"concept model {cls.__name__} has no {method}()")
+        _REGISTRY[name] = cls
+        return cls
+
+    return register
+
+
+def registered_name(model: object) -> str:
+    """The name ``model``'s class is registered under (saved, so that loading finds the class)."""
+    for name, cls in _REGISTRY.items():
+        if type(model) is cls:
+            return name
+    raise ConfigError(
+        f"concept model class {type(model).__name__} is not registered; decorate it with "
+        "@register_concept_model(name) so that it can be saved and loaded"
+    )
+
+
+def registered_concept_models() -> tuple[str, ...]:
+    """The names a configuration may give as a concept's model."""
+    return tuple(sorted(_REGISTRY))
+
+
+def concept_model_class(name: str) -> Any:
+    """The class registered as ``name`` (ConfigError naming the known ones)."""
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        known = ", ".join(registered_concept_models())
+        raise ConfigError(f"unknown concept model {name!r}; known: {known}") from None
+
+
+def registry_factory(
+    name: str, spec: ConceptSpec, settings: SamplerSettings, rng: np.random.Generator
+) -> ConceptModel:
+    """The default factory: ``from_settings`` of the class registered as ``spec.model``."""
+    del name
+    return concept_model_class(spec.model).from_settings(
+        spec.n_categories, spec.model_weights, settings, rng
+    )
