@@ -1,4 +1,4 @@
-"""Tests of the integrated model (issue 5 item 2): online learning, acting, language, persistence.
+"""Tests of the integrated model: online learning, acting, language, persistence.
 
 Episodes are built directly, without the 3-D world: every object category has a planted visual
 prototype (its own block of features), the motions follow the desk protocol (pick up from the
@@ -10,31 +10,31 @@ module runs in seconds; the tests check the architecture's contracts, not its ac
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import shutil
-from dataclasses import asdict, fields
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from cogarch.agent import AgentConfig, IntegratedModel
-from cogarch.decision import choose_object, motion_distribution, predicted_lower
+from cogarch.agent import IntegratedModel
+from cogarch.agent_config import AgentConfig, LanguageConfig, SamplerConfig, TopConfig
+from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
-from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
+from cogarch.inference import choose_object, motion_distribution
+from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.world.partner import LEXICON, Partner
 
 DIM = 40
 BLOCK = DIM // len(CATEGORIES)
+N_TOP = 8
 CONFIG = AgentConfig(
-    n_top=8,
-    n_bhmm_states=12,
-    n_iter=20,
-    n_rounds=2,
-    bhmm_iter=10,
-    n_init=1,
-    n_recognition_iter=5,
-    n_recognition_rounds=1,
+    top=TopConfig(N_TOP),
+    language=LanguageConfig(n_states=12, n_iter=10),
+    sampler=SamplerConfig(
+        n_iter=20, n_rounds=2, n_init=1, n_recognition_iter=5, n_recognition_rounds=1
+    ),
 )
 SENTENCES = (
     "boru wo nigiru no ha ii ne",
@@ -84,11 +84,21 @@ def make_episode(n_steps: int, seed: int) -> tuple[Episode, list[str]]:
             held = None
         elif was_holding and name != "pick_up":
             done.append(name)
-    return Episode(np.stack(vision), motion, reward, utterances), truth
+    observations = {
+        "vision": np.stack(vision),
+        "motion": np.eye(len(MOTIONS))[motion],
+        "reward": np.eye(len(REWARD_SIGNS))[[REWARD_SIGNS.index(reward_sign(r)) for r in reward]],
+    }
+    return Episode(observations, utterances, reward), truth
 
 
-def new_model(seed: int = 0, **changes) -> IntegratedModel:
-    config = AgentConfig(**{**asdict(CONFIG), **changes})
+def step(episode: Episode, t: int) -> dict[str, np.ndarray]:
+    """The sensor rows of step ``t`` of ``episode`` (one row per modality)."""
+    return {m: rows[t] for m, rows in episode.observations.items()}
+
+
+def new_model(seed: int = 0, changes: dict | None = None) -> IntegratedModel:
+    config = CONFIG.with_changes(changes or {})
     return IntegratedModel(LEXICON.words, config, random_state=seed)
 
 
@@ -156,7 +166,7 @@ def test_fit_learns_the_planted_objects(episodes):
     model = new_model().fit([e for e, _ in episodes])
     truth = [t for _, ts in episodes for t in ts]
     predicted = model.concepts_.lower_["object"].theta_.argmax(axis=1)
-    agreement = np.zeros((len(CATEGORIES), CONFIG.n_object))
+    agreement = np.zeros((len(CATEGORIES), CONFIG.concepts["object"].n_categories))
     for name, k in zip(truth, predicted, strict=True):
         agreement[CATEGORIES.index(name), k] += 1
     from scipy.optimize import linear_sum_assignment
@@ -168,16 +178,16 @@ def test_fit_learns_the_planted_objects(episodes):
 def test_categorize_and_state_are_distributions(episodes, learnt):
     episode, _ = episodes[0]
     posteriors = learnt.categorize(episode)
-    expected = {"object": 4, "motion": 4, "reward": 3, "top": CONFIG.n_top}
+    expected = {"object": 4, "motion": 4, "reward": 3, "top": N_TOP}
     for name, k in expected.items():
         assert posteriors[name].shape == (len(episode), k), name
         np.testing.assert_allclose(posteriors[name].sum(axis=1), 1.0, err_msg=name)
-    z = learnt.state(episode.vision[0], int(episode.motion[0]), 0.0, episode.utterances[0])
-    assert z.shape == (CONFIG.n_top,)
+    z = learnt.state(step(episode, 0), episode.utterances[0])
+    assert z.shape == (N_TOP,)
     np.testing.assert_allclose(z.sum(), 1.0)
     z_bar = learnt.next_concept(z)
-    assert z_bar.shape == (CONFIG.n_top,) and np.isclose(z_bar.sum(), 1.0)
-    np.testing.assert_allclose(learnt.next_concept(None), 1.0 / CONFIG.n_top)
+    assert z_bar.shape == (N_TOP,) and np.isclose(z_bar.sum(), 1.0)
+    np.testing.assert_allclose(learnt.next_concept(None), 1.0 / N_TOP)
 
 
 def test_unfitted_model_refuses_what_needs_learning():
@@ -185,7 +195,7 @@ def test_unfitted_model_refuses_what_needs_learning():
     with pytest.raises(ValueError, match="learnt nothing"):
         model.understand("boru wo tsukame")
     with pytest.raises(ValueError, match="learnt nothing"):
-        model.describe(np.ones(DIM), 1, 1.0)
+        model.describe({"vision": np.ones(DIM), "motion": np.eye(4)[1], "reward": np.eye(3)[2]})
     with pytest.raises(ValueError, match="learnt nothing"):
         model.save("unused")
 
@@ -219,7 +229,7 @@ def test_act_from_uniform_prediction_is_random_but_valid(learnt):
 
 def test_act_holding_returns_a_motion(learnt, episodes):
     episode, _ = episodes[0]
-    z = learnt.state(episode.vision[3], int(episode.motion[3]), 1.0, episode.utterances[3])
+    z = learnt.state(step(episode, 3), episode.utterances[3])
     z_bar = learnt.next_concept(z)
     for _ in range(20):
         index, motion = learnt.act(z_bar, None, holding=True)
@@ -228,19 +238,22 @@ def test_act_holding_returns_a_motion(learnt, episodes):
 
 def test_eq1_motion_distribution(learnt):
     rng = np.random.default_rng(3)
-    for z_bar in [*np.eye(CONFIG.n_top), *rng.dirichlet(np.ones(CONFIG.n_top), size=5)]:
-        p = motion_distribution(learnt.concepts_, z_bar)
+    for z_bar in [*np.eye(N_TOP), *rng.dirichlet(np.ones(N_TOP), size=5)]:
+        p = motion_distribution(learnt.concepts_, z_bar, learnt.config.action)
         assert p.shape == (len(MOTIONS),)
         assert np.all(p >= 0) and np.isclose(p.sum(), 1.0)
     # act() samples from Eq. 1: a strongly predicted motion is the most frequent one.
     top = learnt.concepts_.top_
     k = int(
         np.argmax(
-            [motion_distribution(learnt.concepts_, e).max() for e in np.eye(top.n_categories)]
+            [
+                motion_distribution(learnt.concepts_, e, learnt.config.action).max()
+                for e in np.eye(top.n_categories)
+            ]
         )
     )
-    z_bar = np.eye(CONFIG.n_top)[k]
-    p = motion_distribution(learnt.concepts_, z_bar)
+    z_bar = np.eye(N_TOP)[k]
+    p = motion_distribution(learnt.concepts_, z_bar, learnt.config.action)
     drawn = np.bincount([learnt.act(z_bar, None, True)[1] for _ in range(300)], minlength=4)
     assert p.max() > 0.5
     assert np.argmax(drawn) == np.argmax(p)
@@ -258,10 +271,10 @@ def test_eq2_chooses_the_wanted_object(learnt):
     seen_category = seen.argmax(axis=1)
     assert len(set(seen_category)) == len(CATEGORIES), "the planted objects must be told apart"
     covered = set()
-    for k in range(CONFIG.n_top):
-        z_bar = np.full(CONFIG.n_top, 0.02 / (CONFIG.n_top - 1))
+    for k in range(N_TOP):
+        z_bar = np.full(N_TOP, 0.02 / (N_TOP - 1))
         z_bar[k] = 0.98
-        wanted = predicted_lower(concepts, z_bar, "object")
+        wanted = concepts.predict_concept("object", z_bar)
         assert np.isclose(wanted.sum(), 1.0)
         if wanted.max() < 0.6:
             continue  # this top concept does not say which object it wants
@@ -269,7 +282,7 @@ def test_eq2_chooses_the_wanted_object(learnt):
         index, motion = learnt.act(z_bar, desk, holding=False)
         assert motion == MOTIONS.index("pick_up")
         assert seen_category[index] == category, (k, wanted, seen[index])
-        chosen, cosine = choose_object(concepts, z_bar, desk)
+        chosen, cosine = choose_object(concepts, z_bar, desk, learnt.config.action)
         assert chosen == index and cosine.shape == (len(desk),) and np.argmax(cosine) == index
         covered.add(category)
     assert len(covered) >= 2, "too few top concepts predict an object to test Eq. 2"
@@ -282,43 +295,46 @@ def test_understand_returns_canonical_labels(learnt):
     results = learnt.understand(list(SENTENCES))
     assert len(results) == len(SENTENCES)
     for u in results:
-        assert u.motion.label in MOTIONS and u.motion.labels == MOTIONS
-        assert u.reward.label in REWARD_SIGNS and u.reward.labels == REWARD_SIGNS
-        for prediction in (u.object, u.motion, u.reward):
+        assert set(u.concepts) == {"object", "motion", "reward"}
+        assert u["motion"].label in MOTIONS and u["motion"].labels == MOTIONS
+        assert u["reward"].label in REWARD_SIGNS and u["reward"].labels == REWARD_SIGNS
+        for prediction in u.concepts.values():
             np.testing.assert_allclose(prediction.distribution.sum(), 1.0)
             assert prediction.probability == pytest.approx(prediction.distribution.max())
         assert u.unknown_words == ()
     (single,) = learnt.understand(SENTENCES[0])
-    assert single.motion.label == results[0].motion.label
+    assert single["motion"].label == results[0]["motion"].label
 
 
 def test_understand_with_object_names(episodes):
     model = new_model()
     model.learn_episode(episodes[0][0])
-    assert model.understand(SENTENCES[0])[0].object.label.startswith("category ")
-    model.name_objects(CATEGORIES)
+    assert model.understand(SENTENCES[0])[0]["object"].label.startswith("category ")
+    model.name_categories("object", CATEGORIES)
     (u,) = model.understand(SENTENCES[0])
-    assert u.object.label in CATEGORIES and u.object.labels == CATEGORIES
-    with pytest.raises(ValueError, match="3 names"):
-        model.name_objects(CATEGORIES[:3])
+    assert u["object"].label in CATEGORIES and u["object"].labels == CATEGORIES
+    with pytest.raises(InputError, match="3 names"):
+        model.name_categories("object", CATEGORIES[:3])
+    with pytest.raises(InputError, match="unknown concept 'colour'"):
+        model.name_categories("colour", CATEGORIES)
 
 
 def test_describe_returns_a_sentence(learnt, episodes):
     episode, _ = episodes[0]
     vocabulary = set(LEXICON.words)
     for t in (0, 1, 2):
-        d = learnt.describe(episode.vision[t], int(episode.motion[t]), float(episode.reward[t]))
+        d = learnt.describe(step(episode, t))
         assert d.sentence.strip() and d.words
         assert d.sentence.split() == list(d.words)
         assert set(d.words) <= vocabulary
 
 
 def test_model2_has_no_bhmm_but_understands(episodes):
-    model = new_model(language=False)
+    model = new_model(changes={"language": {"enabled": False}})
     model.learn_episode(episodes[0][0])
     assert model.language_.bhmm is None
     (u,) = model.understand(SENTENCES[0])
-    assert u.motion.label in MOTIONS and u.reward.label in REWARD_SIGNS
+    assert u["motion"].label in MOTIONS and u["reward"].label in REWARD_SIGNS
 
 
 # ---------------------------------------------------------------------------- persistence
@@ -333,21 +349,23 @@ def test_save_load_roundtrip(learnt, episodes, tmp_path):
     np.testing.assert_array_equal(loaded.concepts_.top_.theta_, learnt.concepts_.top_.theta_)
     assert len(loaded.episodes_) == len(learnt.episodes_)
     for a, b in zip(loaded.episodes_, learnt.episodes_, strict=True):
-        np.testing.assert_array_equal(a.vision, b.vision)
+        assert a.modalities == b.modalities
+        for m in a.modalities:
+            np.testing.assert_array_equal(a.observations[m], b.observations[m], err_msg=m)
+        np.testing.assert_array_equal(a.reward, b.reward)
         assert a.utterances == b.utterances
     for a, b in zip(
         loaded.understand(list(SENTENCES)), learnt.understand(list(SENTENCES)), strict=True
     ):
         for concept in ("object", "motion", "reward"):
-            pa, pb = getattr(a, concept), getattr(b, concept)
+            pa, pb = a[concept], b[concept]
             assert pa.label == pb.label and pa.labels == pb.labels
             np.testing.assert_allclose(pa.distribution, pb.distribution)
     # the random streams are saved too: the loaded model continues like the original
     learnt.save(tmp_path / "again")
     loaded = IntegratedModel.load(tmp_path / "again")
     episode, _ = episodes[0]
-    args = (episode.vision[1], int(episode.motion[1]), float(episode.reward[1]))
-    assert loaded.describe(*args).sentence == learnt.describe(*args).sentence
+    assert loaded.describe(step(episode, 1)).sentence == learnt.describe(step(episode, 1)).sentence
 
 
 def test_loaded_model_continues_learning_like_the_original(episodes, tmp_path):
@@ -375,7 +393,9 @@ CORRUPTIONS = {
     "garbage policy": lambda d: (d / "policy" / "model.json").write_text("[]"),
     "foreign kind": lambda d: _edit_json(d / "model.json", lambda m: m.update(kind="MLDA")),
     "no config": lambda d: _edit_json(d / "model.json", lambda m: m.pop("config")),
-    "bad config": lambda d: _edit_json(d / "model.json", lambda m: m["config"].update(n_iter=-3)),
+    "bad config": lambda d: _edit_json(
+        d / "model.json", lambda m: m["config"]["sampler"].update(n_iter=-3)
+    ),
     "episodes not a list": lambda d: _edit_json(d / "model.json", lambda m: m.update(episodes=5)),
     "episodes dropped": lambda d: _edit_json(d / "model.json", lambda m: m.update(episodes=[])),
 }
@@ -401,36 +421,166 @@ def test_loading_a_missing_directory_is_a_value_error(tmp_path):
 # ---------------------------------------------------------------------------- configuration
 
 
+def _with(data: dict, path: str, value) -> dict:
+    """A deep copy of ``data`` with the entry at the dotted ``path`` set to ``value``."""
+    out = json.loads(json.dumps(data))
+    *parents, leaf = path.split(".")
+    table = out
+    for key in parents:
+        table = table[key]
+    table[leaf] = value
+    return out
+
+
+BAD_VALUES = [
+    ("sampler.n_iter", 0),
+    ("top.n_categories", -1),
+    ("sampler.alpha", 0.0),
+    ("concepts.object.modalities", {"vision": -5.0, "words": 50.0}),
+    ("policy.learning_rate", float("nan")),
+    ("top.weight", float("inf")),
+    ("concepts.object.n_categories", 2.5),
+    ("sampler.n_rounds", True),
+    ("sampler.n_iter", "10"),
+    ("language.enabled", "yes"),
+    ("language.weighting", "sentence"),
+    ("language.link_threshold", 1.5),
+]
+
+
+@pytest.mark.parametrize(("path", "value"), BAD_VALUES)
+def test_agent_config_bad_values_are_named_by_their_key_path(path, value):
+    # from a mapping (a file, a saved model): the message starts with the whole key path
+    with pytest.raises(ConfigError) as info:
+        AgentConfig.from_dict(_with(CONFIG.to_dict(), path, value))
+    assert str(info.value).startswith(f"{path}: "), str(info.value)
+    # through with_changes, the same
+    *parents, leaf = path.split(".")
+    overrides = _with({parents[0]: CONFIG.to_dict()[parents[0]]}, path, value)
+    with pytest.raises(ConfigError) as info:
+        CONFIG.with_changes(overrides)
+    assert str(info.value).startswith(f"{path}: "), str(info.value)
+    # built in Python: the section's dataclass names the field
+    section = CONFIG
+    for key in parents:
+        section = section[key] if isinstance(section, dict) else getattr(section, key)
+    with pytest.raises(ConfigError) as info:
+        dataclasses.replace(section, **{leaf: value})
+    assert str(info.value).startswith(f"{leaf}: "), str(info.value)
+
+
+def test_agent_config_bad_value_messages_say_what_is_wrong():
+    def message(path: str, value) -> str:
+        with pytest.raises(ConfigError) as info:
+            AgentConfig.from_dict(_with(CONFIG.to_dict(), path, value))
+        return str(info.value)
+
+    assert message("sampler.n_iter", 0) == "sampler.n_iter: must be >= 1, got 0"
+    assert message("sampler.alpha", 0.0) == "sampler.alpha: must be > 0.0, got 0.0"
+    assert message("sampler.n_rounds", True) == "sampler.n_rounds: must be an integer, got True"
+    assert "finite" in message("policy.learning_rate", float("nan"))
+    assert "true or false" in message("language.enabled", "yes")
+    assert "state, word" in message("language.weighting", "sentence")
+
+
 @pytest.mark.parametrize(
-    ("key", "value"),
+    ("overrides", "path"),
     [
-        ("n_iter", 0),
-        ("n_top", -1),
-        ("alpha", 0.0),
-        ("lower_weight", -5.0),
-        ("learning_rate", float("nan")),
-        ("top_weight", float("inf")),
-        ("n_object", 2.5),
-        ("n_rounds", True),
-        ("n_iter", "10"),
-        ("language", "yes"),
+        ({"n_iters": 3}, "n_iters"),
+        ({"sampler": {"n_iters": 3}}, "sampler.n_iters"),
+        ({"language": {"languge": False}}, "language.languge"),
+        ({"concepts": {"object": {"n_categories": 4, "modality": {}}}}, "concepts.object.modality"),
     ],
 )
-def test_agent_config_bad_values_are_named(key, value):
-    with pytest.raises(ValueError, match=key):
-        AgentConfig(**{key: value})
-    with pytest.raises(ValueError, match=key):
-        AgentConfig.from_dict({key: value})
+def test_agent_config_unknown_keys_are_named(overrides, path):
+    with pytest.raises(ConfigError, match="unknown key") as info:
+        AgentConfig.from_dict(overrides)
+    assert str(info.value).startswith(f"{path}: "), str(info.value)
 
 
-def test_agent_config_unknown_keys_are_named():
-    with pytest.raises(ValueError, match="n_iters") as info:
-        AgentConfig.from_dict({"n_iters": 3, "languge": False, "n_top": 5})
-    assert "languge" in str(info.value)
+def test_agent_config_inconsistent_concepts_are_named():
+    with pytest.raises(ConfigError, match=r"^concepts\.object\.word_modality: 'words'"):
+        AgentConfig.from_dict({"concepts": {"object": {"modalities": {"vision": 1.0}}}})
+    with pytest.raises(ConfigError, match=r"^concepts\.top: "):
+        AgentConfig.from_dict({"concepts": {"top": {"modalities": {"vision": 1.0, "words": 1.0}}}})
+    with pytest.raises(ConfigError, match=r"^language\.word_modality: 'speech'"):
+        CONFIG.with_changes({"language": {"word_modality": "speech"}})
+    with pytest.raises(ConfigError, match=r"^concepts: at least one"):
+        AgentConfig.from_dict({"concepts": {}})
 
 
 def test_agent_config_from_dict_roundtrip():
-    config = AgentConfig.from_dict({**asdict(CONFIG), "language": False})
-    assert config.language is False and config.n_top == CONFIG.n_top
-    assert AgentConfig.from_dict(asdict(AgentConfig())) == AgentConfig()
-    assert {f.name for f in fields(AgentConfig)} == set(asdict(config))
+    config = CONFIG.with_changes({"language": {"enabled": False}})
+    assert config.language.enabled is False and config.top.n_categories == N_TOP
+    assert config.sampler == CONFIG.sampler and config.concepts == CONFIG.concepts
+    assert dataclasses.replace(config, language=CONFIG.language) == CONFIG
+    assert AgentConfig.from_dict(CONFIG.to_dict()) == CONFIG
+    assert AgentConfig.from_dict(AgentConfig().to_dict()) == AgentConfig()
+    assert AgentConfig.from_dict({}) == AgentConfig()
+    assert {f.name for f in dataclasses.fields(AgentConfig)} == set(config.to_dict())
+    assert json.loads(json.dumps(CONFIG.to_dict())) == CONFIG.to_dict()
+
+
+CONFIG_TOML = """
+[concepts.object]
+n_categories = 4
+modalities = { vision = 100, words = 50 }
+
+[concepts.motion]
+n_categories = 4
+modalities = { motion = 100.0, words = 50.0 }
+
+[concepts.reward]
+n_categories = 3
+modalities = { reward = 100.0, words = 50.0 }
+
+[top]
+n_categories = 8
+
+[sampler]
+n_iter = 20
+n_rounds = 2
+n_init = 1
+n_recognition_iter = 5
+n_recognition_rounds = 1
+
+[language]
+n_states = 12
+n_iter = 10
+"""
+
+
+def test_agent_config_from_toml_and_json_files_equals_the_python_one(tmp_path):
+    toml_file = tmp_path / "agent.toml"
+    toml_file.write_text(CONFIG_TOML, encoding="utf-8")
+    assert AgentConfig.load(toml_file) == CONFIG
+    json_file = tmp_path / "agent.json"
+    json_file.write_text(json.dumps(CONFIG.to_dict()), encoding="utf-8")
+    assert AgentConfig.load(json_file) == CONFIG
+    # a file that leaves sections out keeps their defaults
+    partial = tmp_path / "partial.json"
+    partial.write_text(json.dumps({"top": {"n_categories": 8}}), encoding="utf-8")
+    assert AgentConfig.load(partial) == AgentConfig(top=TopConfig(8))
+
+
+BAD_FILES = {
+    "unknown key": ("[sampler]\nn_iters = 3\n", {"sampler": {"n_iters": 3}}, "sampler.n_iters"),
+    "wrong type": ('[sampler]\nn_iter = "10"\n', {"sampler": {"n_iter": "10"}}, "sampler.n_iter"),
+    "out of range": (
+        "[concepts.object]\nn_categories = 0\nmodalities = { vision = 100.0, words = 50.0 }\n",
+        {"concepts": {"object": {"n_categories": 0, "modalities": {"vision": 100.0}}}},
+        "concepts.object.n_categories",
+    ),
+}
+
+
+@pytest.mark.parametrize("suffix", [".toml", ".json"])
+@pytest.mark.parametrize("problem", sorted(BAD_FILES))
+def test_a_bad_config_file_is_a_config_error_naming_the_file_and_the_key(tmp_path, problem, suffix):
+    toml_text, mapping, key = BAD_FILES[problem]
+    path = tmp_path / f"agent{suffix}"
+    path.write_text(toml_text if suffix == ".toml" else json.dumps(mapping), encoding="utf-8")
+    with pytest.raises(ConfigError) as info:
+        AgentConfig.load(path)
+    message = str(info.value)
+    assert message.startswith(f"{path}: {key}: "), message
