@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from cogarch.agent_config import AgentConfig
-from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA
+from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA, concept_model_class
 from cogarch.errors import InputError, ModelFileError, NotFittedError
 from cogarch.experience import Episode
 from cogarch.inference import Description, Understanding, choose_object, motion_distribution
@@ -95,6 +95,8 @@ class IntegratedModel:
 
     def _reset(self, rng: np.random.Generator) -> None:
         c = self.config
+        for model in [*(spec.model for spec in c.concepts.values()), c.top.model]:
+            concept_model_class(model)  # an unknown name fails now, not at the first episode
         concepts_rng, bhmm_rng, policy_rng, self._rng = rng.spawn(4)
         s = c.sampler
         self.concepts_ = MultilayerMLDA(

@@ -30,6 +30,7 @@ from cogarch.experiment import evaluate
 from cogarch.experiment.figures import write_atomically
 from cogarch.experiment.report import write_report
 from cogarch.persistence import load_directory, save_directory
+from cogarch.results_schema import RESULTS_VERSION, validate_results
 from cogarch.world import TabletopEnv
 from cogarch.world.lexicon import LEXICON
 from cogarch.world.partner import parse, table2_sentences
@@ -273,6 +274,8 @@ class Experiment:
         progress("phase", name="evaluation")
         model1 = offline["model1"]
         results = {
+            "version": RESULTS_VERSION,
+            "kind": "experiment",
             "seed": cfg.seed,
             "config": cfg.to_dict(),
             "concept_accuracy": table1,
@@ -301,5 +304,6 @@ class Experiment:
             m.save(self.out / key)
         meta, arrays = test_log.to_state("")
         save_directory(self.out / "test_episode", _EPISODE_LOG, meta, arrays)
+        validate_results(results)
         write_atomically(self.out / "results.json", json.dumps(results, indent=1).encode())
         write_report(results, self.out)
