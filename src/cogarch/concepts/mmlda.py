@@ -273,21 +273,14 @@ class MultilayerMLDA:
 
     def predict_concept(self, concept: str, top_posterior: np.ndarray) -> np.ndarray:
         """``P(z^C | z̄) = Σ_k z̄_k φ^{top,C}_k`` (Eq. 9; Eq. 1's and Eq. 2's inner term)."""
-        if concept not in self.concept_specs_:
-            raise InputError(
-                f"unknown concept {concept!r}; known: {', '.join(self.concept_specs_)}"
-            )
-        index = list(self.concept_specs_).index(concept)
-        return self.top_.predict_modality(index, top_posterior)
+        return self.top_.predict_modality(self._concept_index(concept), top_posterior)
 
     def recognize_concept(self, concept: str, data: Observations) -> np.ndarray:
         """``P(z^C | observed)`` of one lower concept from its own modalities alone, without the
         top's message (Eq. 2's ``ẑ^O_ID``); missing modalities are left out."""
         self._check_fitted()
-        specs = self.concept_specs_
-        if concept not in specs:
-            raise InputError(f"unknown concept {concept!r}; known: {', '.join(specs)}")
-        return self.lower_[concept].transform([data.get(m) for m in specs[concept].modalities])
+        modalities = self.concept_specs_[self._concept(concept)].modalities
+        return self.lower_[concept].transform([data.get(m) for m in modalities])
 
     def posteriors(self) -> dict[str, np.ndarray]:
         """``P(z | row)`` of every row learnt, per lower concept and for the top, ``(n, K)``."""
@@ -296,13 +289,23 @@ class MultilayerMLDA:
         out[TOP] = self.top_.posterior()
         return out
 
+    def _concept(self, concept: str) -> str:
+        """``concept`` itself, or an InputError naming the known concepts."""
+        if concept not in self.concept_specs_:
+            known = ", ".join(self.concept_specs_)
+            raise InputError(f"unknown concept {concept!r}; known: {known}")
+        return concept
+
+    def _concept_index(self, concept: str) -> int:
+        """The index of a lower concept among the top's modalities (Eq. 8's order)."""
+        return list(self.concept_specs_).index(self._concept(concept))
+
     def _index(self, concept: str, modality: str) -> int:
-        specs = self.concept_specs_
-        if concept not in specs:
-            raise InputError(f"unknown concept {concept!r}; known: {', '.join(specs)}")
-        if modality not in specs[concept].modalities:
+        """The index of ``modality`` among a lower concept's modalities."""
+        modalities = self.concept_specs_[self._concept(concept)].modalities
+        if modality not in modalities:
             raise InputError(f"concept {concept!r} has no modality {modality!r}")
-        return specs[concept].modalities.index(modality)
+        return modalities.index(modality)
 
     def _check_fitted(self) -> None:
         if not hasattr(self, "lower_") or not getattr(self, "_fitted", False):
