@@ -18,7 +18,7 @@ from typing import Any
 
 import pytest
 
-from cogarch.agent import AgentConfig
+from cogarch.agent_config import AgentConfig, LanguageConfig, SamplerConfig
 from cogarch.experiment.protocol import Experiment, ExperimentConfig
 
 SMALL = ExperimentConfig(
@@ -26,12 +26,10 @@ SMALL = ExperimentConfig(
     episodes=2,
     steps=12,
     agent=AgentConfig(
-        n_iter=10,
-        n_rounds=2,
-        bhmm_iter=10,
-        n_init=1,
-        n_recognition_iter=5,
-        n_recognition_rounds=1,
+        sampler=SamplerConfig(
+            n_iter=10, n_rounds=2, n_init=1, n_recognition_iter=5, n_recognition_rounds=1
+        ),
+        language=LanguageConfig(n_iter=10),
     ),
 )
 """The small configuration: 2 episodes × 12 steps, few sweeps (about 20 s on 2 cores)."""

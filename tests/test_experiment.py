@@ -1,4 +1,4 @@
-"""Tests of the paper's experiment (issue 5 items 3–5, 7): protocol, outputs, resume, evaluations.
+"""Tests of the paper's experiment: protocol, outputs, resume, evaluations.
 
 One small end-to-end run (``experiment_fixtures.SMALL``, 2 episodes × 12 steps) is shared by
 the tests of its outputs; the resume test runs the same configuration again in its own directory,
@@ -20,10 +20,12 @@ import numpy as np
 import pytest
 
 from cogarch.agent import IntegratedModel
+from cogarch.agent_config import AgentConfig
+from cogarch.errors import ConfigError
 from cogarch.experiment import evaluate
 from cogarch.experiment.protocol import EpisodeLog, Experiment, ExperimentConfig
-from cogarch.language import Prediction
-from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS
+from cogarch.inference import Prediction
+from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.persistence import load_directory
 from cogarch.world.partner import parse, table2_sentences
 
@@ -31,6 +33,8 @@ pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 VALUES = {"object": CATEGORIES, "motion": MOTIONS, "reward": REWARD_SIGNS}
+#: An unfitted model of the paper's concepts: what the evaluations read of its configuration.
+MODEL = IntegratedModel(["boru"], AgentConfig())
 
 
 class Killed(Exception):
@@ -124,7 +128,7 @@ def test_results_hold_the_data_of_figs_9_and_13(small_run):
         assert points.shape == (24, 3)
         assert space[key]["sentences"] == [s for s, *_ in table2_sentences()]
     graph = r["bhmm_graph"]
-    n_states = cfg.agent.n_bhmm_states
+    n_states = cfg.agent.language.n_states
     assert [s["id"] for s in graph["states"]] == list(range(1, n_states + 1))
     assert graph["bos"] == 0 and graph["eos"] == n_states + 1
     for state in graph["states"]:
@@ -202,10 +206,13 @@ def test_model_directory_loads_with_canonical_object_names(small_run):
     assert model.config == cfg.agent
     assert len(model.episodes_) == cfg.episodes
     assert sum(len(e) for e in model.episodes_) == cfg.episodes * cfg.steps
-    assert model.object_names_ is not None and set(model.object_names_) <= set(CATEGORIES)
+    assert set(model.category_names_) == {"object"}  # motion and reward are read off w^M, w^R
+    names = model.category_names_["object"]
+    assert len(names) == cfg.agent.concepts["object"].n_categories
+    assert set(names) <= set(CATEGORIES)
     (u,) = model.understand("boru wo nigiru no ha ii ne")
-    assert u.object.label in CATEGORIES
-    assert u.motion.label in MOTIONS and u.reward.label in REWARD_SIGNS
+    assert u["object"].label in CATEGORIES
+    assert u["motion"].label in MOTIONS and u["reward"].label in REWARD_SIGNS
 
 
 def test_a_checkpoint_per_episode(small_run):
@@ -218,8 +225,10 @@ def test_a_checkpoint_per_episode(small_run):
         assert len(meta["logs"]) == i and len(meta["learn_s"]) == i
         logs = [EpisodeLog.from_state(m, arrays, f"e{j}_") for j, m in enumerate(meta["logs"])]
         for log in logs:
-            assert len(log.episode) == len(log.actions) == len(log.categories) == cfg.steps
-            assert set(log.categories) <= set(CATEGORIES)
+            assert set(log.truth) == set(CONCEPTS)
+            for concept in CONCEPTS:
+                assert len(log.episode) == len(log.actions) == len(log.truth[concept]) == cfg.steps
+                assert set(log.truth[concept]) <= set(VALUES[concept])
         model = IntegratedModel.load(path / "model")
         assert len(model.episodes_) == i
     # the last checkpoint's model is the final online model
@@ -296,14 +305,16 @@ def test_resume_from_a_corrupt_checkpoint_is_a_value_error(small_run, tmp_path):
 
 
 def test_experiment_config_checks():
-    with pytest.raises(ValueError, match="at least 1 episode"):
+    with pytest.raises(ConfigError, match=r"^episodes: must be >= 1, got 0"):
         ExperimentConfig(episodes=0)
-    with pytest.raises(ValueError, match="at least 2 steps"):
+    with pytest.raises(ConfigError, match=r"^steps: must be >= 2, got 1"):
         ExperimentConfig(steps=1)
-    with pytest.raises(ValueError, match="bogus"):
+    with pytest.raises(ConfigError, match=r"^bogus: unknown key"):
         ExperimentConfig.from_dict({"seed": 1, "bogus": 2})
-    with pytest.raises(ValueError, match="n_iters"):
-        ExperimentConfig.from_dict({"agent": {"n_iters": 2}})
+    with pytest.raises(ConfigError, match=r"^agent\.sampler\.n_iters: unknown key"):
+        ExperimentConfig.from_dict({"agent": {"sampler": {"n_iters": 2}}})
+    with pytest.raises(ConfigError, match=r"^agent\.top\.n_categories: must be >= 1"):
+        ExperimentConfig.from_dict({"agent": {"top": {"n_categories": 0}}})
     config = ExperimentConfig(seed=4, episodes=3, steps=5)
     assert ExperimentConfig.from_dict(config.to_dict()) == config
     assert ExperimentConfig.from_dict({}) == ExperimentConfig()
@@ -358,7 +369,7 @@ def test_a_category_no_training_step_fell_in_still_has_a_name():
     truth = {"object": ["ball", "maraca"], "motion": ["grasp", "shake"], "reward": ["zero"] * 2}
     train = {"object": onehot[[0, 1]], "motion": onehot[[1, 2]], "reward": np.eye(3)[[1, 1]]}
     test = {"object": onehot[[3, 1]], "motion": onehot[[3, 2]], "reward": np.eye(3)[[0, 1]]}
-    table, names = evaluate.table1(train, truth, test, truth)
+    table, names = evaluate.table1(MODEL, train, truth, test, truth)
     assert all(len(names[c]) == k for c, k in (("object", 4), ("motion", 4), ("reward", 3)))
     assert table["train"] == {"object": 1.0, "motion": 1.0, "reward": 1.0}
     assert table["test"]["object"] in (0.5, 1.0) and table["test"]["reward"] == 0.5
@@ -382,7 +393,7 @@ def test_table1_names_on_training_and_scores_the_test_with_those_names():
         "reward": ["zero"] * 2,
     }
     test = {"object": onehot[[1, 1]], "motion": onehot[[2, 2]], "reward": np.eye(3)[[0, 0]]}
-    table, names = evaluate.table1(train, train_truth, test, test_truth)
+    table, names = evaluate.table1(MODEL, train, train_truth, test, test_truth)
     assert table["train"] == {"object": 1.0, "motion": 1.0, "reward": 1.0}
     assert table["test"] == {"object": 0.5, "motion": 1.0, "reward": 1.0}
     assert names["object"][:2] == ["maraca", "ball"]
@@ -419,9 +430,9 @@ def test_pca3_shapes():
     assert evaluate.pca3(points[:2]).shape == (2, 3)
 
 
-def test_label_probabilities_sum_categories_of_the_same_name():
+def test_prediction_by_label_sums_categories_of_the_same_name():
     prediction = Prediction("ball", 0.5, np.array([0.5, 0.3, 0.2]), ("ball", "maraca", "ball"))
-    assert evaluate.label_probabilities(prediction) == pytest.approx({"ball": 0.7, "maraca": 0.3})
+    assert prediction.by_label() == pytest.approx({"ball": 0.7, "maraca": 0.3})
 
 
 def test_evaluations_on_the_learnt_model(small_run):
@@ -433,7 +444,7 @@ def test_evaluations_on_the_learnt_model(small_run):
 
     meta, arrays = load_directory(small_run.out / "checkpoints" / "episode_001", "Checkpoint")
     log = EpisodeLog.from_state(meta["logs"][0], arrays, "e0_")
-    g = evaluate.generation(model, log.episode, log.categories, parse)
+    g = evaluate.generation(model, log.episode, log.truth, parse)
     assert g["n"] == len(log.episode)
     for concept in CONCEPTS:
         assert sum(g[concept].values()) == g["n"]
@@ -442,9 +453,13 @@ def test_evaluations_on_the_learnt_model(small_run):
         assert example["sentence"].strip()
         assert example["observation"]["object"] in CATEGORIES
 
-    truth = evaluate.concept_truth(log.categories, log.episode)
-    assert truth["motion"] == [MOTIONS[m] for m in log.episode.motion]
-    assert set(truth["reward"]) <= set(REWARD_SIGNS)
+    # the world's truth of motion and reward is what the robot's motion and reward rows record
+    observations = log.episode.observations
+    assert log.truth["motion"] == [MOTIONS[m] for m in observations["motion"].argmax(axis=1)]
+    assert log.truth["reward"] == [REWARD_SIGNS[r] for r in observations["reward"].argmax(axis=1)]
+    assert log.truth["reward"] == [reward_sign(r) for r in log.episode.reward]
+    np.testing.assert_array_equal(observations["motion"].sum(axis=1), 1.0)
+    np.testing.assert_array_equal(observations["reward"].sum(axis=1), 1.0)
 
     space = evaluate.concept_space(model, sentences)
     assert np.asarray(space["points"]).shape == (6, 3)
