@@ -16,6 +16,9 @@ import numpy as np
 
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
 
+#: The names of the values of the labelled modalities, in their index order (understanding).
+LABELS = {"motion": MOTIONS, "reward": REWARD_SIGNS}
+
 OBJECT_WORDS = {
     "stuffed_toy": ("nuigurumi",),
     "ball": ("boru",),
@@ -164,10 +167,11 @@ def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
     """An mMLDA learnt with the language module (model 1) or without the BHMM (model 2).
 
     Small and fast: ω = 50 for the sensors and 20 for the words, 50 sweeps, 3 rounds of
-    Algorithm 1. Returns (steps, language, mmlda, object category names).
+    Algorithm 1. Returns (steps, language, mmlda, category names ``{"object": names}``).
     """
     from cogarch.concepts import ConceptSpec, MultilayerMLDA
-    from cogarch.language import BHMM, Language, Vocabulary, category_names
+    from cogarch.inference import category_names
+    from cogarch.language import BHMM, Language, Vocabulary
 
     steps = corpus(n_steps, seed)
     vocabulary = Vocabulary.from_sentences(step.text for step in steps)
@@ -182,5 +186,6 @@ def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
         concepts, top_weight=50.0, n_rounds=3, n_iter=50, random_state=seed, n_jobs=1
     )
     model.fit({**observations(steps, seed + 100), "words": words}, couplings=[language])
-    names = category_names(model.lower_["object"].theta_, [step.category for step in steps])
+    posterior = model.posteriors()["object"]
+    names = {"object": category_names(posterior, [step.category for step in steps])}
     return steps, language, model, names

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from cogarch.concepts import MultilayerMLDA
-from cogarch.language import Language, describe, word_bigram
+from cogarch.inference import describe, word_bigram
+from cogarch.language import Language
 from language_grammar import corpus, observations, parse, trained
 
 
