@@ -1,9 +1,10 @@
 """Use the architecture on your own robot's records instead of the simulated world.
 
-Each step of an episode is what the robot recorded: a non-negative integer feature histogram of
-the object it handled (any extractor: bag of visual words, CNN activations rounded to counts),
-the motion it did, the reward it got and what the partner said. Here a few synthetic steps stand
-in for real recordings.
+Each step of an episode is what the robot recorded: a row of every sensor modality (here a
+non-negative feature histogram of the object it handled, from any extractor: bag of visual
+words, CNN activations; the motion it did, one-hot in the order of ``cogarch.names.MOTIONS``;
+the sign of the reward it got, one-hot in the order of ``REWARD_SIGNS``), what the partner said
+and the scalar reward. Here a few synthetic steps stand in for real recordings.
 
     python examples/recorded_data.py
 """
@@ -12,9 +13,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from cogarch.agent import AgentConfig, IntegratedModel
+from cogarch.agent import IntegratedModel
+from cogarch.agent_config import AgentConfig, LanguageConfig, TopConfig
 from cogarch.experience import Episode
-from cogarch.names import CATEGORIES, MOTIONS
+from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 
 #: A record: (object category, motion, reward, utterance). In a real set-up the category is
 #: unknown to the robot; it only shapes the synthetic features below.
@@ -34,23 +36,26 @@ def recorded_episode(rng: np.random.Generator, repeats: int = 6) -> Episode:
     prototypes = rng.dirichlet(np.full(32, 0.2), size=len(CATEGORIES))
     steps = RECORDS * repeats
     vision = np.stack([rng.multinomial(200, prototypes[CATEGORIES.index(c)]) for c, *_ in steps])
-    motions = [MOTIONS.index(m) for _, m, _, _ in steps]
+    motion = np.eye(len(MOTIONS))[[MOTIONS.index(m) for _, m, _, _ in steps]]
+    signs = [REWARD_SIGNS.index(reward_sign(r)) for _, _, r, _ in steps]
+    observations = {"vision": vision, "motion": motion, "reward": np.eye(len(REWARD_SIGNS))[signs]}
     rewards = [r for _, _, r, _ in steps]
-    return Episode(vision, motions, rewards, [(u,) for *_, u in steps])
+    return Episode(observations, [(u,) for *_, u in steps], rewards)
 
 
 def main(config: AgentConfig | None = None) -> dict[str, str]:
     rng = np.random.default_rng(0)
     words = sorted({w for *_, u in RECORDS for w in u.split()})  # the recogniser's vocabulary
-    model = IntegratedModel(words, config or AgentConfig(n_top=8, n_bhmm_states=10), 0)
+    default = AgentConfig(top=TopConfig(8), language=LanguageConfig(n_states=10))
+    model = IntegratedModel(words, config or default, 0)
     for _ in range(2):  # online: one learning call per episode (Algorithm 1)
         model.learn_episode(recorded_episode(rng))
     meaning = model.understand("boru wo huru no ha dame desu")[0]
     step = recorded_episode(rng, repeats=1)
-    sentence = model.describe(step.vision[5], int(step.motion[5]), float(step.reward[5]))
+    sentence = model.describe({m: rows[5] for m, rows in step.observations.items()})
     out = {
-        "understood motion": meaning.motion.label,
-        "understood reward": meaning.reward.label,
+        "understood motion": meaning["motion"].label,
+        "understood reward": meaning["reward"].label,
         "robot says": sentence.sentence,
     }
     for key, value in out.items():
