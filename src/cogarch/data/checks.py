@@ -48,7 +48,7 @@ def check_matrix(values: np.ndarray, where: str) -> np.ndarray:
         more = int(bad.sum()) - 1
         tail = f" ({more} more such values)" if more else ""
         raise DataError(
-            f"{located(where, row, column)}: {value!r} {problem}; values must be finite "
+            f"{located(where, row, column)}: {value:g} {problem}; values must be finite "
             f"counts or histogram weights >= 0{tail}"
         )
     return array

@@ -142,8 +142,8 @@ def read_dataset(
     if not names:
         raise DataError(f"{root}: no modality file (<modality>.txt, .csv or .npy)")
     observations = {name: read_matrix(files[name]) for name in names}
-    reference = files[names[0]]
-    n = observations[names[0]].shape[0]
+    longest = max(names, key=lambda name: observations[name].shape[0])  # names what is missing
+    reference, n = files[longest], observations[longest].shape[0]
     for name in names:
         check_rows(observations[name].shape[0], n, str(files[name]), reference.name)
     utterances = _optional(root / UTTERANCES, read_utterances, n, reference)

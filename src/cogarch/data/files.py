@@ -79,8 +79,9 @@ def _diagnose(lines: list[str], delimiter: str | None, where: str, exc: ValueErr
     for row, line in enumerate(lines):
         values = line.split(delimiter)
         if len(values) != width:
+            column = min(len(values), width)  # the first column missing or extra
             return DataError(
-                f"{located(where, row)}: {len(values)} values, but row 1 has {width} "
+                f"{located(where, row, column)}: {len(values)} values, but row 1 has {width} "
                 f"(values separated by {separated}); every row has the same number of columns"
             )
         for column, value in enumerate(values):
@@ -139,9 +140,10 @@ def read_labels(
     columns: list[list[str]] = [[] for _ in header]
     for record in reader:
         if len(record) != len(header):
+            column = min(len(record), len(header))
             raise DataError(
-                f"{located(where, reader.line_num - 1)}: {len(record)} values, but the header "
-                f"names {len(header)} columns"
+                f"{located(where, reader.line_num - 1, column)}: {len(record)} values, but the "
+                f"header names {len(header)} columns"
             )
         for column, value in zip(columns, record, strict=True):
             column.append(value.strip())
