@@ -1,0 +1,139 @@
+"""``cogarch learn``: an agent configuration learns a dataset directory into a run directory.
+
+The rows are learnt online, one episode after the other (Algorithm 1 with the paper's online
+rule, §3.5) when the dataset has ``episodes.txt``, else all at once as one episode. The run
+directory holds ``model/`` (:meth:`cogarch.agent.IntegratedModel.load` reads it, so ``cogarch
+understand RUN "sentence"`` works), ``results.json`` and ``report.html``. It is built in a
+temporary sibling directory and renamed at the end: a failed learn leaves nothing behind.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from cogarch.data import bridge
+from cogarch.data.atomic import fresh_directory
+from cogarch.data.dataset import UTTERANCES, Dataset, read_dataset
+from cogarch.data.report import render_report
+from cogarch.data.words import tokenized, vocabulary
+from cogarch.errors import DataError, InputError
+from cogarch.experiment.evaluate import matched_accuracy, matching
+
+__all__ = ["RESULTS_VERSION", "Progress", "concept_accuracy", "learn"]
+
+RESULTS_VERSION = 1
+#: ``progress(event, **details)``: ``episode`` (index, total) before each episode is learnt,
+#: ``phase`` (name) for reading, evaluating and writing.
+Progress = Callable[..., None]
+
+
+def _silent(event: str, **details: Any) -> None:
+    del event, details
+
+
+def concept_accuracy(
+    labels: Mapping[str, Sequence[str]],
+    posteriors: Mapping[str, np.ndarray],
+) -> tuple[dict[str, float], dict[str, list[str]]]:
+    """Hungarian-matched accuracy of each labelled concept (paper Table 1's measure).
+
+    Returns the accuracies and, per concept, the label naming each category. Rows whose label
+    is empty are left out; a concept with no labelled row is not scored.
+    """
+    accuracy, names = {}, {}
+    for concept, values in labels.items():
+        keep = np.flatnonzero([bool(v) for v in values])
+        if keep.size == 0:
+            continue
+        truth = [values[i] for i in keep]
+        predicted = posteriors[concept].argmax(axis=1)[keep]
+        k = posteriors[concept].shape[1]
+        names[concept] = matching(truth, predicted, sorted(set(truth)), k)
+        accuracy[concept] = matched_accuracy(truth, predicted, names[concept])
+    return accuracy, names
+
+
+def _utterances(dataset: Dataset, root: Path, words: str | None) -> list[tuple[str, ...]] | None:
+    if dataset.utterances is None:
+        if words is not None:
+            raise DataError(
+                f"{root}: the concepts read the word modality {words!r}, but there is no "
+                f"{UTTERANCES}"
+            )
+        return None
+    return tokenized(dataset.utterances, str(root / UTTERANCES))
+
+
+def learn(
+    data_dir: str | os.PathLike[str],
+    config: Any,
+    out_dir: str | os.PathLike[str],
+    seed: int = 0,
+    progress: Progress | None = None,
+) -> dict[str, Any]:
+    """Learn the dataset ``data_dir`` with ``config`` (a file, mapping or configuration).
+
+    Writes the run directory ``out_dir`` (which must not exist, or be empty: else an
+    :class:`~cogarch.errors.InputError`) and returns its results dictionary: ``version``,
+    ``kind`` ("learn"), ``config``, ``data`` (n_rows, n_episodes, modalities {name: dim},
+    has_utterances, has_labels), ``n_categories`` {concept: K, "top": K}, ``concept_accuracy``
+    {concept: accuracy} and ``category_names`` {concept: [label of each category]} when the
+    dataset has labels, ``log_likelihood`` {module: per sweep} and
+    ``timing`` (total_s, learn_s_per_episode).
+    """
+    start = time.perf_counter()
+    report = progress or _silent
+    agent = bridge.load_config(config)
+    sizes = bridge.concept_sizes(agent)
+    root = Path(data_dir)
+    with fresh_directory(out_dir, InputError) as tmp:
+        report("phase", name="reading the dataset")
+        dataset = read_dataset(root, bridge.sensor_modalities(agent), list(sizes))
+        utterances = _utterances(dataset, root, bridge.word_modality(agent))
+        words = vocabulary(utterances or [])
+        if bridge.word_modality(agent) is not None and not words:
+            raise DataError(f"{root / UTTERANCES}: no utterance at all; the concepts read words")
+        model = bridge.new_model(words, agent, seed)
+        slices = dataset.episode_slices()
+        learn_s = []
+        for index, rows in enumerate(slices):
+            report("episode", index=index, total=len(slices))
+            began = time.perf_counter()
+            observations = {m: v[rows] for m, v in dataset.observations.items()}
+            bridge.learn_rows(model, observations, None if utterances is None else utterances[rows])
+            learn_s.append(time.perf_counter() - began)
+        report("phase", name="evaluating")
+        results: dict[str, Any] = {
+            "version": RESULTS_VERSION,
+            "kind": "learn",
+            "config": bridge.config_mapping(agent),
+            "data": {
+                "n_rows": dataset.n_rows,
+                "n_episodes": len(slices),
+                "modalities": dataset.dims,
+                "has_utterances": dataset.utterances is not None,
+                "has_labels": dataset.labels is not None,
+            },
+            "n_categories": sizes,
+        }
+        if dataset.labels is not None:
+            posteriors = bridge.learnt_posteriors(model)
+            accuracy, names = concept_accuracy(dataset.labels, posteriors)
+            results["concept_accuracy"], results["category_names"] = accuracy, names
+        results["log_likelihood"] = bridge.log_likelihood(model)
+        report("phase", name="writing the run")
+        bridge.save_model(model, tmp / "model")
+        results["timing"] = {
+            "total_s": time.perf_counter() - start,
+            "learn_s_per_episode": learn_s,
+        }
+        (tmp / "results.json").write_text(json.dumps(results, indent=1), encoding="utf-8")
+        (tmp / "report.html").write_text(render_report(results), encoding="utf-8")
+    return results

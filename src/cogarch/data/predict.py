@@ -1,0 +1,108 @@
+"""``cogarch predict``: a learnt run applied to the rows of a dataset directory (Fig. 5A).
+
+For every row: the category of every concept and of the top (the argmax, and the label it was
+matched to when the run was learnt with labels), their posteriors, and ``P(modality |
+observed)`` for every sensor modality of the configuration, including the ones the directory
+lacks: with vision and utterances only, the motion is predicted (Appendix B step 5).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+
+from cogarch.data import bridge
+from cogarch.data.dataset import UTTERANCES, modality_files, read_dataset
+from cogarch.data.words import known_words, tokenized
+from cogarch.errors import DataError, ModelFileError
+
+__all__ = ["predict", "to_csv", "to_json"]
+
+
+def _category_names(run: Path) -> dict[str, list[str]]:
+    path = run / "results.json"
+    if not path.is_file():
+        return {}
+    try:
+        return dict(json.loads(path.read_text(encoding="utf-8")).get("category_names", {}))
+    except (ValueError, AttributeError) as exc:
+        raise ModelFileError(f"{path}: not a results file ({exc})") from None
+
+
+def predict(run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str]) -> list[dict]:
+    """One dictionary per row of ``data_dir``: ``row`` (from 1), ``category`` {concept: index},
+    ``label`` {concept: name} (concepts the run named), ``posterior`` {concept: [p]},
+    ``predicted`` {modality: [p]} and ``predicted_value`` {modality: name of the likeliest
+    value} for modalities whose values have names."""
+    run, root = Path(run_dir), Path(data_dir)
+    if not (run / "model").is_dir():
+        raise ModelFileError(f"{run}: not a run directory (no model/ in it)")
+    model = bridge.load_model(run / "model")
+    config = bridge.model_config(model)
+    dims = bridge.modality_dims(model)
+    present = modality_files(root)
+    observed = [m for m in bridge.sensor_modalities(config) if m in present]
+    dataset = read_dataset(root, observed)
+    for name, values in dataset.observations.items():
+        if values.shape[1] != dims[name]:
+            raise DataError(
+                f"{present[name]}: {values.shape[1]} columns, but the model learnt {name} with "
+                f"{dims[name]}"
+            )
+    utterances = None
+    if dataset.utterances is not None:
+        where = str(root / UTTERANCES)
+        utterances = known_words(
+            tokenized(dataset.utterances, where), bridge.model_words(model), where
+        )
+    posterior = bridge.categorize(model, dataset.observations, utterances)
+    predicted = bridge.predict_modalities(model, dataset.observations, utterances)
+    names = _category_names(run)
+    values = bridge.value_names(config)
+    rows = []
+    for i in range(dataset.n_rows):
+        category = {c: int(np.argmax(p[i])) for c, p in posterior.items()}
+        row: dict[str, Any] = {"row": i + 1, "category": category}
+        row["label"] = {c: names[c][k] for c, k in category.items() if c in names}
+        row["posterior"] = {c: p[i].tolist() for c, p in posterior.items()}
+        row["predicted"] = {m: p[i].tolist() for m, p in predicted.items()}
+        row["predicted_value"] = {
+            m: values[m][int(np.argmax(p[i]))] for m, p in predicted.items() if m in values
+        }
+        rows.append(row)
+    return rows
+
+
+def _flat(value: Any, prefix: str) -> dict[str, Any]:
+    """Nested dictionaries and lists as ``a.b.1`` columns (list positions from 1)."""
+    if isinstance(value, dict):
+        items = value.items()
+    elif isinstance(value, list):
+        items = ((str(i + 1), v) for i, v in enumerate(value))
+    else:
+        return {prefix: value}
+    out: dict[str, Any] = {}
+    for key, item in items:
+        out.update(_flat(item, f"{prefix}.{key}" if prefix else str(key)))
+    return out
+
+
+def to_csv(rows: Sequence[dict], out: TextIO) -> None:
+    """Write ``rows`` as CSV, one line per row; nested values become ``a.b.1`` columns."""
+    flat = [_flat(row, "") for row in rows]
+    header = list(dict.fromkeys(key for row in flat for key in row))
+    writer = csv.DictWriter(out, header, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(flat)
+
+
+def to_json(rows: Sequence[dict], out: TextIO) -> None:
+    """Write ``rows`` as one JSON array."""
+    json.dump(list(rows), out, indent=1)
+    out.write("\n")
