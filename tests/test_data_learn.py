@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cogarch.agent import IntegratedModel
+from cogarch.agent import AgentConfig, IntegratedModel
 from cogarch.data import bridge, read_dataset, write_dataset
 from cogarch.data.learn import learn
 from cogarch.data.predict import predict, to_csv, to_json
@@ -20,9 +20,15 @@ from cogarch.errors import DataError, InputError
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "tabletop_dataset"
 CONCEPTS = ("object", "motion", "reward")
-#: Sampler settings small enough for a test, large enough to learn the example well.
-SMALL = {"n_iter": 100, "n_init": 4, "bhmm_iter": 50, "n_top": 12, "n_bhmm_states": 12}
-TINY = {**SMALL, "n_iter": 10, "n_init": 1, "bhmm_iter": 5, "n_rounds": 1}
+#: The example's own configuration with sampler settings small enough for a test, large enough
+#: to learn the example well.
+AGENT = AgentConfig.load(EXAMPLE / "agent.toml")
+SMALL = AGENT.with_changes(
+    {"top": {"n_categories": 12}, "language": {"n_states": 12, "n_iter": 50}}
+)
+TINY = SMALL.with_changes(
+    {"sampler": {"n_iter": 10, "n_init": 1, "n_rounds": 1}, "language": {"n_iter": 5}}
+)
 KEYS = {"version", "kind", "config", "data", "n_categories", "concept_accuracy",
         "category_names", "log_likelihood", "timing"}  # fmt: skip
 
@@ -74,7 +80,7 @@ def test_learn_the_example(run: tuple[Path, dict]) -> None:
     _check_accuracy(results)
     model = IntegratedModel.load(out / "model")  # what `cogarch understand RUN` loads
     (meaning,) = model.understand("boru wo huru no ha ii ne")
-    assert meaning.motion.label == "shake"
+    assert meaning["motion"].label == "shake" and meaning["object"].label == "ball"
 
 
 def test_learn_another_seed(tmp_path: Path) -> None:
@@ -159,10 +165,12 @@ def test_predict_one_row_per_input_row(run: tuple[Path, dict], tmp_path: Path) -
     out, results = run
     data = read_dataset(EXAMPLE, concepts=CONCEPTS)
     rows = predict(out, EXAMPLE)
+    model = IntegratedModel.load(out / "model")
     assert len(rows) == data.n_rows and [r["row"] for r in rows] == list(range(1, 121))
     for row in rows[:5]:
         assert set(row["posterior"]) == {*CONCEPTS, "top"}
-        assert set(row["predicted"]) == {"vision", "motion", "reward"}
+        assert set(row["predicted"]) == {"vision", "motion", "reward", "words"}
+        assert len(row["predicted"]["words"]) == len(model.vocabulary.words)
         for values in [*row["posterior"].values(), *row["predicted"].values()]:
             assert abs(sum(values) - 1) < 1e-6
     named = [r["label"]["object"] for r in rows]
@@ -196,3 +204,19 @@ def test_report_escapes_text() -> None:
     html = render_report(results)
     assert "<script>" not in html and "&lt;script&gt;" in html
     assert "<b>" not in html and "a&amp;b" in html
+
+
+def test_predict_the_modalities_a_dataset_lacks(run: tuple[Path, dict], tmp_path: Path) -> None:
+    """Motion and reward sign from vision and words alone (Appendix B step 5)."""
+    out, _ = run
+    data = read_dataset(EXAMPLE, concepts=CONCEPTS)
+    data.observations = {"vision": data.observations["vision"]}
+    write_dataset(data, tmp_path / "data")
+    rows = predict(out, tmp_path / "data")
+    assert len(rows) == data.n_rows
+    for concept in ("motion", "reward"):
+        truth = data.labels[concept]
+        hits = np.mean(
+            [r["predicted_value"][concept] == t for r, t in zip(rows, truth, strict=True)]
+        )
+        assert hits > _majority(truth) + 0.1

@@ -50,15 +50,14 @@ class Dataset:
     extra: dict[str, list[str]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        if not self.observations and not self.utterances:
-            raise DataError("a dataset needs at least one modality or utterances")
+        if not self.observations:
+            raise DataError("a dataset needs at least one modality")
         self.observations = {
             name: check_matrix(values, f"observations[{name!r}]")
             for name, values in self.observations.items()
         }
-        first = next(iter(self.observations), None)
-        n = self.n_rows
-        reference = "utterances" if first is None else f"observations[{first!r}]"
+        first = next(iter(self.observations))
+        n, reference = self.n_rows, f"observations[{first!r}]"
         for name, values in self.observations.items():
             check_rows(values.shape[0], n, f"observations[{name!r}]", reference)
         if self.utterances is not None:
@@ -79,8 +78,6 @@ class Dataset:
     @property
     def n_rows(self) -> int:
         """Number of observations."""
-        if not self.observations:
-            return len(self.utterances or ())
         return int(next(iter(self.observations.values())).shape[0])
 
     @property
@@ -128,7 +125,7 @@ def read_dataset(
     """Read a dataset directory.
 
     ``modalities``: the modalities to read (each must have a file; other files are ignored);
-    ``None`` reads every modality file found; an empty list reads the utterances alone.
+    ``None`` reads every modality file found.
     ``concepts``: the concept names of the configuration, which tell label columns from extra
     ones in labels.csv (see :func:`~cogarch.data.files.read_labels`).
     """
@@ -142,14 +139,11 @@ def read_dataset(
             f"{root}: no file for modality {missing[0]!r} (expected {expected}); modality files "
             f"found: {', '.join(files) or 'none'}"
         )
-    if not names and (modalities is None or not (root / UTTERANCES).is_file()):
+    if not names:
         raise DataError(f"{root}: no modality file (<modality>.txt, .csv or .npy)")
     observations = {name: read_matrix(files[name]) for name in names}
-    if names:
-        longest = max(names, key=lambda name: observations[name].shape[0])  # names what is missing
-        reference, n = files[longest], observations[longest].shape[0]
-    else:  # the utterances alone (a model predicting every modality from words)
-        reference, n = root / UTTERANCES, len(read_utterances(root / UTTERANCES))
+    longest = max(names, key=lambda name: observations[name].shape[0])  # names what is missing
+    reference, n = files[longest], observations[longest].shape[0]
     for name in names:
         check_rows(observations[name].shape[0], n, str(files[name]), reference.name)
     utterances = _optional(root / UTTERANCES, read_utterances, n, reference)

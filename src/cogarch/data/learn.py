@@ -127,6 +127,7 @@ def learn(
             posteriors = bridge.learnt_posteriors(model)
             accuracy, names = concept_accuracy(dataset.labels, posteriors)
             results["concept_accuracy"], results["category_names"] = accuracy, names
+            bridge.name_categories(model, names)
         results["log_likelihood"] = bridge.log_likelihood(model)
         report("phase", name="writing the run")
         bridge.save_model(model, tmp / "model")

@@ -25,16 +25,6 @@ from cogarch.errors import DataError, ModelFileError
 __all__ = ["predict", "to_csv", "to_json"]
 
 
-def _category_names(run: Path) -> dict[str, list[str]]:
-    path = run / "results.json"
-    if not path.is_file():
-        return {}
-    try:
-        return dict(json.loads(path.read_text(encoding="utf-8")).get("category_names", {}))
-    except (ValueError, AttributeError) as exc:
-        raise ModelFileError(f"{path}: not a results file ({exc})") from None
-
-
 def predict(run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str]) -> list[dict]:
     """One dictionary per row of ``data_dir``: ``row`` (from 1), ``category`` {concept: index},
     ``label`` {concept: name} (concepts the run named), ``posterior`` {concept: [p]},
@@ -63,8 +53,11 @@ def predict(run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str]) -
         )
     posterior = bridge.categorize(model, dataset.observations, utterances)
     predicted = bridge.predict_modalities(model, dataset.observations, utterances)
-    names = _category_names(run)
+    names = bridge.category_names(model)
     values = bridge.value_names(config)
+    words = bridge.word_modality(config)
+    if words is not None:
+        values[words] = bridge.model_words(model)
     rows = []
     for i in range(dataset.n_rows):
         category = {c: int(np.argmax(p[i])) for c, p in posterior.items()}
