@@ -161,6 +161,11 @@ def test_tokenizer_failures_name_row_and_utterance() -> None:
         tokenized([("a",), ("boru", "。")], "u.txt")
 
 
+def test_kana_utterances_become_the_romanized_words() -> None:
+    pytest.importorskip("fugashi")
+    assert tokenized([("ボールを振るのはいいね",)], "u.txt") == [("boru wo huru no ha ii ne",)]
+
+
 def test_predict_one_row_per_input_row(run: tuple[Path, dict], tmp_path: Path) -> None:
     out, results = run
     data = read_dataset(EXAMPLE, concepts=CONCEPTS)
