@@ -7,6 +7,7 @@ of the first offending value, counted from 1 as a user counts.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 
 import numpy as np
@@ -14,6 +15,8 @@ import numpy as np
 from cogarch.errors import DataError
 
 __all__ = ["check_episodes", "check_matrix", "check_rows", "check_utterances", "located"]
+
+_BREAKS = re.compile(r"[\t\n\r]")
 
 
 def located(where: str, row: int | None = None, column: int | None = None) -> str:
@@ -40,18 +43,18 @@ def check_matrix(values: np.ndarray, where: str) -> np.ndarray:
     if array.size == 0:
         raise DataError(f"{where} is empty (shape {array.shape}); a modality needs values")
     array = array.astype(np.float64, copy=False)
+    if array.min() >= 0 and array.max() < np.inf:  # two reductions; NaN fails the first
+        return array
     bad = ~np.isfinite(array) | (array < 0)
-    if bad.any():
-        row, column = (int(i) for i in np.argwhere(bad)[0])
-        value = array[row, column]
-        problem = "is negative" if value < 0 else "is not a finite number"
-        more = int(bad.sum()) - 1
-        tail = f" ({more} more such values)" if more else ""
-        raise DataError(
-            f"{located(where, row, column)}: {value:g} {problem}; values must be finite "
-            f"counts or histogram weights >= 0{tail}"
-        )
-    return array
+    row, column = (int(i) for i in np.argwhere(bad)[0])
+    value = array[row, column]
+    problem = "is negative" if value < 0 else "is not a finite number"
+    more = int(bad.sum()) - 1
+    tail = f" ({more} more such values)" if more else ""
+    raise DataError(
+        f"{located(where, row, column)}: {value:g} {problem}; values must be finite "
+        f"counts or histogram weights >= 0{tail}"
+    )
 
 
 def check_rows(n_rows: int, expected: int, where: str, reference: str) -> None:
@@ -83,17 +86,24 @@ def check_episodes(ids: np.ndarray, where: str) -> np.ndarray:
 
 def check_utterances(rows: Sequence[Sequence[str]], where: str) -> list[tuple[str, ...]]:
     """Each row a tuple of utterances: non-blank strings without tab or line break."""
-    out = []
-    for row, utterances in enumerate(rows):
+    out = [tuple(row) if not isinstance(row, str) else row for row in rows]
+    texts = [text for row in out for text in row]
+    if (
+        not any(isinstance(row, str) for row in out)
+        and all(isinstance(text, str) for text in texts)
+        and all(map(str.strip, texts))
+        and not _BREAKS.search("".join(texts))
+    ):
+        return out  # the common case, checked in bulk; the loop below names the culprit
+    for row, utterances in enumerate(out):
         if isinstance(utterances, str):
             raise DataError(f"{located(where, row)}: a row is a tuple of utterances, not a str")
         for column, text in enumerate(utterances):
             if not isinstance(text, str) or not text.strip():
                 raise DataError(f"{located(where, row, column)}: empty utterance {text!r}")
-            if any(c in text for c in "\t\n\r"):
+            if _BREAKS.search(text):
                 raise DataError(
                     f"{located(where, row, column)}: an utterance cannot hold a tab or a line "
                     f"break (they separate utterances and rows), got {text!r}"
                 )
-        out.append(tuple(utterances))
-    return out
+    raise AssertionError("unreachable: the bulk check failed, so some row is bad")
