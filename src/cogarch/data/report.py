@@ -99,6 +99,8 @@ def render_report(results: Mapping[str, Any]) -> str:
         "of categories to labels that agrees most (Hungarian), equals the label.</p>",
         _table(["concept", "categories", "accuracy"], rows),
         "<h2>Log-likelihood during learning</h2>",
+        "<p>Per sweep of each module's sampler, episode after episode: each new episode adds "
+        "rows, so the log joint steps down where it starts.</p>",
         _curves(results["log_likelihood"]),
         "<h2>Timing</h2>",
         _table(
