@@ -1,4 +1,4 @@
-"""Language module accuracies with the simulated partner's grammar (issue 3; Figs. 9, 10, 12).
+"""Language module accuracies with the simulated partner's grammar (Figs. 9, 10, 12).
 
 For each seed: a partner session of random steps (pick up an object, do a few motions, clean it
 up; the partner of :mod:`cogarch.world.partner` rewards and speaks one or two utterances),
@@ -26,20 +26,14 @@ from collections import Counter
 import numpy as np
 
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
-from cogarch.language import (
-    BHMM,
-    Language,
-    UnknownWordsWarning,
-    Vocabulary,
-    category_names,
-    describe,
-    understand,
-)
+from cogarch.inference import category_names, describe, understand
+from cogarch.language import BHMM, Language, UnknownWordsWarning, Vocabulary
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.world.lexicon import LEXICON, parse, table2_sentences
 from cogarch.world.partner import Partner
 
 SENSOR_WEIGHT, WORD_WEIGHT = 50.0, 20.0
+LABELS = {"motion": MOTIONS, "reward": REWARD_SIGNS}
 
 
 def session(n_steps: int, seed: int) -> list[tuple[str, str, str, list[str]]]:
@@ -101,14 +95,12 @@ def run(seed: int, n_steps: int) -> dict:
         model = MultilayerMLDA(concepts, top_weight=SENSOR_WEIGHT, random_state=seed, n_jobs=1)
         model.fit({**observations(steps, seed + 100), "words": words}, couplings=[language])
         learn_s = time.perf_counter() - start
-        names = category_names(model.lower_["object"].theta_, [c for c, *_ in steps])
+        names = {"object": category_names(model.posteriors()["object"], [c for c, *_ in steps])}
         table = table2_sentences()
-        results = understand(model, language, [s for s, *_ in table], names)
+        results = understand(model, language, [s for s, *_ in table], names, LABELS)
         out[name] = {
             concept: float(
-                np.mean(
-                    [getattr(r, concept).label == t[i] for r, t in zip(results, table, strict=True)]
-                )
+                np.mean([r[concept].label == t[i] for r, t in zip(results, table, strict=True)])
             )  # fmt: skip
             for i, concept in enumerate(("object", "motion", "reward"), start=1)
         } | {"learn_s": round(learn_s, 2)}
