@@ -1,4 +1,7 @@
-"""Sentence generation (Fig. 5D, paper-notes §3.5): observation → concepts → states → words."""
+"""Sentence generation (Fig. 5D): observation → concepts → states → words.
+
+The steps are those of :mod:`cogarch.inference.describe`.
+"""
 
 from __future__ import annotations
 
