@@ -96,7 +96,7 @@ def run(seed: int, n_steps: int) -> dict:
     out: dict = {}
     for name, bhmm in (("model1", BHMM(random_state=seed)), ("model2", None)):
         start = time.perf_counter()
-        language = Language(vocabulary, bhmm)
+        language = Language(vocabulary, bhmm=bhmm)
         words = language.learn([utterances for *_, utterances in steps])
         model = MultilayerMLDA(concepts, top_weight=SENSOR_WEIGHT, random_state=seed, n_jobs=1)
         model.fit({**observations(steps, seed + 100), "words": words}, couplings=[language])

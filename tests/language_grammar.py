@@ -171,7 +171,7 @@ def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
 
     steps = corpus(n_steps, seed)
     vocabulary = Vocabulary.from_sentences(step.text for step in steps)
-    language = Language(vocabulary, BHMM(random_state=seed) if use_bhmm else None)
+    language = Language(vocabulary, bhmm=BHMM(random_state=seed) if use_bhmm else None)
     words = language.learn([[step.text] for step in steps])
     concepts = {
         "object": ConceptSpec(4, ("vision", "words"), (50.0, 20.0)),

@@ -102,8 +102,8 @@ def test_sampler_draws_from_the_exact_posterior() -> None:
     n_trans, n_out, n_emit, n_state = count(words, offsets, states, n_states, n_words)
     visits = Counter()
     for _ in range(30000):
-        gibbs_sweep(words, offsets, states, n_trans, n_out, n_emit, n_state, gamma, delta,
-                    rng.random(5))  # fmt: skip
+        gibbs_sweep(words, offsets, np.arange(2), states, n_trans, n_out, n_emit, n_state,
+                    gamma, delta, rng.random(5))  # fmt: skip
         type_moves(words, is_first, is_last, positions, word_offsets, states, n_trans, n_out,
                    n_emit, n_state, gamma, delta, rng.random((n_words, 2, 3)))  # fmt: skip
         visits[tuple(states)] += 1
@@ -207,11 +207,17 @@ def test_corrupt_or_foreign_model_is_a_clear_error(tmp_path, grammar_fit) -> Non
         ({"delta": 0.0}, ([[0]],), "delta"),
         ({"n_iter": 0}, ([[0]],), "n_iter"),
         ({"n_type_moves": -1}, ([[0]],), "n_type_moves"),
+        ({"n_rejuvenate": -1}, ([[0]],), "n_rejuvenate"),
     ],
 )
 def test_bad_input_is_a_clear_error(kwargs, fit_args, message) -> None:
     with pytest.raises(ValueError, match=message):
         BHMM(**kwargs).fit(*fit_args)
+
+
+def test_constructor_is_keyword_only() -> None:
+    with pytest.raises(TypeError):
+        BHMM(24)  # type: ignore[misc]
 
 
 def test_unfitted_model_is_a_clear_error(tmp_path) -> None:

@@ -13,6 +13,7 @@ from cogarch.language import (
     BHMM,
     Language,
     Vocabulary,
+    Weighting,
     concept_scores,
     mutual_information,
     word_concepts,
@@ -87,8 +88,9 @@ def test_word_weights_state_and_word_normalisation(fitted_bhmm: BHMM) -> None:
     states = fitted_bhmm.states_of("object")
     expected = (counts[states].sum(0) + len(states) * 0.01) / (hidden.sum(0) + 24 * 0.01)
     np.testing.assert_allclose(word_weights(fitted_bhmm, "object"), expected)
-    emission = word_weights(fitted_bhmm, "object", weighting="word")
+    emission = word_weights(fitted_bhmm, "object", weighting=Weighting.WORD)
     assert emission.sum() == pytest.approx(1.0)
+    np.testing.assert_array_equal(word_weights(fitted_bhmm, "object", weighting="word"), emission)
     with pytest.raises(ValueError, match="weighting"):
         word_weights(fitted_bhmm, "object", weighting="both")
     with pytest.raises(ValueError, match="unknown concept"):
@@ -128,7 +130,7 @@ def test_algorithm1_runs_the_bhmm_every_round_and_reweights_the_words() -> None:
 def test_online_episodes_accumulate() -> None:
     steps = corpus(60, seed=3)
     vocabulary = Vocabulary.from_sentences(s.text for s in steps)
-    language = Language(vocabulary, BHMM(n_iter=20, random_state=0))
+    language = Language(vocabulary, bhmm=BHMM(n_iter=20, random_state=0))
     spec = {
         "object": ConceptSpec(4, ("vision", "words"), (20.0, 10.0)),
         "motion": ConceptSpec(4, ("motion", "words"), (20.0, 10.0)),
@@ -181,7 +183,9 @@ def test_bad_language_configuration() -> None:
     with pytest.raises(ValueError, match="empty"):
         Language(Vocabulary())
     with pytest.raises(ValueError, match="weighting"):
-        Language(vocabulary, BHMM(), weighting="both")
+        Language(vocabulary, bhmm=BHMM(), weighting="both")
+    with pytest.raises(TypeError):
+        Language(vocabulary, BHMM())  # type: ignore[misc]
     with pytest.raises(ValueError, match="list of utterances"):
         Language(vocabulary).learn(["boru"])
     with pytest.raises(ValueError, match="no BHMM"):

@@ -4,6 +4,7 @@ from cogarch.language.bhmm import BHMM
 from cogarch.language.coupling import (
     BHMMModule,
     Language,
+    Weighting,
     concept_scores,
     mutual_information,
     word_concepts,
@@ -27,6 +28,7 @@ __all__ = [
     "Understanding",
     "UnknownWordsWarning",
     "Vocabulary",
+    "Weighting",
     "category_names",
     "concept_scores",
     "describe",

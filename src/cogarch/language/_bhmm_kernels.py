@@ -10,6 +10,12 @@ is BOS, states ``1..S`` are the hidden states and ``S + 1`` is EOS. Counts:
 
 Every successor distribution has ``S + 1`` outcomes (the S hidden states and EOS). The random
 numbers are drawn by the caller from its numpy generator, so a seed fixes the whole run.
+
+The samplers work on a subset of the sentences, ``sentences`` (indices into ``offsets``), with
+the counts of all of them: the online update of :meth:`~cogarch.language.bhmm.BHMM.partial_fit`
+samples the new sentences and a few earlier ones while every other sentence keeps its states.
+Every token of a listed sentence is sampled, so the states of a sentence are either all free or
+all fixed. No kernel allocates per token.
 """
 
 from __future__ import annotations
@@ -85,9 +91,25 @@ def _move(
 
 
 @njit(cache=True)
+def _draw(weights: np.ndarray, n_hidden: int, uniform: float) -> int:
+    """The state s ∈ 1..S with ``Σ_{s' < s} w < u Σ w ≤ Σ_{s' ≤ s} w`` (inverse CDF)."""
+    total = 0.0
+    for s in range(1, n_hidden + 1):
+        total += weights[s]
+    threshold = uniform * total
+    cumulative = 0.0
+    for s in range(1, n_hidden + 1):
+        cumulative += weights[s]
+        if cumulative > threshold:
+            return s
+    return n_hidden
+
+
+@njit(cache=True)
 def gibbs_sweep(
     words: np.ndarray,
     offsets: np.ndarray,
+    sentences: np.ndarray,
     states: np.ndarray,
     n_trans: np.ndarray,
     n_out: np.ndarray,
@@ -97,11 +119,15 @@ def gibbs_sweep(
     delta: float,
     uniforms: np.ndarray,
 ) -> None:
-    """One sweep of A-11 over every position, in order; ``uniforms[i]`` decides position i."""
+    """One sweep of A-11 over every position of ``sentences``, in order.
+
+    ``uniforms`` holds one number per position swept, consumed in the same order.
+    """
     n_hidden = n_trans.shape[0] - 2
     eos = n_hidden + 1
     weights = np.zeros(n_hidden + 1)
-    for j in range(offsets.shape[0] - 1):
+    u = 0
+    for j in sentences:
         first, last = offsets[j], offsets[j + 1] - 1
         for i in range(first, last + 1):
             prev = states[i - 1] if i > first else 0
@@ -109,19 +135,59 @@ def gibbs_sweep(
             word = words[i]
             _move(prev, states[i], nxt, word, -1, n_trans, n_out, n_emit, n_state)
             state_weights(prev, nxt, word, n_trans, n_out, n_emit, n_state, gamma, delta, weights)
-            total = 0.0
-            for s in range(1, n_hidden + 1):
-                total += weights[s]
-            threshold = uniforms[i] * total
-            new = n_hidden
-            cumulative = 0.0
-            for s in range(1, n_hidden + 1):
-                cumulative += weights[s]
-                if cumulative > threshold:
-                    new = s
-                    break
+            new = _draw(weights, n_hidden, uniforms[u])
+            u += 1
             states[i] = new
             _move(prev, new, nxt, word, 1, n_trans, n_out, n_emit, n_state)
+
+
+@njit(cache=True)
+def initialise(
+    words: np.ndarray,
+    offsets: np.ndarray,
+    sentences: np.ndarray,
+    states: np.ndarray,
+    n_trans: np.ndarray,
+    n_out: np.ndarray,
+    n_emit: np.ndarray,
+    n_state: np.ndarray,
+    gamma: float,
+    delta: float,
+    uniforms: np.ndarray,
+) -> None:
+    """Add ``sentences`` (not yet in the counts) to the counts, sampling their states in order.
+
+    A position with ``states[i] ≥ 1`` keeps that state; one with ``states[i] = 0`` draws it from
+    its A-11 conditional given the counts so far and its left neighbour only (the right one is
+    not placed yet), ``∝ (N[p, s] + γ) (N[s, w] + δ) / (N[s] + Vδ)``, with ``uniforms[u]`` (one
+    number per position, in order). The sentence-end transition is added after its last word.
+    """
+    n_hidden = n_trans.shape[0] - 2
+    eos = n_hidden + 1
+    v_delta = n_emit.shape[1] * delta
+    weights = np.zeros(n_hidden + 1)
+    u = 0
+    for j in sentences:
+        first, last = offsets[j], offsets[j + 1] - 1
+        for i in range(first, last + 1):
+            prev = states[i - 1] if i > first else 0
+            word = words[i]
+            if states[i] == 0:
+                for s in range(1, n_hidden + 1):
+                    weights[s] = (
+                        (n_trans[prev, s] + gamma)
+                        * (n_emit[s, word] + delta)
+                        / (n_state[s] + v_delta)
+                    )
+                states[i] = _draw(weights, n_hidden, uniforms[u])
+            u += 1
+            cur = states[i]
+            n_trans[prev, cur] += 1
+            n_out[prev] += 1
+            n_emit[cur, word] += 1
+            n_state[cur] += 1
+        n_trans[states[last], eos] += 1
+        n_out[states[last]] += 1
 
 
 @njit(cache=True)
@@ -177,10 +243,11 @@ def _swap_word(
     n_state: np.ndarray,
     touched: np.ndarray,
 ) -> None:
-    """Relabel x ↔ y on every token of ``word`` in state x or y, updating the counts.
+    """Relabel x ↔ y on the tokens ``positions[first:stop]`` of ``word`` in state x or y.
 
-    ``positions[first:stop]`` are the token indices of ``word``. The move is its own inverse.
-    Rows of ``n_trans`` that change are flagged in ``touched``.
+    ``positions[first:stop]`` are the token indices of ``word`` that are being sampled (all of
+    a sentence's tokens or none), and the counts are updated. The move is its own inverse. Rows
+    of ``n_trans`` that change are flagged in ``touched``.
     """
     eos = n_trans.shape[0] - 1
     for sign in (-1, 1):
@@ -203,16 +270,19 @@ def _swap_word(
             n_out[s] += sign
             touched[s] = True
         if sign == -1:
+            x_to_y, y_to_x = 0, 0
             for p in range(first, stop):
                 i = positions[p]
                 if states[i] == x:
                     states[i] = y
+                    x_to_y += 1
                 elif states[i] == y:
                     states[i] = x
-            n_x, n_y = n_emit[x, word], n_emit[y, word]
-            n_emit[x, word], n_emit[y, word] = n_y, n_x
-            n_state[x] += n_y - n_x
-            n_state[y] += n_x - n_y
+                    y_to_x += 1
+            n_emit[x, word] += y_to_x - x_to_y
+            n_emit[y, word] += x_to_y - y_to_x
+            n_state[x] += y_to_x - x_to_y
+            n_state[y] += x_to_y - y_to_x
 
 
 @njit(cache=True)
@@ -231,19 +301,21 @@ def type_moves(
     delta: float,
     uniforms: np.ndarray,
 ) -> int:
-    """Metropolis–Hastings moves that swap two states on all tokens of one word type.
+    """Metropolis–Hastings moves that swap two states on all sampled tokens of one word type.
 
     Token-level Gibbs moves one token at a time, so it cannot empty a state that holds a whole
     word type in the wrong place (e.g. a particle that P3C put in a concept state): every single
     token move breaks two deterministic transitions. This move relabels x ↔ y on every token of
-    word v that is in x or y at once. For each word (``positions[word_offsets[v]:…]`` are its
-    tokens) and each triple of ``uniforms`` (``uniforms`` has shape ``(V, n_moves, 3)``): x is a
-    uniformly chosen state among those v occupies, y a uniformly chosen other state; the swap is
-    an involution that keeps the number of occupied states, so the proposal is symmetric and the
-    acceptance is ``min(1, P(s', w) / P(s, w))``, the exact collapsed joint ratio (the emission
-    factor in O(1), transition rows recomputed only where they changed). The target is the
-    Gibbs sweep's, so mixing the two keeps the posterior of §3.4.2 intact. Returns the number of
-    accepted moves.
+    word v that is being sampled and is in x or y at once. ``positions[word_offsets[v]:…]`` are
+    the sampled tokens of v (every token in :meth:`~cogarch.language.bhmm.BHMM.fit`; those of
+    the new and rejuvenated sentences in an online update, the others keep their states). For
+    each word and each triple of ``uniforms`` (shape ``(V, n_moves, 3)``): x is a uniformly
+    chosen state among those the sampled tokens of v occupy, y a uniformly chosen other state;
+    the swap is an involution that keeps the number of occupied states, so the proposal is
+    symmetric and the acceptance is ``min(1, P(s', w) / P(s, w))``, the exact collapsed joint
+    ratio (the emission factor in O(1), transition rows recomputed only where they changed).
+    The target is the Gibbs sweep's, so mixing the two keeps the posterior of §3.4.2 intact.
+    Returns the number of accepted moves.
     """
     n_hidden = n_trans.shape[0] - 2
     if n_hidden < 2:
@@ -256,29 +328,37 @@ def type_moves(
     for row in range(n_hidden + 1):
         row_terms[row] = _transition_row_term(n_trans, n_out, row, gamma)
     occupied = np.zeros(n_hidden + 1, dtype=np.int64)
+    sampled = np.zeros(n_hidden + 1, dtype=np.int64)  # sampled tokens of v per state
     accepted = 0
     for v in range(n_words):
         first, stop = word_offsets[v], word_offsets[v + 1]
         if stop == first:
             continue
+        sampled[:] = 0
+        for p in range(first, stop):
+            sampled[states[positions[p]]] += 1
         for r in range(uniforms.shape[1]):
             n_occupied = 0
             for s in range(1, n_hidden + 1):
-                if n_emit[s, v] > 0:
+                if sampled[s] > 0:
                     occupied[n_occupied] = s
                     n_occupied += 1
             x = occupied[min(int(uniforms[v, r, 0] * n_occupied), n_occupied - 1)]
             y = 1 + min(int(uniforms[v, r, 1] * (n_hidden - 1)), n_hidden - 2)
             if y >= x:
                 y += 1
-            # emission factor: the entries (x, v) and (y, v) trade values, only totals change
+            # emission factor: a_x tokens move x → y and a_y move y → x
+            moved = sampled[y] - sampled[x]
             n_x, n_y = n_emit[x, v], n_emit[y, v]
-            new_x, new_y = n_state[x] + n_y - n_x, n_state[y] + n_x - n_y
+            new_x, new_y = n_state[x] + moved, n_state[y] - moved
             delta_log = (
                 math.lgamma(n_state[x] + v_delta)
                 + math.lgamma(n_state[y] + v_delta)
                 - math.lgamma(new_x + v_delta)
                 - math.lgamma(new_y + v_delta)
+            ) + (  # exactly 0 when every token of v is sampled (the two entries trade values)
+                (math.lgamma(n_x + moved + delta) - math.lgamma(n_x + delta))
+                + (math.lgamma(n_y - moved + delta) - math.lgamma(n_y + delta))
             )
             touched[:] = False
             _swap_word(
@@ -291,6 +371,7 @@ def type_moves(
                     delta_log += new_rows[row] - row_terms[row]
             if delta_log >= 0.0 or uniforms[v, r, 2] < math.exp(delta_log):
                 accepted += 1
+                sampled[x], sampled[y] = sampled[y], sampled[x]
                 for row in range(n_hidden + 1):
                     if touched[row]:
                         row_terms[row] = new_rows[row]

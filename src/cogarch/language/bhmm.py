@@ -31,7 +31,19 @@ e.g. when they are followed by different particles). ``state_concepts_`` records
 Which sample. After every sweep the collapsed joint ``log P(w, s)`` is recorded
 (``log_likelihood_``); the model keeps the sample with the highest joint — the author's code
 keeps its highest-likelihood sample too — i.e. the best posterior mode found, not the last
-sample (a single Gibbs sample of a mixing chain would be noisier).
+sample (a single Gibbs sample of a mixing chain would be noisier). The next update starts from
+the kept sample.
+
+Online learning (§4 of the paper: the latent variables inferred from the data of earlier
+episodes are fixed, Gibbs sampling is applied to the new data). :meth:`BHMM.partial_fit` adds
+new sentences to a fitted model: the earlier sentences keep their states and their counts, the
+new sentences' states are initialised from the counts (a word never heard before from P3C), and
+each sweep samples the new sentences plus ``n_rejuvenate`` earlier sentences drawn at random
+for that sweep (rejuvenation, so that states given while the concepts were still poor can still
+change), always with the counts of every sentence. :meth:`BHMM.resample` continues the same
+update warm (a later message-passing round of Algorithm 1). An update thus costs ``n_iter`` ×
+(new + rejuvenated tokens) whatever the number of earlier sentences; a first
+:meth:`~BHMM.partial_fit` is :meth:`~BHMM.fit`.
 """
 
 from __future__ import annotations
@@ -44,7 +56,8 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.special import gammaln
 
-from cogarch.language._bhmm_kernels import count, gibbs_sweep, type_moves
+from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
+from cogarch.language._bhmm_kernels import count, gibbs_sweep, initialise, type_moves
 from cogarch.names import CONCEPTS
 from cogarch.persistence import (
     as_generator,
@@ -63,31 +76,52 @@ FUNCTION_STATE = -1
 _KIND = "BHMM"
 
 
-def flatten(sequences: Sequence[Sequence[int]], n_words: int) -> tuple[np.ndarray, np.ndarray]:
-    """Word-id sentences → flat ``(words, offsets)`` arrays; ``ValueError`` for bad input."""
+def flatten(
+    sequences: Sequence[Sequence[int]], n_words: int, allow_empty: bool = False
+) -> tuple[np.ndarray, np.ndarray]:
+    """Word-id sentences → flat ``(words, offsets)`` arrays; :class:`InputError` for bad input."""
     if isinstance(sequences, np.ndarray | str) or not isinstance(sequences, Sequence):
-        raise ValueError("sequences must be a list of word-id sequences")
+        raise InputError("sequences must be a list of word-id sequences")
     if len(sequences) == 0:
-        raise ValueError("no sentences to learn from")
+        if allow_empty:
+            return np.zeros(0, dtype=np.int64), np.zeros(1, dtype=np.int64)
+        raise InputError("no sentences to learn from")
     rows = []
     for j, sentence in enumerate(sequences):
         row = np.asarray(sentence)
         if row.ndim != 1 or row.size == 0:
-            raise ValueError(f"sentence {j} must be a non-empty 1-D sequence of word ids")
+            raise InputError(f"sentence {j} must be a non-empty 1-D sequence of word ids")
         if not np.issubdtype(row.dtype, np.integer):
-            raise ValueError(f"sentence {j} must hold integer word ids, got dtype {row.dtype}")
+            raise InputError(f"sentence {j} must hold integer word ids, got dtype {row.dtype}")
         if row.min() < 0 or row.max() >= n_words:
-            raise ValueError(f"sentence {j} has word ids outside 0..{n_words - 1}")
+            raise InputError(f"sentence {j} has word ids outside 0..{n_words - 1}")
         rows.append(row.astype(np.int64))
     offsets = np.concatenate([[0], np.cumsum([r.size for r in rows])]).astype(np.int64)
     return np.concatenate(rows), offsets
 
 
-class BHMM:
-    """Bigram Bayesian HMM with concept-linked states (paper-notes §3.4.2).
+def _tokens(offsets: np.ndarray, sentences: np.ndarray) -> np.ndarray:
+    """The token indices of ``sentences``, sentence by sentence."""
+    starts = offsets[sentences]
+    lengths = offsets[sentences + 1] - starts
+    ends = np.cumsum(lengths)
+    return np.arange(ends[-1] if ends.size else 0) + np.repeat(starts - (ends - lengths), lengths)
 
-    Parameters
-    ----------
+
+def _boundaries(offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(is_first, is_last)``: which tokens begin and which end their sentence."""
+    is_first = np.zeros(offsets[-1] - offsets[0], dtype=np.bool_)
+    is_first[offsets[:-1] - offsets[0]] = True
+    is_last = np.zeros_like(is_first)
+    is_last[offsets[1:] - offsets[0] - 1] = True
+    return is_first, is_last
+
+
+class BHMM:
+    """Bigram Bayesian HMM with concept-linked states (paper-notes §3.4.2), learnt online.
+
+    Parameters (keyword-only)
+    -------------------------
     n_states:
         S, the number of hidden states (24 in the paper), not counting BOS and EOS.
     gamma:
@@ -96,22 +130,35 @@ class BHMM:
     delta:
         δ, the symmetric Dirichlet parameter (per word) of every emission distribution (A-10).
     n_iter:
-        Sweeps per :meth:`fit` (100: "each module was updated 100 times").
+        Sweeps per :meth:`fit`, :meth:`partial_fit` and :meth:`resample` (100: "each module was
+        updated 100 times").
     n_type_moves:
         Word-type swap proposals per word and sweep (0: token-level Gibbs only).
+    n_rejuvenate:
+        Earlier sentences resampled in each sweep of an online update, drawn anew (uniformly,
+        without replacement) every sweep. The default, 50, is one episode of the paper's
+        protocol (50 steps, at most one utterance each): a sweep then costs at most about twice
+        the new sentences' tokens, while over the 5 rounds × 100 sweeps of an episode every
+        earlier sentence is still resampled 500 · 50 / n_earlier times on average (5 times per
+        episode after 100 episodes), so the states given while the concepts were poor (P3C of
+        the first episodes) keep being revised. 0 is the strict online rule of §4: earlier
+        states never change.
     concepts:
         Names of the concepts linked to states 1, 2, … (object, motion, reward).
     random_state:
-        Seed or generator; the same seed gives identical results.
+        Seed or generator; the same seed gives identical results. :meth:`fit` starts from it,
+        the online updates continue the stream of the last :meth:`fit`.
     """
 
     def __init__(
         self,
+        *,
         n_states: int = 24,
         gamma: float | None = None,
         delta: float = 0.1,
         n_iter: int = 100,
         n_type_moves: int = 2,
+        n_rejuvenate: int = 50,
         concepts: Sequence[str] = CONCEPTS,
         random_state: int | np.random.Generator | None = None,
     ) -> None:
@@ -120,6 +167,7 @@ class BHMM:
         self.delta = delta
         self.n_iter = n_iter
         self.n_type_moves = n_type_moves
+        self.n_rejuvenate = n_rejuvenate
         self.concepts = concepts
         self.random_state = random_state
 
@@ -139,27 +187,50 @@ class BHMM:
         """The designated state of each concept: ``{"object": 1, "motion": 2, "reward": 3}``."""
         return {name: i + 1 for i, name in enumerate(self.concepts)}
 
+    @property
+    def is_fitted(self) -> bool:
+        """Whether the model holds a sample (after :meth:`fit` or a first :meth:`partial_fit`)."""
+        return hasattr(self, "state_concepts_")
+
+    @property
+    def n_sentences_(self) -> int:
+        """Number of sentences learnt."""
+        self._check_fitted()
+        return len(self._offsets) - 1
+
+    @property
+    def n_new_(self) -> int:
+        """Number of sentences of the latest update (sampled in every sweep of it)."""
+        self._check_fitted()
+        return self.n_sentences_ - self._first_new
+
+    @property
+    def state_sequences_(self) -> list[np.ndarray]:
+        """The kept state sequence of every sentence learnt (copies)."""
+        self._check_fitted()
+        return np.split(self._states.copy(), self._offsets[1:-1])
+
     def states_of(self, concept: str) -> np.ndarray:
         """Every state linked to ``concept`` (its designated state first)."""
         self._check_fitted()
         if concept not in self.concepts:
-            raise ValueError(f"unknown concept {concept!r}; expected one of {list(self.concepts)}")
+            raise InputError(f"unknown concept {concept!r}; expected one of {list(self.concepts)}")
         return np.flatnonzero(self.state_concepts_ == list(self.concepts).index(concept))
 
     def _check_params(self) -> None:
         if int(self.n_states) != self.n_states or self.n_states < 1:
-            raise ValueError(f"n_states must be an integer >= 1, got {self.n_states!r}")
+            raise ConfigError(f"n_states must be an integer >= 1, got {self.n_states!r}")
         if len(set(self.concepts)) != len(self.concepts) or len(self.concepts) > self.n_states:
-            raise ValueError(
+            raise ConfigError(
                 f"concepts must be distinct and at most n_states={self.n_states}, "
                 f"got {list(self.concepts)}"
             )
         if not self.gamma_ > 0 or not self.delta > 0:
-            raise ValueError(f"gamma and delta must be > 0, got {self.gamma!r}, {self.delta!r}")
-        if int(self.n_iter) != self.n_iter or self.n_iter < 1:
-            raise ValueError(f"n_iter must be an integer >= 1, got {self.n_iter!r}")
-        if int(self.n_type_moves) != self.n_type_moves or self.n_type_moves < 0:
-            raise ValueError(f"n_type_moves must be an integer >= 0, got {self.n_type_moves!r}")
+            raise ConfigError(f"gamma and delta must be > 0, got {self.gamma!r}, {self.delta!r}")
+        for name in ("n_iter", "n_type_moves", "n_rejuvenate"):
+            value, least = getattr(self, name), 1 if name == "n_iter" else 0
+            if int(value) != value or value < least:
+                raise ConfigError(f"{name} must be an integer >= {least}, got {value!r}")
 
     # ------------------------------------------------------------------ learning
     def fit(
@@ -168,7 +239,7 @@ class BHMM:
         n_words: int | None = None,
         concept_scores: np.ndarray | None = None,
     ) -> BHMM:
-        """Learn the states of ``sequences`` (word-id sentences) by collapsed Gibbs (A-11).
+        """Learn the states of ``sequences`` (word-id sentences) from scratch by Gibbs (A-11).
 
         ``n_words`` is the vocabulary size V (default: largest id + 1). ``concept_scores`` is
         the P3C initialisation (§3.4.1, :func:`~cogarch.language.coupling.concept_scores`): a
@@ -181,37 +252,112 @@ class BHMM:
         words, offsets = flatten(sequences, n_words)
         scores = self._check_scores(concept_scores, n_words)
         rng = as_generator(self.random_state)
-        states = self._initial_states(words, scores, rng)
-        n_trans, n_out, n_emit, n_state = count(words, offsets, states, self.n_states, n_words)
-        is_first = np.zeros(words.size, dtype=np.bool_)
-        is_first[offsets[:-1]] = True
-        is_last = np.zeros(words.size, dtype=np.bool_)
-        is_last[offsets[1:] - 1] = True
-        positions = np.argsort(words, kind="stable")
-        word_offsets = np.searchsorted(words[positions], np.arange(n_words + 1))
-        gamma, delta = self.gamma_, float(self.delta)
-        self.log_likelihood_: list[float] = []
-        best_log_joint = -np.inf
-        for sweep in range(self.n_iter):
-            uniforms = rng.random(words.size)
-            gibbs_sweep(
-                words, offsets, states, n_trans, n_out, n_emit, n_state, gamma, delta, uniforms
-            )
-            if self.n_type_moves:
-                type_moves(
-                    words, is_first, is_last, positions, word_offsets, states,
-                    n_trans, n_out, n_emit, n_state, gamma, delta,
-                    rng.random((n_words, self.n_type_moves, 3)),
-                )  # fmt: skip
-            self.log_likelihood_.append(self._log_joint(n_trans, n_emit))
-            if self.log_likelihood_[-1] > best_log_joint:
-                best_log_joint, self.best_sweep_ = self.log_likelihood_[-1], sweep
-                best = states.copy()
+        states = self._p3c_states(words, scores, rng)
+        uniform_state = rng.integers(1, self.n_states + 1, size=words.size)
+        states = np.where(states > 0, states, uniform_state)
+        self._rng = rng
         self.n_words_ = int(n_words)
-        self._set_sample(words, offsets, best)
+        self._set_chain(words, offsets, states, first_new=0)
         self.state_concepts_ = np.full(self.n_states + 2, FUNCTION_STATE)
         self.state_concepts_[1 : len(self.concepts) + 1] = np.arange(len(self.concepts))
+        self._sweep(self.n_iter)
         return self
+
+    def partial_fit(
+        self,
+        new_sequences: Sequence[Sequence[int]],
+        n_words: int | None = None,
+        concept_scores: np.ndarray | None = None,
+    ) -> BHMM:
+        """Online update (§4): learn ``new_sequences``, the earlier sentences' states stay.
+
+        The new sentences' states are drawn in order from their conditionals given the counts
+        of every sentence so far (:func:`~cogarch.language._bhmm_kernels.initialise`), except
+        that a word no earlier sentence holds starts in a concept state as P3C says, like in
+        :meth:`fit`; then ``n_iter`` sweeps (Gibbs and type moves) sample the new sentences and
+        ``n_rejuvenate`` earlier ones drawn at random per sweep, with the counts of all. An
+        empty ``new_sequences`` only rejuvenates. On an unfitted model this is :meth:`fit`.
+        """
+        if not self.is_fitted:
+            return self.fit(new_sequences, n_words, concept_scores)
+        self._check_params()
+        if n_words is not None and n_words != self.n_words_:
+            raise InputError(f"n_words={n_words} but the model was learnt with {self.n_words_}")
+        words, offsets = flatten(new_sequences, self.n_words_, allow_empty=True)
+        scores = self._check_scores(concept_scores, self.n_words_)
+        heard = self._chain[2].sum(axis=0) > 0
+        states = self._p3c_states(words, np.where(heard[:, None], 0.0, scores), self._rng)
+        n_old, n_old_tokens = self.n_sentences_, self._words.size
+        self._words = np.concatenate([self._words, words])
+        self._offsets = np.concatenate([self._offsets, n_old_tokens + offsets[1:]])
+        self._states = np.concatenate([self._states, states])
+        if words.size:
+            is_first, is_last = _boundaries(offsets)
+            self._is_first = np.concatenate([self._is_first, is_first])
+            self._is_last = np.concatenate([self._is_last, is_last])
+        self._first_new = n_old
+        new = np.arange(n_old, self.n_sentences_)
+        initialise(
+            self._words, self._offsets, new, self._states, *self._chain,
+            self.gamma_, float(self.delta), self._rng.random(words.size),
+        )  # fmt: skip
+        self._sweep(self.n_iter)
+        return self
+
+    def resample(self, n_iter: int | None = None) -> BHMM:
+        """Continue the latest update warm: ``n_iter`` more sweeps (default ``self.n_iter``).
+
+        A later message-passing round of Algorithm 1: the same sentences are sampled as in the
+        latest :meth:`fit` or :meth:`partial_fit` (with new rejuvenated ones), from the kept
+        sample.
+        """
+        self._check_fitted()
+        n_iter = self.n_iter if n_iter is None else n_iter
+        if int(n_iter) != n_iter or n_iter < 1:
+            raise InputError(f"n_iter must be an integer >= 1, got {n_iter!r}")
+        self._sweep(int(n_iter))
+        return self
+
+    def _sweep(self, n_iter: int) -> None:
+        """``n_iter`` sweeps over the new sentences plus rejuvenated earlier ones; keep the best.
+
+        ``tokens_swept_`` counts the positions the Gibbs sweeps sampled (the cost of the update).
+        """
+        words, offsets, states, chain = self._words, self._offsets, self._states, self._chain
+        rng, n_words = self._rng, self.n_words_
+        gamma, delta = self.gamma_, float(self.delta)
+        new = np.arange(self._first_new, self.n_sentences_)
+        n_rejuvenate = min(int(self.n_rejuvenate), self._first_new)
+        best_states, best_chain = states.copy(), tuple(c.copy() for c in chain)
+        best_joint, self.best_sweep_, self.tokens_swept_ = -np.inf, 0, 0
+        self.log_likelihood_: list[float] = []
+        sentences, tokens, by_word = new, _tokens(offsets, new), None
+        for sweep in range(n_iter):
+            if n_rejuvenate:
+                earlier = rng.choice(self._first_new, n_rejuvenate, replace=False, shuffle=False)
+                sentences = np.concatenate([np.sort(earlier), new])
+                tokens, by_word = _tokens(offsets, sentences), None
+            gibbs_sweep(words, offsets, sentences, states, *chain, gamma, delta,
+                        rng.random(tokens.size))  # fmt: skip
+            self.tokens_swept_ += tokens.size
+            if self.n_type_moves:
+                if by_word is None:
+                    positions = tokens[np.argsort(words[tokens], kind="stable")]
+                    by_word = positions, np.searchsorted(words[positions], np.arange(n_words + 1))
+                type_moves(
+                    words, self._is_first, self._is_last, *by_word, states, *chain, gamma, delta,
+                    rng.random((n_words, self.n_type_moves, 3)),
+                )  # fmt: skip
+            self.log_likelihood_.append(self._log_joint(chain[0], chain[2]))
+            if self.log_likelihood_[-1] > best_joint:
+                best_joint, self.best_sweep_ = self.log_likelihood_[-1], sweep
+                np.copyto(best_states, states)
+                for kept, current in zip(best_chain, chain, strict=True):
+                    np.copyto(kept, current)
+        np.copyto(states, best_states)
+        for current, kept in zip(chain, best_chain, strict=True):
+            np.copyto(current, kept)
+        self._publish()
 
     def link_concepts(self, information: np.ndarray, threshold: float = 0.5) -> BHMM:
         """Relabel and link the states to the concepts by the information their words carry.
@@ -232,17 +378,20 @@ class BHMM:
         shape = (self.n_words_, len(self.concepts))
         info = np.asarray(information, dtype=np.float64)
         if info.shape != shape:
-            raise ValueError(f"information has shape {info.shape}, expected {shape}")
+            raise InputError(f"information has shape {info.shape}, expected {shape}")
         if not np.all((info >= 0) & (info <= 1)):
-            raise ValueError("information must lie in [0, 1]")
+            raise InputError("information must lie in [0, 1]")
         if not 0 <= threshold <= 1:
-            raise ValueError(f"threshold must lie in [0, 1], got {threshold!r}")
+            raise InputError(f"threshold must lie in [0, 1], got {threshold!r}")
         hidden = slice(1, self.n_states + 1)
         mass = self.emission_counts_[hidden] @ info  # (S, C): information carried by a state
         _, chosen = linear_sum_assignment(mass.T, maximize=True)
         rest = np.setdiff1d(np.arange(self.n_states), chosen)
         order = np.concatenate([[BOS], 1 + chosen, 1 + rest, [self.eos]])
-        self._set_sample(self._words, self._offsets, np.argsort(order)[self._states])
+        self._states = np.argsort(order)[self._states]  # new label of old state order[i] is i
+        n_trans, n_out, n_emit, n_state = self._chain
+        self._chain = (n_trans[np.ix_(order, order)], n_out[order], n_emit[order], n_state[order])
+        self._publish()
         mass = mass[order[hidden] - 1]
         n_tokens = self.emission_counts_[hidden].sum(axis=1, keepdims=True)
         rho = np.divide(mass, n_tokens, out=np.zeros_like(mass), where=n_tokens > 0)
@@ -257,23 +406,22 @@ class BHMM:
             return np.zeros(shape)
         arr = np.asarray(scores, dtype=np.float64)
         if arr.shape != shape:
-            raise ValueError(f"concept_scores has shape {arr.shape}, expected {shape}")
+            raise InputError(f"concept_scores has shape {arr.shape}, expected {shape}")
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-            raise ValueError("concept_scores must be finite and non-negative")
+            raise InputError("concept_scores must be finite and non-negative")
         return arr
 
-    def _initial_states(
+    def _p3c_states(
         self, words: np.ndarray, scores: np.ndarray, rng: np.random.Generator
     ) -> np.ndarray:
-        """P3C initialisation (§3.4.2): linked words → a concept state ∝ score, others uniform."""
+        """P3C initialisation (§3.4.2): a word with scores → a concept state ∝ score, else 0."""
         cumulative = np.cumsum(scores[words], axis=1)
         total = cumulative[:, -1]
         drawn = rng.random(words.size) * total
         concept_state = 1 + np.minimum(
             (cumulative <= drawn[:, None]).sum(axis=1), len(self.concepts) - 1
         )
-        uniform_state = rng.integers(1, self.n_states + 1, size=words.size)
-        return np.where(total > 0, concept_state, uniform_state).astype(np.int64)
+        return np.where(total > 0, concept_state, 0).astype(np.int64)
 
     def _log_joint(self, n_trans: np.ndarray, n_emit: np.ndarray) -> float:
         """Collapsed joint ``log P(w, s)`` (Dirichlet–multinomial, §3.4.2's model)."""
@@ -288,14 +436,21 @@ class BHMM:
             + np.sum(gammaln(emit + delta) - gammaln(delta))
         )
 
-    def _set_sample(self, words: np.ndarray, offsets: np.ndarray, states: np.ndarray) -> None:
-        """Store a sample (flat words, sentence offsets, states) and the estimates from it."""
-        s, gamma, delta = self.n_states, self.gamma_, float(self.delta)
+    def _set_chain(
+        self, words: np.ndarray, offsets: np.ndarray, states: np.ndarray, first_new: int
+    ) -> None:
+        """Start the sampler on a state assignment: the sentences from ``first_new`` are new."""
         self._words, self._offsets, self._states = words, offsets, states
-        n_trans, _, n_emit, _ = count(words, offsets, states, s, self.n_words_)
-        self.state_sequences_ = np.split(states, offsets[1:-1])
-        self.transition_counts_ = n_trans
-        self.emission_counts_ = n_emit
+        self._is_first, self._is_last = _boundaries(offsets)
+        self._chain = count(words, offsets, states, self.n_states, self.n_words_)
+        self._first_new = first_new
+
+    def _publish(self) -> None:
+        """Copy the counts of the kept sample out and compute the estimates from them."""
+        s, gamma, delta = self.n_states, self.gamma_, float(self.delta)
+        n_trans, _, n_emit, _ = self._chain
+        self.transition_counts_ = n_trans.copy()
+        self.emission_counts_ = n_emit.copy()
         self.transition_ = np.zeros(n_trans.shape)
         trans = n_trans[: s + 1, 1:] + gamma
         self.transition_[: s + 1, 1:] = trans / trans.sum(axis=1, keepdims=True)
@@ -304,8 +459,8 @@ class BHMM:
         self.emission_[1 : s + 1] = emit / emit.sum(axis=1, keepdims=True)
 
     def _check_fitted(self) -> None:
-        if not hasattr(self, "emission_counts_"):
-            raise ValueError("this BHMM is not fitted yet; call fit first")
+        if not self.is_fitted:
+            raise NotFittedError("this BHMM is not fitted yet; call fit first")
 
     # ------------------------------------------------------------------ persistence
     def get_params(self) -> dict[str, Any]:
@@ -317,6 +472,7 @@ class BHMM:
             "delta": float(self.delta),
             "n_iter": int(self.n_iter),
             "n_type_moves": int(self.n_type_moves),
+            "n_rejuvenate": int(self.n_rejuvenate),
             "concepts": list(self.concepts),
             "random_state": None if seed is None else int(seed),
         }
@@ -324,17 +480,22 @@ class BHMM:
     def save(self, path: str | os.PathLike[str]) -> None:
         """Save as a model directory (``model.json`` + ``arrays.npz``), atomically.
 
-        A generator ``random_state`` is saved as its state (``"rng"``), so that a loaded model's
-        next :meth:`fit` draws the same numbers as the original's would (a resumed experiment
-        must end like an uninterrupted one).
+        A generator ``random_state`` is saved as its state (``"rng"``), and so is the stream the
+        online updates draw from (``"chain_rng"``, when it is not that generator), so that a
+        loaded model's next :meth:`fit`, :meth:`partial_fit` or :meth:`resample` draws the same
+        numbers as the original's would (a resumed experiment must end like an uninterrupted
+        one). Which sentences the latest update sampled is saved too.
         """
         self._check_fitted()
         rng = self.random_state
         meta: dict[str, Any] = {
             "params": self.get_params(),
             "rng": generator_state(rng) if isinstance(rng, np.random.Generator) else None,
+            "chain_rng": None if self._rng is rng else generator_state(self._rng),
             "n_words": self.n_words_,
+            "first_new": int(self._first_new),
             "best_sweep": int(self.best_sweep_),
+            "tokens_swept": int(self.tokens_swept_),
             "log_likelihood": [float(v) for v in self.log_likelihood_],
         }
         arrays = {
@@ -347,12 +508,18 @@ class BHMM:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> BHMM:
-        """Load a model saved by :meth:`save`; a corrupt or foreign model raises ``ValueError``."""
+        """Load a model saved by :meth:`save`; a corrupt or foreign model raises an error."""
         meta, arrays = load_directory(path, _KIND)
         try:
             model = cls(**meta["params"])
             if meta.get("rng") is not None:  # absent in models saved before it was recorded
                 model.random_state = generator_from_state(meta["rng"])
+            chain_rng = meta.get("chain_rng")
+            model._rng = (
+                as_generator(model.random_state)
+                if chain_rng is None
+                else generator_from_state(chain_rng)
+            )
             model._check_params()
             n_all, n_words = model.n_states + 2, int(meta["n_words"])
             words, offsets = arrays["words"].astype(np.int64), arrays["offsets"].astype(np.int64)
@@ -369,11 +536,16 @@ class BHMM:
                 (state_concepts >= FUNCTION_STATE) & (state_concepts < len(model.concepts))
             ):
                 raise ValueError("state_concepts do not match n_states and concepts")
+            first_new = int(meta.get("first_new", 0))
+            if not 0 <= first_new < len(offsets):
+                raise ValueError(f"first_new={first_new} outside the {len(lengths)} sentences")
             model.n_words_ = n_words
             model.best_sweep_ = int(meta["best_sweep"])
+            model.tokens_swept_ = int(meta.get("tokens_swept", 0))
             model.log_likelihood_ = [float(v) for v in meta["log_likelihood"]]
         except (KeyError, TypeError, ValueError, IndexError) as exc:
-            raise ValueError(f"{path}: corrupt BHMM model ({exc})") from exc
-        model._set_sample(words, offsets, states)
+            raise ModelFileError(f"{path}: corrupt BHMM model ({exc})") from exc
+        model._set_chain(words, offsets, states, first_new)
+        model._publish()
         model.state_concepts_ = state_concepts
         return model

@@ -9,11 +9,15 @@ own concept. Count matrices are ``(V, K)``, words × categories, as the lower mo
 :class:`Language` joins a BHMM to a :class:`~cogarch.concepts.MultilayerMLDA` (it is a
 :class:`~cogarch.concepts.Coupling`). Learning follows Algorithm 1: every round the lower MLDAs
 update, then the top, then the BHMM module, which reads P3C from the lower modules' word counts,
-re-learns the BHMM from the P3C initialisation (as the author's code re-initialises it at every
-outer iteration) and sends P4C back; the lower modules re-weight their words with it in the next
-round. In recognition the module only sends the Eq. 11 weights of the learnt BHMM, before the
-lower modules update. ``Language(vocabulary, bhmm=None)`` is the paper's model 2 (no BHMM,
-``w^{wC} = w^w`` in learning and recognition) from the same code.
+updates the BHMM and sends P4C back; the lower modules re-weight their words with it in the next
+round. The update is online (§4, :meth:`BHMM.partial_fit`): the first round of an episode adds
+its utterances to the BHMM, the earlier utterances keeping their states, and the later rounds
+continue that sample warm (:meth:`BHMM.resample`); with ``online=False`` every round re-learns
+the BHMM from scratch on every utterance so far, from the P3C initialisation (as the author's
+code re-initialises it at every outer iteration). In recognition the module only sends the
+Eq. 11 weights of the learnt BHMM, before the lower modules update.
+``Language(vocabulary, bhmm=None)`` is the paper's model 2 (no BHMM, ``w^{wC} = w^w`` in
+learning and recognition) from the same code.
 """
 
 from __future__ import annotations
@@ -21,20 +25,22 @@ from __future__ import annotations
 import os
 import warnings
 from collections.abc import Mapping, Sequence
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
 
-from cogarch.graph import Message, Module, Port
+from cogarch.errors import InputError, ModelFileError
+from cogarch.graph import Message, Module, Phase, Port
 from cogarch.language.bhmm import BHMM
 from cogarch.language.vocabulary import Sentence, UnknownWordsWarning, Vocabulary
 from cogarch.persistence import load_directory, save_directory
 
 __all__ = [
     "FUNCTION_WORD",
-    "WEIGHTINGS",
     "BHMMModule",
     "Language",
+    "Weighting",
     "concept_scores",
     "mutual_information",
     "word_concepts",
@@ -44,18 +50,33 @@ __all__ = [
 
 #: The concept index :func:`word_concepts` gives a word linked to no concept.
 FUNCTION_WORD = -1
-#: The two normalisations of Eq. 11's ``P(w | s_C)`` (:func:`word_weights`).
-WEIGHTINGS = ("state", "word")
+
+
+class Weighting(StrEnum):
+    """The two normalisations of Eq. 11's ``P(w | s_C)`` (:func:`word_weights`)."""
+
+    STATE = "state"
+    WORD = "word"
+
+
 _KIND = "Language"
 _LOG_EPSILON = 1e-8  # the author's ε inside the logarithm of §3.4.1
+
+
+def _weighting(weighting: str) -> Weighting:
+    try:
+        return Weighting(weighting)
+    except ValueError:
+        choices = [w.value for w in Weighting]
+        raise InputError(f"weighting must be one of {choices}, got {weighting!r}") from None
 
 
 def _check_counts(counts: np.ndarray) -> np.ndarray:
     n = np.asarray(counts, dtype=np.float64)
     if n.ndim != 2 or not np.all(np.isfinite(n)) or np.any(n < 0):
-        raise ValueError("word counts must be a finite, non-negative (V, K) array")
+        raise InputError("word counts must be a finite, non-negative (V, K) array")
     if n.sum() <= 0:
-        raise ValueError("word counts are all zero: the concept has seen no words")
+        raise InputError("word counts are all zero: the concept has seen no words")
     return n
 
 
@@ -96,7 +117,7 @@ def concept_scores(word_counts: Sequence[np.ndarray], threshold: float = 0.008) 
     initialisation (:meth:`BHMM.fit`, ``concept_scores``).
     """
     if not threshold >= 0:
-        raise ValueError(f"threshold must be >= 0, got {threshold!r}")
+        raise InputError(f"threshold must be >= 0, got {threshold!r}")
     _check_vocabulary(word_counts)
     scores = np.stack([mutual_information(c).max(axis=1) for c in word_counts], axis=1)
     return np.where(scores >= threshold, scores, 0.0)
@@ -141,37 +162,36 @@ def word_information(word_counts: Sequence[np.ndarray]) -> np.ndarray:
 
 def _check_vocabulary(word_counts: Sequence[np.ndarray]) -> None:
     if len(word_counts) == 0:
-        raise ValueError("need the word counts of at least one concept")
+        raise InputError("need the word counts of at least one concept")
     sizes = {np.shape(c)[0] for c in word_counts}
     if len(sizes) != 1:
-        raise ValueError(f"the concepts' word counts disagree on the vocabulary size: {sizes}")
+        raise InputError(f"the concepts' word counts disagree on the vocabulary size: {sizes}")
 
 
 def word_weights(
-    bhmm: BHMM, concept: str, weighting: str = "state", epsilon: float = 0.01
+    bhmm: BHMM, concept: str, weighting: Weighting | str = Weighting.STATE, epsilon: float = 0.01
 ) -> np.ndarray:
     """P4C: the per-word factor of Eq. 11, ``w^{wC}_v = w^w_v · weight_v``, shape ``(V,)``.
 
     With S_C the states linked to concept C (``BHMM.states_of``; its designated state and any
     other state :meth:`BHMM.link_concepts` linked to it) and ``N_sv`` the BHMM's emission counts:
 
-    - ``"state"`` (default, the author's code, §3.4.3): the probability that word v is in a
+    - ``Weighting.STATE`` (default, the author's code, §3.4.3): the probability that word v is in a
       state of C, ``(Σ_{s∈S_C} N_sv + |S_C| ε) / (Σ_s N_sv + S ε)`` with ε = 0.01 (the sum over
       the S hidden states). Before the BHMM has seen a word, every concept gets the same weight,
       which is Algorithm 1's ``w^{wC} ← w^w``;
-    - ``"word"``: the emission probability of Eq. A-10, ``P(v | S_C)``, of the states of C taken
-      together, ``(Σ_{s∈S_C} N_sv + δ) / (Σ_{s∈S_C} N_s + Vδ)``.
+    - ``Weighting.WORD``: the emission probability of Eq. A-10, ``P(v | S_C)``, of the states
+      of C taken together, ``(Σ_{s∈S_C} N_sv + δ) / (Σ_{s∈S_C} N_s + Vδ)``.
 
     Only the relative weights within a sentence matter: the lower MLDA normalises each row.
     """
-    if weighting not in WEIGHTINGS:
-        raise ValueError(f"weighting must be one of {WEIGHTINGS}, got {weighting!r}")
+    weighting = _weighting(weighting)
     if not epsilon > 0:
-        raise ValueError(f"epsilon must be > 0, got {epsilon!r}")
+        raise InputError(f"epsilon must be > 0, got {epsilon!r}")
     states = bhmm.states_of(concept)
     counts = bhmm.emission_counts_.astype(np.float64)
     in_concept = counts[states].sum(axis=0)
-    if weighting == "state":
+    if weighting is Weighting.STATE:
         total = counts[1 : bhmm.n_states + 1].sum(axis=0)
         return (in_concept + len(states) * epsilon) / (total + bhmm.n_states * epsilon)
     delta = float(bhmm.delta)
@@ -188,10 +208,10 @@ class BHMMModule(Module):
     ``(V,)``): the Eq. 11 factor :func:`word_weights` (P4C).
     """
 
-    def __init__(self, language: Language, phase: str, name: str = "bhmm") -> None:
+    def __init__(self, language: Language, phase: Phase | str, name: str = "bhmm") -> None:
         self.name = name
         self.language = language
-        self.phase = phase
+        self.phase = Phase(phase)
         v = len(language.vocabulary)
         self.inputs = {}
         for c in language.concepts:
@@ -202,16 +222,16 @@ class BHMMModule(Module):
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         language = self.language
-        if self.phase == "learn":
+        if self.phase is Phase.LEARN:
             names = [p for c in language.concepts for p in (c, f"{c}_posterior")]
             missing = [p for p in names if p not in inbox]
             if missing:
-                raise ValueError(f"module {self.name!r} has no message yet on {missing}")
+                raise InputError(f"module {self.name!r} has no message yet on {missing}")
             language.fit_bhmm(
                 [inbox[c].data for c in language.concepts],
                 [inbox[f"{c}_posterior"].data for c in language.concepts],
             )
-        if not hasattr(language.bhmm, "state_concepts_"):
+        if not language.bhmm.is_fitted:
             return {}  # nothing learnt yet: the lower modules keep w^{wC} = w^w
         return {c: language.word_weights(c) for c in language.concepts}
 
@@ -219,8 +239,8 @@ class BHMMModule(Module):
 class Language:
     """The language module: vocabulary, data seen, BHMM and its messages (§3.4, §4).
 
-    Parameters
-    ----------
+    Parameters (all but ``vocabulary`` keyword-only)
+    ------------------------------------------------
     vocabulary:
         The words (fixed: the word modalities of the mMLDA have its size). Unknown words in
         learning are left out with a warning.
@@ -236,6 +256,9 @@ class Language:
         (:meth:`BHMM.link_concepts`).
     modality:
         Name of the word modality of the mMLDA's observations.
+    online:
+        Learn the BHMM online (:meth:`fit_bhmm`: the earlier utterances keep their states); False
+        re-learns it from scratch on every utterance in every round.
 
     Attributes: ``sequences_`` (every utterance learnt, as word ids), ``bags_`` (the bag of
     words of every document learnt), ``posteriors_`` (per concept, the latest category
@@ -246,25 +269,28 @@ class Language:
     def __init__(
         self,
         vocabulary: Vocabulary,
+        *,
         bhmm: BHMM | None = None,
         threshold: float = 0.008,
-        weighting: str = "state",
+        weighting: Weighting | str = Weighting.STATE,
         epsilon: float = 0.01,
         link_threshold: float = 0.5,
         modality: str = "words",
+        online: bool = True,
     ) -> None:
         if len(vocabulary) == 0:
-            raise ValueError("the vocabulary is empty")
-        if weighting not in WEIGHTINGS:
-            raise ValueError(f"weighting must be one of {WEIGHTINGS}, got {weighting!r}")
+            raise InputError("the vocabulary is empty")
         self.vocabulary = vocabulary
         self.bhmm = bhmm
         self.threshold = threshold
-        self.weighting = weighting
+        self.weighting = _weighting(weighting)
         self.epsilon = epsilon
         self.link_threshold = link_threshold
         self.modality = modality
+        self.online = online
         self.sequences_: list[np.ndarray] = []
+        self._n_learnt = 0  # utterances given to the BHMM (online)
+        self._staged = False  # an episode is staged: the next fit_bhmm adds its utterances
         self.bags_ = np.zeros((0, len(vocabulary)))
         self.posteriors_: dict[str, np.ndarray] = {}
         self.log_likelihood_: list[float] = []
@@ -283,12 +309,12 @@ class Language:
         an :class:`UnknownWordsWarning`.
         """
         if isinstance(documents, str) or not isinstance(documents, Sequence):
-            raise ValueError("documents must be a list with a list of utterances per document")
+            raise InputError("documents must be a list with a list of utterances per document")
         bags = np.zeros((len(documents), len(self.vocabulary)))
         sequences = []
         for j, utterances in enumerate(documents):
             if isinstance(utterances, str):
-                raise ValueError(f"document {j} must be a list of utterances, not a string")
+                raise InputError(f"document {j} must be a list of utterances, not a string")
             for utterance in utterances:
                 try:
                     ids = self.vocabulary.encode(utterance).ids
@@ -304,11 +330,12 @@ class Language:
 
         The returned ``(n_docs, V)`` matrix is the ``modality`` entry of the observations given
         to :meth:`MultilayerMLDA.partial_fit` together with this coupling, for the same
-        documents in the same order. The BHMM is re-learnt on every utterance seen so far.
+        documents in the same order. The next :meth:`fit_bhmm` adds the utterances to the BHMM.
         """
         bags, sequences = self.encode(documents)
         self.sequences_.extend(sequences)
         self.bags_ = np.vstack([self.bags_, bags])
+        self._staged = True
         return bags
 
     # ------------------------------------------------------------------ messages
@@ -317,7 +344,11 @@ class Language:
 
         ``word_counts`` are the lower MLDAs' ``N_vk`` (P3C: the mutual information of
         :func:`concept_scores` initialises the BHMM); ``posteriors`` their category posteriors of
-        the latest documents learnt. The states are then linked to the concepts with
+        the latest documents learnt. Online, the first call after :meth:`learn` adds the staged
+        utterances (:meth:`BHMM.partial_fit`, which initialises only words never heard before
+        from P3C) and later calls continue warm (:meth:`BHMM.resample`); otherwise the BHMM is
+        re-learnt on every utterance (:meth:`BHMM.fit`). The states are then linked to the
+        concepts with
         :func:`word_information` of the expected word–category counts ``Σ_j w^w_jv P(k | j)``
         over all documents learnt. These use the words as spoken, whereas ``N_vk`` counts the
         words as re-weighted by the previous P4C message (Eq. 11), in which a word the BHMM gave
@@ -327,7 +358,14 @@ class Language:
         self._record_posteriors(posteriors)
         if not self.sequences_:
             return  # no utterance yet: nothing to learn, the words keep w^{wC} = w^w
-        bhmm.fit(self.sequences_, len(self.vocabulary), concept_scores(word_counts, self.threshold))
+        scores = concept_scores(word_counts, self.threshold)
+        if not self.online:
+            bhmm.fit(self.sequences_, len(self.vocabulary), scores)
+        elif self._staged:
+            bhmm.partial_fit(self.sequences_[self._n_learnt :], len(self.vocabulary), scores)
+            self._n_learnt, self._staged = len(self.sequences_), False
+        else:
+            bhmm.resample()
         expected = [self.bags_.T @ self.posteriors_[c] for c in self.concepts]
         bhmm.link_concepts(word_information(expected), self.link_threshold)
         self.log_likelihood_.append(bhmm.log_likelihood_[bhmm.best_sweep_])
@@ -338,12 +376,12 @@ class Language:
         Documents that never had a posterior (none arrived in their episode) get uniform rows.
         """
         if len(posteriors) != len(self.concepts):
-            raise ValueError(f"{len(posteriors)} posteriors for concepts {self.concepts}")
+            raise InputError(f"{len(posteriors)} posteriors for concepts {self.concepts}")
         for concept, posterior in zip(self.concepts, posteriors, strict=True):
             posterior = np.asarray(posterior, dtype=np.float64)
             n_old = len(self.bags_) - len(posterior)
             if n_old < 0:
-                raise ValueError(f"{len(posterior)} posteriors for {len(self.bags_)} documents")
+                raise InputError(f"{len(posterior)} posteriors for {len(self.bags_)} documents")
             k = posterior.shape[1]
             known = self.posteriors_.get(concept, np.zeros((0, k)))[:n_old]
             missing = np.full((n_old - len(known), k), 1.0 / k)
@@ -355,11 +393,11 @@ class Language:
 
     def _require_bhmm(self) -> BHMM:
         if self.bhmm is None:
-            raise ValueError("this language module has no BHMM (model 2)")
+            raise InputError("this language module has no BHMM (model 2)")
         return self.bhmm
 
     # ------------------------------------------------------------------ Coupling protocol
-    def modules(self, phase: str) -> Sequence[Module]:
+    def modules(self, phase: Phase | str) -> Sequence[Module]:
         """The BHMM module for ``phase`` ('learn' or 'recognize'); none for model 2."""
         return [] if self.bhmm is None else [BHMMModule(self, phase)]
 
@@ -375,7 +413,7 @@ class Language:
             )
         ]
 
-    def schedule(self, phase: str) -> Sequence[str]:
+    def schedule(self, phase: Phase | str) -> Sequence[str]:
         """The BHMM module updates after the top (learning) or before the lower modules."""
         return [] if self.bhmm is None else ["bhmm"]
 
@@ -390,7 +428,10 @@ class Language:
                 "epsilon": float(self.epsilon),
                 "link_threshold": float(self.link_threshold),
                 "modality": self.modality,
+                "online": bool(self.online),
             },
+            "n_learnt": self._n_learnt,
+            "staged": self._staged,
             "bhmm_params": None if self.bhmm is None else self.bhmm.get_params(),
             "posterior_concepts": list(self.posteriors_),
             "log_likelihood": [float(v) for v in self.log_likelihood_],
@@ -402,13 +443,13 @@ class Language:
             "bags": self.bags_,
             **{f"posterior_{c}": p for c, p in self.posteriors_.items()},
         }
-        fitted = self.bhmm is not None and hasattr(self.bhmm, "state_concepts_")
+        fitted = self.bhmm is not None and self.bhmm.is_fitted
         children = {"bhmm": self._require_bhmm().save} if fitted else {}
         save_directory(path, _KIND, meta, arrays, children)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Language:
-        """Load a module saved by :meth:`save`; ``ValueError`` for a corrupt or foreign one."""
+        """Load a module saved by :meth:`save`; an error for a corrupt or foreign one."""
         meta, arrays = load_directory(path, _KIND)
         try:
             vocabulary = Vocabulary.from_dict(meta["vocabulary"])
@@ -416,7 +457,7 @@ class Language:
             if meta["bhmm_params"] is not None:
                 fitted = os.path.isdir(bhmm_dir)
                 bhmm = BHMM.load(bhmm_dir) if fitted else BHMM(**meta["bhmm_params"])
-            language = cls(vocabulary, bhmm, **meta["params"])
+            language = cls(vocabulary, bhmm=bhmm, **meta["params"])
             words, lengths = arrays["words"].astype(np.int64), arrays["lengths"].astype(np.int64)
             if lengths.sum() != words.size or np.any(lengths < 1):
                 raise ValueError("sentence lengths do not match the words")
@@ -431,6 +472,10 @@ class Language:
             language.sequences_ = np.split(words, np.cumsum(lengths)[:-1]) if words.size else []
             language.bags_, language.posteriors_ = bags, posteriors
             language.log_likelihood_ = [float(v) for v in meta["log_likelihood"]]
+            n_learnt = int(meta.get("n_learnt", len(language.sequences_)))
+            if not 0 <= n_learnt <= len(language.sequences_):
+                raise ValueError(f"n_learnt={n_learnt} for {len(language.sequences_)} utterances")
+            language._n_learnt, language._staged = n_learnt, bool(meta.get("staged", False))
         except (KeyError, TypeError, IndexError, ValueError) as exc:
-            raise ValueError(f"{path}: corrupt language module ({exc})") from exc
+            raise ModelFileError(f"{path}: corrupt language module ({exc})") from exc
         return language
