@@ -1,0 +1,94 @@
+"""Learning time per episode over a long online run: does it stay flat as the data grows?
+
+Runs the paper's protocol for 100 training episodes (``cogarch experiment --episodes 100 --seed
+5``, through :class:`cogarch.experiment.protocol.Experiment`) in a fresh directory and prints
+the learning seconds per episode (``timing.learn_s_per_episode`` of ``results.json``) at
+episodes 10 and 100 and their ratio (target ≤ 1.5: the online BHMM and MLDAs sample only the
+new data and a bounded number of earlier sentences per sweep). Each figure is the median of the
+five episodes ending there, as single episodes vary with the machine's load; the single values
+are printed too. Also prints the run's Table 2 (``understanding.model1``) and generation summary.
+A run takes several minutes.
+
+    python benchmarks/long_run.py [--episodes 100] [--seed 5] [--out DIR] [--json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from cogarch.experiment.protocol import Experiment, ExperimentConfig
+
+TARGET_RATIO = 1.5
+EARLY = 10  # the episode compared with the last one
+WINDOW = 5  # episodes in each median
+
+
+def figures(results: dict[str, Any], wall_s: float) -> dict[str, Any]:
+    """The benchmark's numbers from a run's ``results.json``."""
+    learn = results["timing"]["learn_s_per_episode"]
+    last = len(learn)
+    if last < EARLY:
+        raise SystemExit(f"need at least {EARLY} episodes, the run has {last}")
+
+    def window(episode: int) -> float:
+        return statistics.median(learn[max(0, episode - WINDOW) : episode])
+
+    early, late = window(EARLY), window(last)
+    understanding = results["understanding"]["model1"]
+    generation = results["generation"]
+    return {
+        "episodes": last,
+        "seed": results["seed"],
+        "total_s": round(wall_s, 1),
+        f"learn_s_episode_{EARLY}": round(early, 3),
+        f"learn_s_episode_{last}": round(late, 3),
+        "ratio": round(late / early, 3),
+        "target_ratio": TARGET_RATIO,
+        "single_episode_s": {EARLY: round(learn[EARLY - 1], 3), last: round(learn[-1], 3)},
+        "understanding_model1": {
+            c: f"{round(understanding[c] * understanding['n'])}/{understanding['n']}"
+            for c in ("object", "motion", "reward")
+        },
+        "generation": {
+            "grammatical": f"{generation['grammatical']}/{generation['n']}",
+            **{
+                c: "{correct}/{wrong}/{missing}".format(**generation[c])
+                for c in ("object", "motion", "reward")
+            },
+        },
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=5)
+    parser.add_argument("--out", type=Path, default=None, help="run directory (default: temp)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        out = args.out or Path(tmp) / "run"
+        start = time.perf_counter()
+        config = ExperimentConfig(seed=args.seed, episodes=args.episodes)
+        results = Experiment(out, config).run()
+        found = figures(results, time.perf_counter() - start)
+    if args.json:
+        print(json.dumps(found))
+        return
+    verdict = "ok" if found["ratio"] <= TARGET_RATIO else "MISSED"
+    for episode in (EARLY, found["episodes"]):
+        seconds = found[f"learn_s_episode_{episode}"]
+        print(f"learning s/episode at episode {episode}: {seconds:.3f}")
+    print(f"ratio: {found['ratio']:.2f}   (target <= {TARGET_RATIO:g}: {verdict})")
+    print("Table 2 (model 1):", json.dumps(found["understanding_model1"]))
+    print("generation (correct/wrong/missing):", json.dumps(found["generation"]))
+
+
+if __name__ == "__main__":
+    main()
