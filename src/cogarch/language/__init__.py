@@ -4,6 +4,7 @@ from cogarch.language.bhmm import BHMM
 from cogarch.language.coupling import (
     BHMMModule,
     Language,
+    Weighting,
     concept_scores,
     mutual_information,
     word_concepts,
@@ -22,6 +23,7 @@ __all__ = [
     "Sentence",
     "UnknownWordsWarning",
     "Vocabulary",
+    "Weighting",
     "concept_scores",
     "mutual_information",
     "romanize",
