@@ -1,10 +1,14 @@
-"""The ``cogarch`` command line (design.md "cli"; issue 5 item 6).
+"""The ``cogarch`` command line.
 
 - ``cogarch experiment --out DIR [--seed N] [--episodes 10] [--steps 50] [--resume]``
 - ``cogarch understand DIR "sentence"`` → one JSON object on stdout
 - ``cogarch describe DIR --object ID --motion NAME`` → the robot's sentence
+- ``cogarch --version``; ``python -m cogarch`` is the same command.
 
-Usage and input errors print one line on stderr and exit with status 2, never a traceback.
+Errors a user can cause (a :class:`~cogarch.errors.CogarchError`, or a usage error of the
+command line) print one line ``error: ...`` on stderr and exit with status 2; any other
+exception is a bug and keeps its traceback (status 1). Warnings derived from
+:class:`~cogarch.errors.CogarchWarning` print one line ``warning: ...`` on stderr.
 """
 
 from __future__ import annotations
@@ -13,14 +17,21 @@ import contextlib
 import json
 import os
 import sys
+import warnings
 from collections.abc import Iterator
+from importlib.metadata import version as installed_version
 from pathlib import Path
-from typing import Annotated, NoReturn
+from typing import TYPE_CHECKING, Annotated, TextIO
 
 import typer
 from typer.exceptions import TyperException
 
+from cogarch.errors import CogarchError, CogarchWarning, ConfigError, InputError, ModelFileError
 from cogarch.names import MOTIONS
+
+if TYPE_CHECKING:
+    from cogarch.agent import AgentConfig, IntegratedModel
+    from cogarch.experiment.protocol import ExperimentConfig
 
 app = typer.Typer(
     add_completion=False,
@@ -30,9 +41,30 @@ app = typer.Typer(
 )
 
 
-def _fail(message: str) -> NoReturn:
-    typer.echo(f"error: {message}", err=True)
-    raise typer.Exit(2)
+def _one_line(text: str) -> str:
+    return " ".join(text.split())
+
+
+def _note(message: str) -> None:
+    typer.echo(f"note: {_one_line(message)}", err=True)
+
+
+_python_showwarning = warnings.showwarning
+
+
+def _show_warning(
+    message: Warning | str,
+    category: type[Warning],
+    filename: str,
+    lineno: int,
+    file: TextIO | None = None,
+    line: str | None = None,
+) -> None:
+    """``warnings.showwarning`` of the command: cogarch's warnings as one plain line."""
+    if issubclass(category, CogarchWarning):
+        typer.echo(f"warning: {_one_line(str(message))}", err=True)
+    else:
+        _python_showwarning(message, category, filename, lineno, file, line)
 
 
 @contextlib.contextmanager
@@ -56,18 +88,64 @@ def _import_world() -> None:
         import pybullet  # noqa: F401
 
 
-def _load_model(run_dir: Path):
+def _print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"cogarch {installed_version('cogarch')}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version", callback=_print_version, is_eager=True, help="print the version and exit"
+        ),
+    ] = False,
+) -> None:
+    """Integrated cognitive architecture for robot learning of action and language."""
+
+
+def _load_model(run_dir: Path) -> IntegratedModel:
     from cogarch.agent import IntegratedModel
 
     model_dir = run_dir / "model"
     if not run_dir.is_dir():
-        _fail(f"{run_dir} is not a directory")
+        raise InputError(f"{run_dir} is not a directory")
     if not model_dir.is_dir():
-        _fail(f"{run_dir} holds no learnt model (missing {model_dir.name}/); run an experiment")
+        raise ModelFileError(
+            f"{run_dir} holds no learnt model (missing {model_dir.name}/); run an experiment"
+        )
+    return IntegratedModel.load(model_dir)
+
+
+def _agent_config(path: Path | None) -> AgentConfig:
+    """The ``--agent`` file's overrides of :class:`~cogarch.agent.AgentConfig`."""
+    from cogarch.agent import AgentConfig
+
+    if path is None:
+        return AgentConfig()
     try:
-        return IntegratedModel.load(model_dir)
-    except ValueError as exc:
-        _fail(str(exc).splitlines()[0])
+        overrides = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:  # unreadable, not UTF-8 or not JSON
+        raise InputError(f"--agent {path}: cannot read it as JSON ({exc})") from exc
+    if not isinstance(overrides, dict):
+        raise ConfigError(f"--agent {path}: it must hold a JSON object of AgentConfig fields")
+    try:
+        return AgentConfig.from_dict(overrides)
+    except CogarchError as exc:
+        raise ConfigError(f"--agent {path}: {exc}") from exc
+
+
+def _check_out(out: Path, resume: bool, checkpoint_dir: Path) -> None:
+    """Refuse an ``--out`` that cannot become a directory, before the world is built; note a
+    ``--resume`` that finds no checkpoint (the run then starts from scratch)."""
+    existing = next(p for p in (out, *out.parents) if p.exists())
+    if not existing.is_dir():
+        where = "is a file" if existing == out else f"is below the file {existing}"
+        raise InputError(f"--out {out} {where}; give a directory")
+    if resume and not any(p.is_dir() for p in checkpoint_dir.glob("episode_*")):
+        _note(f"no checkpoint in {out} to resume from; starting from scratch")
 
 
 @app.command()
@@ -76,31 +154,33 @@ def experiment(
     seed: Annotated[int, typer.Option(help="seed of the whole run")] = 0,
     episodes: Annotated[int, typer.Option(min=1, help="training episodes")] = 10,
     steps: Annotated[int, typer.Option(min=2, help="steps per episode")] = 50,
-    resume: Annotated[bool, typer.Option(help="continue a killed run from its checkpoint")] = False,
+    resume: Annotated[
+        bool,
+        typer.Option(
+            help="continue a killed run from its last checkpoint; if --out holds none, "
+            "say so on stderr and start from scratch"
+        ),
+    ] = False,
     agent: Annotated[
         Path | None,
-        typer.Option(help='JSON file of AgentConfig overrides, e.g. {"n_init": 1}'),
+        typer.Option(
+            exists=True,
+            dir_okay=False,
+            help='JSON file of AgentConfig overrides, e.g. {"n_init": 1}',
+        ),
     ] = None,
 ) -> None:
     """Run the paper's experiment on the simulated world and write the report."""
+    agent_config = _agent_config(agent)
     _import_world()
-    from cogarch.agent import AgentConfig
     from cogarch.experiment.progress import RichProgress
     from cogarch.experiment.protocol import Experiment, ExperimentConfig
 
-    try:
-        overrides = {} if agent is None else json.loads(agent.read_text())
-        if not isinstance(overrides, dict):
-            raise ValueError("it must hold a JSON object of AgentConfig fields")
-        agent_config = AgentConfig.from_dict(overrides)
-    except (OSError, ValueError, TypeError) as exc:
-        _fail(f"--agent {agent}: {' '.join(str(exc).split())}")
     config = ExperimentConfig(seed=seed, episodes=episodes, steps=steps, agent=agent_config)
-    try:
-        with RichProgress(episodes, steps) as progress:
-            results = Experiment(out, config).run(resume=resume, progress=progress)
-    except ValueError as exc:
-        _fail(str(exc).splitlines()[0])
+    run = Experiment(out, config)
+    _check_out(out, resume, run.checkpoint_dir)
+    with RichProgress(episodes, steps) as progress:
+        results = run.run(resume=resume, progress=progress)
     acc = results["concept_accuracy"]
     typer.echo(
         f"object {acc['train']['object']:.3f} / {acc['test']['object']:.3f} (train / test), "
@@ -119,13 +199,10 @@ def understand(
     from cogarch.language import tokenize
 
     model = _load_model(run_dir)
-    try:
-        words = tokenize(sentence)
-        if not words:
-            _fail("the sentence is empty")
-        (result,) = model.understand(" ".join(words))
-    except (ValueError, ImportError) as exc:
-        _fail(str(exc).splitlines()[0])
+    words = tokenize(sentence)
+    if not words:
+        raise InputError("the sentence is empty")
+    (result,) = model.understand(" ".join(words))
     out = {
         "object": result.object.label,
         "motion": result.motion.label,
@@ -150,19 +227,17 @@ def describe(
     motion: Annotated[str, typer.Option(help=f"one of {', '.join(MOTIONS)}")],
 ) -> None:
     """Let the robot look at a toy, do a motion, and say what happened (Fig. 5D)."""
-    from cogarch.world.objects import CATALOGUE
+    from cogarch.world.objects import toy
     from cogarch.world.partner import RIGHT_MOTION, reward_for
 
-    ids = {t.id: t for t in CATALOGUE}
-    if object_id not in ids:
-        _fail(f"unknown object {object_id!r}; known: {', '.join(sorted(ids))}")
+    category = toy(object_id).category
     if motion not in MOTIONS:
-        _fail(f"unknown motion {motion!r}; known: {', '.join(MOTIONS)}")
+        raise InputError(f"unknown motion {motion!r}; known: {', '.join(MOTIONS)}")
     model = _load_model(run_dir)
+    config = _run_config(run_dir)
     _import_world()
     from cogarch.experiment.protocol import make_world
 
-    config = _run_config(run_dir)
     env = make_world(config.seed)
     try:
         vision = env.observe_object(object_id)
@@ -170,38 +245,39 @@ def describe(
         env.close()
     # The partner's reward for this motion: pick-up from the desk, the other motions on the held
     # toy; clean-up as the end of the rewarded cycle (after the right motion).
-    category = ids[object_id].category
     done = (RIGHT_MOTION[category],) if motion == "clean_up" else ()
     reward = reward_for(category, motion, motion != "pick_up", done)
     description = model.describe(vision, MOTIONS.index(motion), float(reward))
     typer.echo(description.sentence)
 
 
-def _run_config(run_dir: Path):
+def _run_config(run_dir: Path) -> ExperimentConfig:
     from cogarch.experiment.protocol import ExperimentConfig
 
     path = run_dir / "results.json"
     try:
-        return ExperimentConfig.from_dict(json.loads(path.read_text())["config"])
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        _fail(f"{path}: cannot read the run's configuration ({exc})")
+        config = json.loads(path.read_text())["config"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:  # missing, not JSON, no "config"
+        raise ModelFileError(f"{path}: cannot read the run's configuration ({exc})") from exc
+    return ExperimentConfig.from_dict(config)
 
 
 def main() -> None:
-    """Entry point: usage errors become one line on stderr and exit status 2."""
+    """Entry point: user errors become one line on stderr and exit status 2; bugs keep their
+    traceback; cogarch's warnings are one line on stderr."""
     # One BLAS thread, set before any command imports numpy: the hot paths are small matrix
     # products and our own threads use the cores; on a loaded 2-core machine OpenBLAS threads
     # made them over ten times slower (docs/world.md).
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    warnings.showwarning = _show_warning
     try:
-        code = app(standalone_mode=False)  # returns the code of a typer.Exit
-    except typer.Exit as exc:
-        sys.exit(exc.exit_code)
-    except typer.Abort:
-        typer.echo("aborted", err=True)
-        sys.exit(130)
-    except TyperException as exc:  # click's usage errors, missing or bad parameters
-        message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
-        typer.echo(f"error: {' '.join(message.split())}", err=True)
+        code = app(standalone_mode=False)  # the code of a typer.Exit (Ctrl-C is 130)
+    except TyperException as exc:  # usage errors: unknown command, missing or bad parameter
+        message = _one_line(exc.format_message())
+        if message:  # empty for a bare ``cogarch``, whose help typer has printed already
+            typer.echo(f"error: {message}", err=True)
+        sys.exit(2)
+    except CogarchError as exc:
+        typer.echo(f"error: {_one_line(str(exc))}", err=True)
         sys.exit(2)
     sys.exit(code if isinstance(code, int) else 0)

@@ -5,7 +5,7 @@ vocabularies, random-generator state) and one ``.npz`` archive of arrays. :func:
 writes both into a fresh temporary directory beside the target, then swaps it into place with
 renames, so a crash at any moment leaves either the previous model or the new one, never a mix.
 :func:`load_directory` checks the kind and the format version and turns every kind of damage into
-a ``ValueError`` that names the path. No pickle is used anywhere (``allow_pickle=False``).
+a :class:`~cogarch.errors.ModelFileError` that names the path. No pickle is used anywhere (``allow_pickle=False``).
 """
 
 from __future__ import annotations
@@ -20,6 +20,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from cogarch.errors import InputError, ModelFileError
 
 FORMAT_VERSION = 1
 _META = "model.json"
@@ -86,22 +88,22 @@ def load_directory(
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """Read a model directory written by :func:`save_directory` for ``kind``.
 
-    Raises ``ValueError`` naming the path for a missing, corrupt, foreign or wrong-version model.
+    Raises :class:`~cogarch.errors.ModelFileError` naming the path for a missing, corrupt, foreign or wrong-version model.
     """
     source = Path(path)
     meta_file, array_file = source / _META, source / _ARRAYS
     if not meta_file.is_file() or not array_file.is_file():
-        raise ValueError(f"{source}: not a saved {kind} (missing {_META} or {_ARRAYS})")
+        raise ModelFileError(f"{source}: not a saved {kind} (missing {_META} or {_ARRAYS})")
     try:
         meta = json.loads(meta_file.read_text())
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ValueError(f"{meta_file}: corrupt model file ({exc})") from exc
+        raise ModelFileError(f"{meta_file}: corrupt model file ({exc})") from exc
     if not isinstance(meta, dict):
-        raise ValueError(f"{meta_file}: corrupt model file (not a JSON object)")
+        raise ModelFileError(f"{meta_file}: corrupt model file (not a JSON object)")
     if meta.get("kind") != kind:
-        raise ValueError(f"{source}: holds a {meta.get('kind')!r}, not a {kind!r}")
+        raise ModelFileError(f"{source}: holds a {meta.get('kind')!r}, not a {kind!r}")
     if meta.get("format_version") != FORMAT_VERSION:
-        raise ValueError(
+        raise ModelFileError(
             f"{source}: format version {meta.get('format_version')!r} is not supported "
             f"(this cogarch reads version {FORMAT_VERSION})"
         )
@@ -109,7 +111,7 @@ def load_directory(
         with np.load(array_file, allow_pickle=False) as archive:
             arrays = {name: archive[name] for name in archive.files}
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
-        raise ValueError(f"{array_file}: corrupt array file ({exc})") from exc
+        raise ModelFileError(f"{array_file}: corrupt array file ({exc})") from exc
     return meta, arrays
 
 
@@ -124,7 +126,7 @@ def generator_from_state(state: dict[str, Any]) -> np.random.Generator:
         bit_generator = getattr(np.random, state["bit_generator"])()
         bit_generator.state = state
     except (AttributeError, KeyError, TypeError, ValueError) as exc:
-        raise ValueError(f"corrupt random-generator state ({exc})") from exc
+        raise ModelFileError(f"corrupt random-generator state ({exc})") from exc
     return np.random.Generator(bit_generator)
 
 
@@ -134,6 +136,6 @@ def as_generator(random_state: int | np.random.Generator | None) -> np.random.Ge
         return random_state
     if random_state is None or isinstance(random_state, int | np.integer):
         return np.random.default_rng(random_state)
-    raise ValueError(
+    raise InputError(
         f"random_state must be an int, a numpy Generator or None, got {random_state!r}"
     )

@@ -15,6 +15,8 @@ import unicodedata
 from functools import cache
 from typing import Any
 
+from cogarch.errors import CogarchError
+
 __all__ = ["MissingExtraError", "romanize", "tokenize"]
 
 _EXTRA_HINT = "pip install 'cogarch[ja]'"
@@ -41,8 +43,12 @@ _PUNCTUATION = string.punctuation + "「」『』（）、。・！？…〜～"
 _JAPANESE_BLOCKS = ((0x3040, 0x30FF), (0x3400, 0x4DBF), (0x4E00, 0x9FFF), (0xF900, 0xFAFF))
 
 
-class MissingExtraError(ImportError):
-    """Japanese-script input needs the optional ``ja`` extra (fugashi + unidic-lite)."""
+class MissingExtraError(CogarchError, ImportError):
+    """Japanese-script input needs the optional ``ja`` extra (fugashi + unidic-lite).
+
+    A :class:`~cogarch.errors.CogarchError` (the command line reports it in one line with the
+    ``pip install`` command) and an ``ImportError`` (what ``except ImportError`` expects).
+    """
 
 
 def _to_katakana(text: str) -> str:

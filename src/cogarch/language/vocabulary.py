@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from cogarch.errors import CogarchWarning, InputError, ModelFileError
 from cogarch.language.tokenize import tokenize
 
 __all__ = ["Encoded", "Sentence", "UnknownWordsWarning", "Vocabulary"]
@@ -24,7 +25,7 @@ __all__ = ["Encoded", "Sentence", "UnknownWordsWarning", "Vocabulary"]
 Sentence = str | Sequence[str]
 
 
-class UnknownWordsWarning(UserWarning):
+class UnknownWordsWarning(CogarchWarning):
     """An utterance contains words that are not in the vocabulary; they were left out."""
 
 
@@ -42,7 +43,7 @@ def _words(sentence: Sentence) -> list[str]:
     words = list(sentence)
     for word in words:
         if not isinstance(word, str) or not word or word != word.strip() or " " in word:
-            raise ValueError(f"a word must be a non-empty string without spaces, got {word!r}")
+            raise InputError(f"a word must be a non-empty string without spaces, got {word!r}")
     return words
 
 
@@ -90,16 +91,16 @@ class Vocabulary:
         return tuple(self._words)
 
     def word_id(self, word: str) -> int:
-        """The id of ``word``; ``KeyError`` naming the word if it is unknown."""
+        """The id of ``word``; :class:`~cogarch.errors.InputError` naming it if it is unknown."""
         try:
             return self._ids[word]
         except KeyError:
-            raise KeyError(f"word {word!r} is not in the vocabulary") from None
+            raise InputError(f"word {word!r} is not in the vocabulary") from None
 
     def word(self, index: int) -> str:
         """The word with id ``index``."""
         if not 0 <= index < len(self._words):
-            raise IndexError(f"word id {index} out of range for {len(self)} words")
+            raise InputError(f"word id {index} out of range for {len(self)} words")
         return self._words[index]
 
     def decode(self, ids: Iterable[int]) -> list[str]:
@@ -109,16 +110,16 @@ class Vocabulary:
     def encode(self, sentence: Sentence) -> Encoded:
         """Word ids of the known words of ``sentence`` (in order) and its unknown words.
 
-        Unknown words are left out with an :class:`UnknownWordsWarning`. Raises ``ValueError``
-        if the sentence is empty or has no known word.
+        Unknown words are left out with an :class:`UnknownWordsWarning`. Raises
+        :class:`~cogarch.errors.InputError` if the sentence is empty or has no known word.
         """
         words = _words(sentence)
         if not words:
-            raise ValueError(f"empty utterance {sentence!r}")
+            raise InputError(f"empty utterance {sentence!r}")
         ids = [self._ids[w] for w in words if w in self._ids]
         unknown = tuple(w for w in words if w not in self._ids)
         if not ids:
-            raise ValueError(f"no known word in utterance {sentence!r} (unknown: {list(unknown)})")
+            raise InputError(f"no known word in utterance {sentence!r} (unknown: {list(unknown)})")
         if unknown:
             warnings.warn(
                 f"unknown words left out of {sentence!r}: {list(unknown)}",
@@ -142,8 +143,8 @@ class Vocabulary:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Vocabulary:
-        """Inverse of :meth:`to_dict`; ``ValueError`` for malformed data."""
+        """Inverse of :meth:`to_dict`; :class:`~cogarch.errors.ModelFileError` for malformed data."""
         words = data.get("words") if isinstance(data, Mapping) else None
         if not isinstance(words, list) or len(set(map(str, words))) != len(words):
-            raise ValueError("corrupt vocabulary: expected {'words': [distinct strings]}")
+            raise ModelFileError("corrupt vocabulary: expected {'words': [distinct strings]}")
         return cls(words)

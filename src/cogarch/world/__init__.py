@@ -1,13 +1,16 @@
 """The simulated world: tabletop scene, perception, human partner, environment.
 
 Names are loaded on first use, so importing the light modules (e.g. :mod:`.partner`) does not
-pull in pybullet, OpenCV and Gymnasium.
+pull in pybullet and OpenCV. The import registers the environment with Gymnasium as
+``"cogarch/Tabletop-v0"`` (:mod:`.registration`).
 """
 
 from __future__ import annotations
 
 import importlib
 from typing import TYPE_CHECKING, Any
+
+from cogarch.world.registration import ENV_ID, register
 
 if TYPE_CHECKING:  # explicit re-exports for type checkers; loaded lazily at run time
     from cogarch.world.camera import Camera as Camera
@@ -56,7 +59,9 @@ _EXPORTS = {
     "Scene": "scene",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = ["ENV_ID", *sorted(_EXPORTS)]
+
+register()
 
 
 def __getattr__(name: str) -> Any:

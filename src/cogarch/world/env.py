@@ -6,7 +6,7 @@ One step of the paper's interaction (Fig. 7B):
   detected on the desk and the robot picks it up. The motion is *forced* to ``pick_up`` (the
   paper's robot only selects objects when its hand is empty), so the action's motion index is
   ignored; ``info["motion"]`` reports what was done. An index beyond the detected candidates
-  raises ``ValueError``.
+  raises :class:`~cogarch.errors.InputError`.
 - **holding** -- motion selection: the action's motion index (in :data:`cogarch.names.MOTIONS`
   order) is executed on the held object and the candidate index is ignored. ``pick_up`` does
   nothing (and the partner says nothing), ``grasp`` and ``shake`` keep the object in the hand,
@@ -40,6 +40,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from cogarch.errors import InputError
 from cogarch.names import GROUPS, MOTIONS, reward_sign
 from cogarch.world.camera import CameraConfig, Frame
 from cogarch.world.dataset import render_crops
@@ -99,11 +100,11 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         render_mode: str | None = None,
     ) -> None:
         if max_candidates < 8:
-            raise ValueError(
+            raise InputError(
                 f"max_candidates must be at least 8 (a full desk), got {max_candidates}"
             )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+            raise InputError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
         self.max_candidates = max_candidates
         self.max_utterances = max_utterances
@@ -142,7 +143,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         super().reset(seed=seed)
         group = (options or {}).get("group", "data1")
         if group not in GROUPS:
-            raise ValueError(f"unknown group {group!r} in reset options; expected one of {GROUPS}")
+            raise InputError(f"unknown group {group!r} in reset options; expected one of {GROUPS}")
         self._partner = Partner(random_state=self.np_random, max_utterances=self.max_utterances)
         if self.scene.held is not None:
             self.scene.clean_up()
@@ -156,13 +157,13 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
     ) -> tuple[dict[str, Any], SupportsFloat, bool, bool, dict[str, Any]]:
         """One step of Fig. 7B; see the module docstring for the action's meaning."""
         if self._partner is None:
-            raise ValueError("call reset() before step()")
+            raise InputError("call reset() before step()")
         index, motion_index = self._parse_action(action)
         was_holding = self.scene.held is not None
         laid_out = False
         if not was_holding:
             if index >= len(self._candidates):
-                raise ValueError(
+                raise InputError(
                     f"candidate index {index} is out of range: "
                     f"{len(self._candidates)} candidates on the desk"
                 )
@@ -242,14 +243,14 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
     def _parse_action(self, action: np.ndarray) -> tuple[int, int]:
         a = np.asarray(action)
         if a.shape != (2,) or not np.issubdtype(a.dtype, np.integer):
-            raise ValueError(
+            raise InputError(
                 f"action must be two integers (candidate index, motion index), got {action!r}"
             )
         index, motion_index = int(a[0]), int(a[1])
         if not 0 <= index < self.max_candidates:
-            raise ValueError(f"candidate index {index} is out of range [0, {self.max_candidates})")
+            raise InputError(f"candidate index {index} is out of range [0, {self.max_candidates})")
         if not 0 <= motion_index < len(MOTIONS):
-            raise ValueError(f"motion index {motion_index} is out of range [0, {len(MOTIONS)})")
+            raise InputError(f"motion index {motion_index} is out of range [0, {len(MOTIONS)})")
         return index, motion_index
 
     def _react(self, object_id: str, motion: str, was_holding: bool) -> Feedback:

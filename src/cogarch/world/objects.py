@@ -21,6 +21,7 @@ from typing import Literal
 
 import numpy as np
 
+from cogarch.errors import InputError
 from cogarch.names import CATEGORIES, GROUPS
 
 __all__ = ["CATALOGUE", "PALETTE", "Part", "Toy", "group_toys", "outline", "toy"]
@@ -355,13 +356,13 @@ def toy(object_id: str) -> Toy:
     try:
         return _BY_ID[object_id]
     except KeyError:
-        raise ValueError(f"unknown object id {object_id!r}; known: {sorted(_BY_ID)}") from None
+        raise InputError(f"unknown object id {object_id!r}; known: {sorted(_BY_ID)}") from None
 
 
 def group_toys(group: str) -> tuple[Toy, ...]:
     """The eight toys of ``group`` (one of :data:`cogarch.names.GROUPS`)."""
     if group not in GROUPS:
-        raise ValueError(f"unknown group {group!r}; expected one of {GROUPS}")
+        raise InputError(f"unknown group {group!r}; expected one of {GROUPS}")
     return tuple(t for t in CATALOGUE if t.group == group)
 
 

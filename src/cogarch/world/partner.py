@@ -29,6 +29,7 @@ from typing import Final
 
 import numpy as np
 
+from cogarch.errors import InputError
 from cogarch.names import CATEGORIES, MOTIONS, reward_sign
 from cogarch.world.lexicon import LEXICON, Parse, expansions, parse, table2_sentences
 
@@ -92,7 +93,7 @@ non-zero, since they carry its sign; zero-reward steps get the "tsukame" imperat
 
 def _check_name(value: str, allowed: Sequence[str], what: str) -> None:
     if value not in allowed:
-        raise ValueError(f"unknown {what} {value!r}; expected one of {tuple(allowed)}")
+        raise InputError(f"unknown {what} {value!r}; expected one of {tuple(allowed)}")
 
 
 def _step_kind(category: str, motion: str, was_holding: bool, motions_done: Sequence[str]) -> str:
@@ -102,12 +103,12 @@ def _step_kind(category: str, motion: str, was_holding: bool, motions_done: Sequ
     for done in motions_done:
         _check_name(done, MOTIONS, "motion in motions_done")
     if "clean_up" in motions_done:
-        raise ValueError("motions_done contains 'clean_up', which releases the held object")
+        raise InputError("motions_done contains 'clean_up', which releases the held object")
     if not was_holding:
         if motion != "pick_up":
-            raise ValueError(f"motion {motion!r} is invalid when not holding: only 'pick_up'")
+            raise InputError(f"motion {motion!r} is invalid when not holding: only 'pick_up'")
         if motions_done:
-            raise ValueError(f"motions_done {tuple(motions_done)} given while not holding")
+            raise InputError(f"motions_done {tuple(motions_done)} given while not holding")
         return "desk_pick_up"
     if motion == "pick_up":
         return "idle"
@@ -130,7 +131,7 @@ def reward_for(category: str, motion: str, was_holding: bool, motions_done: Sequ
             (``pick_up`` entries are allowed and ignored); empty when not holding.
 
     Raises:
-        ValueError: unknown names (the message names the bad value), a motion other than
+        InputError: unknown names (the message names the bad value), a motion other than
             ``pick_up`` while not holding, or a history that cannot occur.
     """
     return _REWARD[_step_kind(category, motion, was_holding, motions_done)]
@@ -159,7 +160,7 @@ class Partner:
         self, random_state: int | np.random.Generator | None = None, max_utterances: int = 2
     ) -> None:
         if max_utterances < 1:
-            raise ValueError(f"max_utterances must be at least 1, got {max_utterances}")
+            raise InputError(f"max_utterances must be at least 1, got {max_utterances}")
         self.random_state = random_state
         self.max_utterances = max_utterances
         self._rng = np.random.default_rng(random_state)
