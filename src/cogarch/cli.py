@@ -171,8 +171,8 @@ def experiment(
     ] = None,
 ) -> None:
     """Run the paper's experiment on the simulated world and write the report."""
-    agent_config = _agent_config(agent)
     _import_world()
+    agent_config = _agent_config(agent)
     from cogarch.experiment.progress import RichProgress
     from cogarch.experiment.protocol import Experiment, ExperimentConfig
 
@@ -234,9 +234,10 @@ def describe(
     if motion not in MOTIONS:
         raise InputError(f"unknown motion {motion!r}; known: {', '.join(MOTIONS)}")
     model = _load_model(run_dir)
-    config = _run_config(run_dir)
     _import_world()
     from cogarch.experiment.protocol import make_world
+
+    config = _run_config(run_dir)
 
     env = make_world(config.seed)
     try:
