@@ -1,9 +1,11 @@
-"""Tests of the ``cogarch`` command line (issue 5 items 6–7), through the installed console script.
+"""Tests of the ``cogarch`` command line, through the installed console script.
 
 ``understand`` and ``describe`` work from the shared small run's directory; errors (bad
-arguments, missing or corrupt run directories, empty sentences) must exit with status 2 and
-print exactly one line on stderr, never a traceback. ``experiment`` itself is run once with the
-default model on a tiny protocol (1 episode × 2 steps).
+arguments, missing or corrupt run directories, empty sentences, an ``--out`` that is a file)
+must exit with status 2 and print exactly one line on stderr, never a traceback. ``experiment``
+itself is run once with the default model on a tiny protocol (1 episode × 2 steps), started
+with ``--resume`` in an empty directory (a note, then a fresh run) and resumed when finished.
+The error and warning machinery itself is tested in ``tests/test_errors.py``.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import json
 import shutil
 import subprocess
 import sys
+from importlib.metadata import version
 from pathlib import Path
 
 import pytest
@@ -90,6 +93,14 @@ def test_understand_reports_unknown_words(small_run):
     assert out["motion"] in MOTIONS
 
 
+def test_unknown_words_warn_in_one_plain_line(small_run):
+    result = cogarch("understand", small_run.out, "boru wo xyzzy tsukame")
+    assert result.returncode == 0, result.stderr
+    (line,) = result.stderr.splitlines()  # no source path, no "UnknownWordsWarning:" prefix
+    assert line.startswith("warning: unknown words") and "xyzzy" in line, line
+    assert ".py" not in line
+
+
 # ---------------------------------------------------------------------------- describe
 
 
@@ -116,8 +127,10 @@ def broken_dirs(small_run, tmp_path_factory) -> dict[str, Path]:
     (corrupt / "model" / "model.json").write_text("garbage, not JSON {")
     no_results = root / "no_results"
     shutil.copytree(small_run.out / "model", no_results / "model")
+    a_file = root / "a_file"
+    a_file.write_text("not a directory\n")
     return {"missing": root / "missing", "empty": root / "empty", "corrupt": corrupt,
-            "no_results": no_results}  # fmt: skip
+            "no_results": no_results, "a_file": a_file}  # fmt: skip
 
 
 BALL_GRASP = ("--object", "ball_1", "--motion", "grasp")
@@ -149,6 +162,19 @@ ERRORS = {
     ),
     "experiment, bad --seed": (("experiment", "--out", "{empty}", "--seed", "x"), "--seed"),
     "experiment, dir holds a run": (("experiment", "--out", "{run}"), "already holds a run"),
+    "experiment, --out is a file": (("experiment", "--out", "{a_file}"), "is a file"),
+    "experiment, --resume --out a file": (
+        ("experiment", "--out", "{a_file}", "--resume"),
+        "is a file",
+    ),
+    "experiment, --out below a file": (
+        ("experiment", "--out", "{a_file}/run"),
+        "below the file",
+    ),
+    "experiment, --agent missing": (
+        ("experiment", "--out", "{empty}", "--agent", "{missing}"),
+        "does not exist",
+    ),
     "experiment, resume another config": (
         ("experiment", "--out", "{run}", "--resume"),
         "another configuration",
@@ -169,13 +195,19 @@ def test_errors_exit_2_with_one_line(small_run, broken_dirs, case):
 # ---------------------------------------------------------------------------- experiment
 
 
+def notes(result: subprocess.CompletedProcess[str]) -> list[str]:
+    return [line for line in result.stderr.splitlines() if line.startswith("note: ")]
+
+
 def test_experiment_writes_a_run(tmp_path):
     out = tmp_path / "run"
     overrides = tmp_path / "agent.json"
     overrides.write_text('{"n_init": 1, "n_iter": 20}')
+    # --resume with nothing to resume: one note, then a fresh run
     result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
-                     "--agent", overrides)  # fmt: skip
+                     "--agent", overrides, "--resume")  # fmt: skip
     assert result.returncode == 0, result.stderr
+    assert notes(result) == [f"note: no checkpoint in {out} to resume from; starting from scratch"]
     lines = result.stdout.splitlines()
     assert len(lines) == 2, result.stdout  # the summary and the report's path; bars on stderr
     assert lines[-1] == f"report: {out / 'report.html'}"
@@ -191,6 +223,7 @@ def test_experiment_writes_a_run(tmp_path):
     again = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
                     "--agent", overrides, "--resume")  # fmt: skip
     assert again.returncode == 0, again.stderr
+    assert notes(again) == [] and "Traceback" not in again.stderr
     resumed = json.loads((out / "results.json").read_text())
     assert {k: v for k, v in resumed.items() if k != "timing"} == {
         k: v for k, v in results.items() if k != "timing"
@@ -212,3 +245,38 @@ def test_experiment_agent_overrides_are_checked(tmp_path, content, match):
     out = tmp_path / "run"
     assert_one_line_error(cogarch("experiment", "--out", out, "--agent", bad), match)
     assert not out.exists()  # nothing was started
+
+
+# ---------------------------------------------------------------------------- conventions
+
+
+def test_version():
+    result = cogarch("--version")
+    assert result.returncode == 0 and result.stderr == ""
+    assert result.stdout == f"cogarch {version('cogarch')}\n"
+
+
+def test_python_dash_m_is_the_same_command():
+    result = subprocess.run(
+        [sys.executable, "-m", "cogarch", "--help"], capture_output=True, text=True, timeout=60
+    )
+    assert result.returncode == 0, result.stderr
+    assert "Usage: python -m cogarch" in result.stdout
+    for command in ("experiment", "understand", "describe"):
+        assert command in result.stdout
+    assert (
+        cogarch("--version").stdout
+        == subprocess.run(
+            [sys.executable, "-m", "cogarch", "--version"],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        ).stdout
+    )
+
+
+def test_no_arguments_prints_the_help():
+    result = cogarch()
+    assert result.returncode == 2
+    assert "Usage: cogarch" in result.stdout + result.stderr
+    assert "error:" not in result.stderr and "Traceback" not in result.stderr

@@ -5,7 +5,8 @@ vocabularies, random-generator state) and one ``.npz`` archive of arrays. :func:
 writes both into a fresh temporary directory beside the target, then swaps it into place with
 renames, so a crash at any moment leaves either the previous model or the new one, never a mix.
 :func:`load_directory` checks the kind and the format version and turns every kind of damage into
-a :class:`~cogarch.errors.ModelFileError` that names the path. No pickle is used anywhere (``allow_pickle=False``).
+a :class:`~cogarch.errors.ModelFileError` that names the path. No pickle is used anywhere
+(``allow_pickle=False``).
 """
 
 from __future__ import annotations
@@ -88,7 +89,8 @@ def load_directory(
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """Read a model directory written by :func:`save_directory` for ``kind``.
 
-    Raises :class:`~cogarch.errors.ModelFileError` naming the path for a missing, corrupt, foreign or wrong-version model.
+    Raises :class:`~cogarch.errors.ModelFileError` naming the path for a missing, corrupt,
+    foreign or wrong-version model.
     """
     source = Path(path)
     meta_file, array_file = source / _META, source / _ARRAYS

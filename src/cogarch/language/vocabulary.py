@@ -143,7 +143,7 @@ class Vocabulary:
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Vocabulary:
-        """Inverse of :meth:`to_dict`; :class:`~cogarch.errors.ModelFileError` for malformed data."""
+        """Inverse of :meth:`to_dict`; :class:`~cogarch.errors.ModelFileError` if malformed."""
         words = data.get("words") if isinstance(data, Mapping) else None
         if not isinstance(words, list) or len(set(map(str, words))) != len(words):
             raise ModelFileError("corrupt vocabulary: expected {'words': [distinct strings]}")
