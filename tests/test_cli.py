@@ -20,7 +20,6 @@ from pathlib import Path
 import pytest
 
 from cogarch.agent import IntegratedModel
-from cogarch.experiment.evaluate import label_probabilities
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
 from cogarch.world.lexicon import LEXICON
 
@@ -73,12 +72,12 @@ def test_understand_prints_one_json_object(small_run):
     # the same answer as the saved model gives in-process
     (u,) = IntegratedModel.load(small_run.out / "model").understand("boru wo nigiru no ha ii ne")
     assert (out["object"], out["motion"], out["reward"]) == (
-        u.object.label,
-        u.motion.label,
-        u.reward.label,
+        u["object"].label,
+        u["motion"].label,
+        u["reward"].label,
     )
-    assert out["probabilities"]["motion"] == pytest.approx(label_probabilities(u.motion))
-    assert out["probabilities"]["object"] == pytest.approx(label_probabilities(u.object))
+    assert out["probabilities"]["motion"] == pytest.approx(u["motion"].by_label())
+    assert out["probabilities"]["object"] == pytest.approx(u["object"].by_label())
 
 
 def test_understand_accepts_kana_and_kanji(small_run):
@@ -201,8 +200,8 @@ def notes(result: subprocess.CompletedProcess[str]) -> list[str]:
 
 def test_experiment_writes_a_run(tmp_path):
     out = tmp_path / "run"
-    overrides = tmp_path / "agent.json"
-    overrides.write_text('{"n_init": 1, "n_iter": 20}')
+    overrides = tmp_path / "agent.toml"
+    overrides.write_text("[sampler]\nn_init = 1\nn_iter = 20\n")
     # --resume with nothing to resume: one note, then a fresh run
     result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
                      "--agent", overrides, "--resume")  # fmt: skip
@@ -215,7 +214,8 @@ def test_experiment_writes_a_run(tmp_path):
     results = json.loads((out / "results.json").read_text())
     assert results["seed"] == 3
     assert results["config"]["episodes"] == 1 and results["config"]["steps"] == 2
-    assert results["config"]["agent"]["n_init"] == 1 and results["config"]["agent"]["n_iter"] == 20
+    sampler = results["config"]["agent"]["sampler"]
+    assert sampler["n_init"] == 1 and sampler["n_iter"] == 20
     assert len(results["episode_rewards"]) == 1 and results["generation"]["n"] == 2
     for name in ("report.html", "model", "checkpoints/episode_001"):
         assert (out / name).exists(), name
@@ -233,10 +233,10 @@ def test_experiment_writes_a_run(tmp_path):
 @pytest.mark.parametrize(
     ("content", "match"),
     [
-        ('{"n_init": 0}', "n_init"),
-        ('{"no_such_field": 1}', "unknown configuration keys"),
-        ("[1, 2]", "JSON object"),
-        ("{not json", "--agent"),
+        ('{"sampler": {"n_init": 0}}', "agent.json: sampler.n_init: must be >= 1"),
+        ('{"no_such_field": 1}', "agent.json: no_such_field: unknown key"),
+        ("[1, 2]", "must hold a table"),
+        ("{not json", "agent.json: not valid JSON"),
     ],
 )
 def test_experiment_agent_overrides_are_checked(tmp_path, content, match):
