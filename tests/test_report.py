@@ -232,10 +232,28 @@ def test_report_has_every_table_with_the_papers_numbers(
     assert "cogarch experiment --out DIR --seed 3" in page
 
 
+ESCAPED_EVIL = "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; wo tsukame"
+
+
 def test_sentences_from_the_data_are_escaped(rendered: Path) -> None:
     page = rendered.read_text(encoding="utf-8")
     assert "<script" not in page
-    assert "&lt;script&gt;alert(&#x27;x&#x27;)&lt;/script&gt;" in page
+    assert page.count(ESCAPED_EVIL) == 2  # the Table 2 row and the Fig. 10A example
+
+
+def test_every_text_from_the_results_is_escaped(results: dict[str, Any], tmp_path: Path) -> None:
+    hostile = copy.deepcopy(results)
+    hostile["seed"] = EVIL
+    hostile["config"] = {EVIL: EVIL}
+    hostile["generation"]["examples"][0]["observation"]["object"] = EVIL
+    hostile["log_likelihood"]["model1"][EVIL] = [-3.0, -2.0]
+    page = write_report(hostile, tmp_path).read_text(encoding="utf-8")
+    checker = _TagChecker()
+    checker.feed(page)
+    checker.close()
+    assert "script" not in checker.tags and checker.errors == [] and checker.stack == []
+    # title, heading, reproduce line, config key and value, Table 2, Fig. 10A (twice), Fig. 11
+    assert page.count(ESCAPED_EVIL) == 9
 
 
 def test_partial_results_still_render(results: dict[str, Any], tmp_path: Path) -> None:
