@@ -1,5 +1,6 @@
 """The crop features separate the categories and are deterministic from the seed."""
 
+import cv2
 import numpy as np
 import pytest
 
@@ -99,6 +100,12 @@ def test_kmeans_finds_separated_clusters() -> None:
     found = kmeans(data, 3, np.random.default_rng(1))
     assert np.allclose(np.sort(found, axis=0), np.sort(centres, axis=0), atol=0.1)
     assert np.array_equal(found, kmeans(data, 3, np.random.default_rng(1)))
+    threads = cv2.getNumThreads()
+    cv2.setNumThreads(1)  # OpenCV's generator is per thread: the result must not depend on it
+    try:
+        assert np.array_equal(found, kmeans(data, 3, np.random.default_rng(1)))
+    finally:
+        cv2.setNumThreads(threads)
     with pytest.raises(ValueError, match="at least k=3 points"):
         kmeans(data[:2], 3, rng)
 

@@ -24,6 +24,7 @@ from typing import Protocol, Self, runtime_checkable
 import cv2
 import numpy as np
 
+from cogarch.errors import InputError
 from cogarch.world.perception import Crop
 
 __all__ = ["BovwColourExtractor", "FeatureExtractor", "dense_sift", "kmeans", "nearest"]
@@ -62,31 +63,23 @@ def nearest(points: np.ndarray, centres: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def kmeans(data: np.ndarray, k: int, rng: np.random.Generator, iterations: int = 30) -> np.ndarray:
-    """Lloyd's k-means with k-means++ seeding; returns the centres (k, d) float32.
+    """The ``k`` centres (k, d) float32 of ``data`` by OpenCV's k-means (k-means++ seeding).
 
-    Deterministic for a given generator state. Empty clusters keep their previous centre.
+    Lloyd iterations stop when no centre moves or after ``iterations``; an empty cluster takes
+    the point farthest from its centre (OpenCV's rule). OpenCV draws the seeding from its own
+    (per-thread) generator, which is reseeded here from ``rng``, so the result is deterministic
+    for a given generator state, whatever OpenCV's thread count.
+
+    ``cv2.kmeans`` rather than ``scipy.cluster.vq.kmeans2``: scipy's k-means++ seeding recomputes
+    the distances to every centre chosen so far, and takes about 15 s for the 256-word relief
+    codebook (8112 descriptors), against 0.5 s here, for the same quality.
     """
     x = np.ascontiguousarray(data, dtype=np.float32)
     if len(x) < k:
-        raise ValueError(f"k-means needs at least k={k} points, got {len(x)}")
-    centres = np.empty((k, x.shape[1]), dtype=np.float32)
-    centres[0] = x[rng.integers(len(x))]
-    dist = nearest(x, centres[:1])[1].astype(np.float64)
-    for j in range(1, k):
-        total = dist.sum()
-        idx = rng.choice(len(x), p=dist / total) if total > 0 else rng.integers(len(x))
-        centres[j] = x[idx]
-        dist = np.minimum(dist, nearest(x, centres[j : j + 1])[1])
-    assign = np.full(len(x), -1)
-    for _ in range(iterations):
-        new = nearest(x, centres)[0]
-        if np.array_equal(new, assign):
-            break
-        assign = new
-        for j in range(k):
-            members = x[assign == j]
-            if len(members):
-                centres[j] = members.mean(axis=0)
+        raise InputError(f"k-means needs at least k={k} points, got {len(x)}")
+    cv2.setRNGSeed(int(rng.integers(2**31)))
+    criteria = (cv2.TERM_CRITERIA_EPS | cv2.TERM_CRITERIA_MAX_ITER, iterations, 0.0)
+    _, _, centres = cv2.kmeans(x, k, None, criteria, 1, cv2.KMEANS_PP_CENTERS)
     return centres
 
 
