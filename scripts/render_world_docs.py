@@ -13,7 +13,6 @@ best label permutation), a preview of what the object concept can get from visio
 from __future__ import annotations
 
 import argparse
-import itertools
 import json
 from pathlib import Path
 
@@ -25,6 +24,7 @@ import numpy as np  # noqa: E402
 import pybullet as p  # noqa: E402
 
 from cogarch.concepts import MLDA  # noqa: E402
+from cogarch.matching import hungarian_accuracy  # noqa: E402
 from cogarch.names import CATEGORIES  # noqa: E402
 from cogarch.world import CATALOGUE, Scene, TabletopSegmenter  # noqa: E402
 from cogarch.world.arm import Pose  # noqa: E402
@@ -52,11 +52,7 @@ def feature_accuracies(
     centroids = np.stack([a[ya == k].mean(axis=0) for k in range(len(CATEGORIES))])
     pred = np.argmin(((b[:, None, :] - centroids[None]) ** 2).sum(axis=-1), axis=1)
     mlda = MLDA(len(CATEGORIES), weights=[1000], n_iter=100, random_state=seed).fit([xa])
-    found = mlda.theta_.argmax(axis=1)
-    unsupervised = max(
-        float(np.mean(np.asarray(perm)[found] == ya))
-        for perm in itertools.permutations(range(len(CATEGORIES)))
-    )
+    unsupervised = hungarian_accuracy(ya, mlda.theta_.argmax(axis=1))
     return float((pred == yb).mean()), unsupervised
 
 

@@ -4,7 +4,7 @@ the checks of a sampler's counts.
 Every generator here is seeded, so a test that uses it is deterministic. Categories are planted
 as sparse prototypes (a few features carry most of the mass, the rest a little background noise),
 documents are multinomial draws from their category's prototype, and recovery is scored by the
-Hungarian-matched accuracy (scipy's ``linear_sum_assignment`` on the confusion matrix).
+Hungarian-matched accuracy (:func:`cogarch.matching.hungarian_accuracy`).
 """
 
 from __future__ import annotations
@@ -13,32 +13,9 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 if TYPE_CHECKING:
     from cogarch.concepts import MLDA
-
-
-def matched_accuracy(true: np.ndarray, pred: np.ndarray) -> float:
-    """Accuracy of ``pred`` against ``true`` under the best one-to-one relabelling.
-
-    With more predicted labels than true ones, documents in a cluster matched to no planted
-    category count as errors.
-    """
-    true = np.asarray(true)
-    pred = np.asarray(pred)
-    confusion = np.zeros((true.max() + 1, pred.max() + 1), dtype=np.int64)
-    np.add.at(confusion, (true, pred), 1)
-    rows, cols = linear_sum_assignment(-confusion)
-    return float(confusion[rows, cols].sum() / true.size)
-
-
-def matching(true: np.ndarray, pred: np.ndarray) -> dict[int, int]:
-    """The best one-to-one map ``predicted label -> planted label``."""
-    confusion = np.zeros((true.max() + 1, pred.max() + 1), dtype=np.int64)
-    np.add.at(confusion, (true, pred), 1)
-    rows, cols = linear_sum_assignment(-confusion)
-    return {int(c): int(r) for r, c in zip(rows, cols, strict=True)}
 
 
 def prototypes(

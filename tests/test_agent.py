@@ -21,6 +21,7 @@ import pytest
 from cogarch.agent import AgentConfig, IntegratedModel
 from cogarch.decision import choose_object, motion_distribution, predicted_lower
 from cogarch.experience import Episode
+from cogarch.matching import hungarian_accuracy
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
 from cogarch.world.partner import LEXICON, Partner
 
@@ -156,13 +157,7 @@ def test_fit_learns_the_planted_objects(episodes):
     model = new_model().fit([e for e, _ in episodes])
     truth = [t for _, ts in episodes for t in ts]
     predicted = model.concepts_.lower_["object"].theta_.argmax(axis=1)
-    agreement = np.zeros((len(CATEGORIES), CONFIG.n_object))
-    for name, k in zip(truth, predicted, strict=True):
-        agreement[CATEGORIES.index(name), k] += 1
-    from scipy.optimize import linear_sum_assignment
-
-    rows, cols = linear_sum_assignment(-agreement)
-    assert agreement[rows, cols].sum() / len(truth) >= 0.9
+    assert hungarian_accuracy(truth, predicted) >= 0.9
 
 
 def test_categorize_and_state_are_distributions(episodes, learnt):

@@ -15,7 +15,8 @@ from scipy.special import gammaln
 
 from cogarch.concepts import MLDA
 from cogarch.concepts.tokens import scale_counts, tokenize
-from planted import Planted, check_counts, matched_accuracy, matching, planted_corpus, redraw
+from cogarch.matching import hungarian_accuracy, hungarian_matching
+from planted import Planted, check_counts, planted_corpus, redraw
 
 WEIGHTS = (40.0, 15.0)
 
@@ -56,7 +57,7 @@ def check_distribution(p: np.ndarray) -> None:
 @pytest.mark.parametrize("seed", [0, 1, 2])
 def test_planted_categories_are_recovered(seed: int) -> None:
     model, planted = fitted(seed)
-    assert matched_accuracy(planted.labels, model.theta_.argmax(axis=1)) >= 0.95
+    assert hungarian_accuracy(planted.labels, model.theta_.argmax(axis=1)) >= 0.95
     check_distribution(model.theta_)
     for phi, dim in zip(model.phi_, (12, 9), strict=True):
         assert phi.shape == (3, dim)
@@ -65,7 +66,7 @@ def test_planted_categories_are_recovered(seed: int) -> None:
 
 def test_each_category_owns_its_planted_features() -> None:
     model, planted = fitted(0)
-    mapping = matching(planted.labels, model.theta_.argmax(axis=1))
+    mapping = hungarian_matching(planted.labels, model.theta_.argmax(axis=1))
     for m, phi in enumerate(model.phi_):
         for k, true in mapping.items():
             top = np.argsort(-phi[k])[: len(planted.owned[m][true])]
@@ -82,7 +83,7 @@ def test_log_likelihood_one_value_per_sweep_and_rises_from_random_start() -> Non
 def test_integer_counts_without_weights() -> None:
     planted = planted_corpus(3)
     model = best_of(planted.X, 3, n_iter=30)
-    assert matched_accuracy(planted.labels, model.theta_.argmax(axis=1)) >= 0.95
+    assert hungarian_accuracy(planted.labels, model.theta_.argmax(axis=1)) >= 0.95
     check_counts(model, sum(block.sum(axis=1) for block in planted.X).astype(int))
 
 
@@ -95,7 +96,7 @@ def test_per_modality_weight_none_uses_raw_counts() -> None:
 def test_per_modality_beta() -> None:
     planted = planted_corpus(5)
     model = best_of(planted.X, 5, weights=list(WEIGHTS), beta=[0.5, 2.0], n_iter=30)
-    assert matched_accuracy(planted.labels, model.theta_.argmax(axis=1)) >= 0.95
+    assert hungarian_accuracy(planted.labels, model.theta_.argmax(axis=1)) >= 0.95
     counts = model.feature_counts_[1]
     np.testing.assert_allclose(model.phi_[1], (counts + 2.0) / (counts.sum(1)[:, None] + 9 * 2.0))
 
@@ -273,7 +274,7 @@ def test_partial_fit_keeps_earlier_documents() -> None:
     np.testing.assert_array_equal(model.assignments_()[1][:n_old], z_before)
     np.testing.assert_array_equal(model.theta_[:60], theta_before)
     # New documents get the categories learnt from the earlier ones.
-    mapping = matching(planted.labels, theta_before.argmax(axis=1))
+    mapping = hungarian_matching(planted.labels, theta_before.argmax(axis=1))
     assert np.mean(relabel(model.theta_[60:].argmax(axis=1), mapping) == new.labels) >= 0.95
 
 
@@ -292,7 +293,7 @@ def test_partial_fit_improves_on_new_data() -> None:
     new = redraw(planted, 2, np.arange(60) % 3, (40, 15))
     model.partial_fit(new.X)
     assert words_log_prob() > before + 0.05
-    mapping = matching(planted.labels, model.theta_[:6].argmax(axis=1))
+    mapping = hungarian_matching(planted.labels, model.theta_[:6].argmax(axis=1))
     assert np.mean(relabel(model.theta_[6:].argmax(axis=1), mapping) == new.labels) >= 0.95
 
 
@@ -379,7 +380,7 @@ def test_transform_freezes_the_learnt_counts() -> None:
 @pytest.mark.parametrize("observed", ["both", "vision", "words"])
 def test_recognition_of_new_documents(observed: str) -> None:
     model, planted = fitted(2)
-    mapping = matching(planted.labels, model.theta_.argmax(axis=1))
+    mapping = hungarian_matching(planted.labels, model.theta_.argmax(axis=1))
     test = redraw(planted, 3, np.arange(30) % 3, (40, 15))
     X = {
         "both": test.X,
@@ -420,7 +421,10 @@ def test_all_missing_returns_the_prior() -> None:
 def test_transform_prior_steers_ambiguous_documents() -> None:
     """Eq. 10 in recognition: a document half of category a, half of b follows the message."""
     model, planted = fitted(0)
-    mapping = {true: k for k, true in matching(planted.labels, model.theta_.argmax(axis=1)).items()}
+    mapping = {
+        true: k
+        for k, true in hungarian_matching(planted.labels, model.theta_.argmax(axis=1)).items()
+    }
     a = redraw(planted, 1, np.zeros(4, dtype=int), (20, 15))
     b = redraw(planted, 2, np.ones(4, dtype=int), (20, 15))
     vision = a.X[0] + b.X[0]

@@ -12,13 +12,12 @@ from cogarch.concepts import DEFAULT_CONCEPTS, ConceptSpec, MultilayerMLDA
 from cogarch.concepts.modules import LowerConceptModule, TopConceptModule
 from cogarch.concepts.tokens import scale_counts
 from cogarch.graph import Graph, Module, Port
+from cogarch.matching import hungarian_accuracy, hungarian_matching
 from planted import (
     JOINT,
     VOCABULARY,
     PlantedEpisode,
     check_counts,
-    matched_accuracy,
-    matching,
     multilayer_corpus,
 )
 
@@ -64,8 +63,11 @@ def total_log_joint(mmlda: MultilayerMLDA) -> float:
 
 def mappings(mmlda: MultilayerMLDA, episode: PlantedEpisode) -> dict[str, dict[int, int]]:
     """Learnt category -> planted label, per concept, matched on the training documents."""
-    out = {c: matching(getattr(episode, c), mmlda.lower_[c].theta_.argmax(axis=1)) for c in LOWER}
-    out["top"] = matching(episode.joint, mmlda.top_.theta_.argmax(axis=1))
+    out = {
+        c: hungarian_matching(getattr(episode, c), mmlda.lower_[c].theta_.argmax(axis=1))
+        for c in LOWER
+    }
+    out["top"] = hungarian_matching(episode.joint, mmlda.top_.theta_.argmax(axis=1))
     return out
 
 
@@ -86,11 +88,11 @@ def test_every_layer_recovers_its_planted_categories(seed: int) -> None:
     for concept in LOWER:
         theta = mmlda.lower_[concept].theta_
         assert theta.shape == (48, concepts()[concept].n_categories)
-        assert matched_accuracy(getattr(episode, concept), theta.argmax(axis=1)) >= 0.95
+        assert hungarian_accuracy(getattr(episode, concept), theta.argmax(axis=1)) >= 0.95
     top = mmlda.top_.theta_
     assert top.shape == (48, N_TOP)
     check_distribution(top)
-    assert matched_accuracy(episode.joint, top.argmax(axis=1)) >= 0.95
+    assert hungarian_accuracy(episode.joint, top.argmax(axis=1)) >= 0.95
 
 
 def test_top_clusters_are_pure_with_spare_categories() -> None:

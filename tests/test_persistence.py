@@ -18,6 +18,7 @@ from cogarch.persistence import (
     generator_state,
     load_directory,
     save_directory,
+    write_atomically,
 )
 from planted import multilayer_corpus, planted_corpus
 
@@ -201,6 +202,24 @@ def test_interrupted_swap_keeps_the_old_model(tmp_path: Path, monkeypatch) -> No
     monkeypatch.undo()
     assert_same_mlda(MLDA.load(tmp_path / "m"), old)
     assert leftovers(tmp_path) == []
+
+
+def test_write_atomically_replaces_the_file_or_leaves_it(tmp_path: Path, monkeypatch) -> None:
+    path = tmp_path / "sub" / "results.json"
+    assert write_atomically(path, b"first") == path and path.read_bytes() == b"first"
+    inode = path.stat().st_ino
+    write_atomically(path, b"second")
+    assert path.read_bytes() == b"second" and path.stat().st_ino != inode
+    assert path.stat().st_mode & 0o777 == 0o644
+
+    def failing_replace(src, dst):
+        raise OSError("disk full (simulated)")
+
+    monkeypatch.setattr(persistence.os, "replace", failing_replace)
+    with pytest.raises(OSError, match="simulated"):
+        write_atomically(path, b"third")
+    assert path.read_bytes() == b"second"
+    assert sorted(p.name for p in path.parent.iterdir()) == ["results.json"]
 
 
 # ---------------------------------------------------------------------- damaged files

@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
+from cogarch import persistence
 from cogarch.experiment import figures, report
 from cogarch.experiment.figures import FIGURES, draw_all
 from cogarch.experiment.report import write_report
@@ -291,7 +292,7 @@ def test_writing_twice_replaces_the_report_atomically(
     def failing_replace(source: str, target: os.PathLike[str]) -> None:
         raise OSError("disk full")
 
-    monkeypatch.setattr(figures.os, "replace", failing_replace)
+    monkeypatch.setattr(persistence.os, "replace", failing_replace)
     with pytest.raises(OSError, match="disk full"):
         report.write_report({**small, "seed": 12}, tmp_path)
     assert "seed 11" in first.read_text(encoding="utf-8")

@@ -10,7 +10,8 @@ from hypothesis import strategies as st
 from cogarch.concepts import MLDA, ConceptSpec, MultilayerMLDA
 from cogarch.concepts.modules import LowerConceptModule
 from cogarch.concepts.tokens import scale_counts
-from planted import check_counts, matched_accuracy, planted_corpus
+from cogarch.matching import hungarian_accuracy
+from planted import check_counts, planted_corpus
 
 
 class RecordingMLDA(MLDA):
@@ -43,7 +44,7 @@ def test_n_init_finds_the_planted_categories_where_single_chains_fail() -> None:
 
     def accuracy(n_init: int, seed: int) -> float:
         model = MLDA(4, [100.0, 100.0], n_iter=20, n_init=n_init, random_state=seed).fit(X)
-        return matched_accuracy(labels, model.theta_.argmax(axis=1))
+        return hungarian_accuracy(labels, model.theta_.argmax(axis=1))
 
     assert min(accuracy(1, s) for s in range(10)) < 0.9  # some single chain gets stuck
     assert min(accuracy(4, s) for s in range(10)) == 1.0
@@ -117,7 +118,7 @@ def test_multilayer_with_retained_mass_learns_and_round_trips(tmp_path) -> None:
     data = {"motion": np.eye(3)[motion], "words": words}
     model = MultilayerMLDA(concepts, n_top=3, top_weight=20.0, n_rounds=2, n_iter=15,
                            random_state=0, n_init=2).fit(data)  # fmt: skip
-    assert matched_accuracy(motion, model.lower_["motion"].theta_.argmax(1)) == 1.0
+    assert hungarian_accuracy(motion, model.lower_["motion"].theta_.argmax(1)) == 1.0
     model.save(tmp_path / "mm")
     loaded = MultilayerMLDA.load(tmp_path / "mm")
     assert loaded.concept_specs_["motion"].retain_word_mass

@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cogarch.numerics import largest_remainder
+
 
 def check_histograms(
     X: Sequence[np.ndarray | None], dims: Sequence[int] | None, allow_missing: bool
@@ -65,26 +67,21 @@ def scale_counts(
     would let large counts such as 100000.4 through and round them silently).
 
     With a weight, row j becomes ``round_LR(weight · X_j / Σ X_j)`` where round_LR is
-    largest-remainder rounding: floors, plus one for the entries with the largest fractional
-    parts until the row sums exactly to ``round(weight)``. All-zero rows stay empty.
+    largest-remainder rounding (:func:`cogarch.numerics.largest_remainder`): floors, plus one for
+    the entries with the largest fractional parts until the row sums exactly to
+    ``round(weight)``. All-zero rows stay empty.
     """
     if weight is None:
         rounded = np.rint(X)
         if not np.allclose(X, rounded, rtol=0.0, atol=1e-6):
             raise ValueError("without modality weights the counts must be integers")
         return rounded.astype(np.int64)
-    total = np.full(X.shape[0], float(weight)) if retained is None else weight * retained
-    total = np.rint(total)[:, None]
-    sums = X.sum(axis=1, keepdims=True)
-    target = np.divide(X * total, sums, out=np.zeros_like(X), where=sums > 0)
-    counts = np.floor(target).astype(np.int64)
-    short = np.where(sums[:, 0] > 0, total[:, 0].astype(np.int64) - counts.sum(axis=1), 0)
-    if np.any(short > 0):
-        order = np.argsort(-(target - counts), axis=1, kind="stable")
-        rank = np.empty_like(order)
-        np.put_along_axis(rank, order, np.arange(X.shape[1])[None, :], axis=1)
-        counts += rank < short[:, None]
-    return counts
+    total = np.rint(np.full(X.shape[0], float(weight)) if retained is None else weight * retained)
+    sums = X.sum(axis=1)
+    target = np.divide(
+        X * total[:, None], sums[:, None], out=np.zeros_like(X), where=sums[:, None] > 0
+    )
+    return largest_remainder(target, np.where(sums > 0, total, 0.0))
 
 
 @dataclass

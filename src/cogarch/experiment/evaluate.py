@@ -13,51 +13,14 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from cogarch.agent import IntegratedModel
 from cogarch.experience import Episode
 from cogarch.language import BHMM, Prediction
+from cogarch.matching import matched_accuracy, matching
 from cogarch.names import CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
 
 Parse = Callable[[str], Any]
-
-
-def matching(
-    truth: Sequence[str],
-    predicted: np.ndarray,
-    labels: Sequence[str],
-    n_categories: int | None = None,
-) -> list[str]:
-    """The one-to-one naming of categories that maximises agreement (Hungarian; §5.7).
-
-    Returns a name per category index, for ``n_categories`` categories (default: the largest
-    index in ``predicted`` + 1; give the concept's K, so that a category no training step fell
-    in still has a name when test steps fall in it). Categories left unmatched (more
-    categories than labels) are named by the label they overlap most.
-    """
-    predicted = np.asarray(predicted)
-    n_k = int(max(predicted.max() + 1, 1)) if predicted.size else 1
-    if n_categories is not None:
-        if n_categories < n_k:
-            raise ValueError(f"category index {n_k - 1} out of range for {n_categories}")
-        n_k = n_categories
-    table = np.zeros((len(labels), n_k))
-    index = {name: i for i, name in enumerate(labels)}
-    for name, k in zip(truth, predicted, strict=True):
-        table[index[name], k] += 1
-    rows, cols = linear_sum_assignment(-table)
-    names = [labels[int(np.argmax(table[:, k]))] for k in range(n_k)]
-    for r, c in zip(rows, cols, strict=True):
-        names[c] = labels[r]
-    return names
-
-
-def matched_accuracy(truth: Sequence[str], predicted: np.ndarray, names: Sequence[str]) -> float:
-    """Share of steps whose category, named by ``names``, equals the truth."""
-    if len(truth) == 0:
-        raise ValueError("no steps to score")
-    return float(np.mean([names[int(k)] == t for t, k in zip(truth, predicted, strict=True)]))
 
 
 def concept_truth(categories: Sequence[str], episode: Episode) -> dict[str, list[str]]:

@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import io
 import math
-import os
-import tempfile
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any, Final
@@ -25,6 +23,7 @@ from matplotlib.patches import Patch
 
 from cogarch.experiment.paper_numbers import FIG10B
 from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS
+from cogarch.persistence import write_atomically
 
 Results = dict[str, Any]
 Edges = dict[tuple[int, int], float]
@@ -49,25 +48,6 @@ STAGGER: Final = 0.3
 """Horizontal zigzag of the nodes within a Fig. 9 column, so that edges between them show."""
 BAR_WORDS: Final = 10
 MAX_BAR_PANELS: Final = 6
-
-
-def write_atomically(path: Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` via a temporary file in the same directory and ``os.replace``.
-
-    A reader sees either the previous file or the complete new one; the temporary file is removed
-    if anything fails.
-    """
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            os.fchmod(handle.fileno(), 0o644)
-            handle.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
 
 
 def _new_figure(width: float, height: float) -> Figure:

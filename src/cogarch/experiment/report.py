@@ -24,7 +24,7 @@ from typing import Any, Final
 
 import jinja2
 
-from cogarch.experiment.figures import MODEL_LABELS, MODELS, Results, draw_all, write_atomically
+from cogarch.experiment.figures import MODEL_LABELS, MODELS, Results, draw_all
 from cogarch.experiment.paper_numbers import (
     FACT,
     FIG10_N,
@@ -37,6 +37,7 @@ from cogarch.experiment.paper_numbers import (
     Reference,
 )
 from cogarch.names import CONCEPTS
+from cogarch.persistence import write_atomically
 
 REPORT_NAME: Final = "report.html"
 FIGURES_DIR: Final = "figures"
@@ -353,7 +354,7 @@ def render_html(results: Results, figures: Mapping[str, Path]) -> str:
 def write_report(results: Results, out_dir: Path) -> Path:
     """Write ``out_dir/report.html`` (self-contained) and ``out_dir/figures/*.png``; the page path.
 
-    The page is written atomically: a temporary file in ``out_dir``, then ``os.replace``.
+    The page is written atomically (:func:`cogarch.persistence.write_atomically`).
     """
     figures_dir = Path(out_dir) / FIGURES_DIR
     figures_dir.mkdir(parents=True, exist_ok=True)

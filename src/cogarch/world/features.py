@@ -25,6 +25,7 @@ import cv2
 import numpy as np
 
 from cogarch.errors import InputError
+from cogarch.numerics import largest_remainder
 from cogarch.world.perception import Crop
 
 __all__ = ["BovwColourExtractor", "FeatureExtractor", "dense_sift", "kmeans", "nearest"]
@@ -237,14 +238,4 @@ class BovwColourExtractor:
             bins = np.where(unsaturated, 2 * self.hue_bins + grey_level, 2 * hue + (s >= 150))
             counts = np.bincount(bins, minlength=self._n_colour_bins).astype(np.float64)
             counts *= self.colour_counts / counts.sum()
-        return _round_preserving_sum(counts)
-
-
-def _round_preserving_sum(x: np.ndarray) -> np.ndarray:
-    """Integers close to ``x`` with the same (rounded) total: largest-remainder rounding."""
-    floor = np.floor(x).astype(np.int64)
-    short = int(round(x.sum())) - int(floor.sum())
-    if short > 0:
-        order = np.argsort(-(x - floor), kind="stable")
-        floor[order[:short]] += 1
-    return floor
+        return largest_remainder(counts)
