@@ -1,4 +1,4 @@
-"""The whole default experiment, timed (issue 5 "Speed"): wall time, decision time, memory.
+"""The whole default experiment, timed (paper §4.1 protocol): wall time, decision time, memory.
 
 Runs ``cogarch experiment`` with the paper's protocol (10 episodes × 50 steps, the test
 episode, models 1 and 2 offline, every evaluation and the report) in a fresh directory and

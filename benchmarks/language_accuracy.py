@@ -1,4 +1,4 @@
-"""Language module accuracies with the simulated partner's grammar (issue 3; Figs. 9, 10, 12).
+"""Language module accuracies with the simulated partner's grammar (paper Figs. 9, 10, 12).
 
 For each seed: a partner session of random steps (pick up an object, do a few motions, clean it
 up; the partner of :mod:`cogarch.world.partner` rewards and speaks one or two utterances),

@@ -1,4 +1,4 @@
-"""MLDA Gibbs throughput against tomotopy's LDAModel on a corpus of the paper's scale (issue 2).
+"""MLDA Gibbs throughput against tomotopy's LDAModel on a corpus of the paper's scale (§4.1).
 
 500 documents; a 4096-dimensional vision modality and a 50-word modality, 1000 tokens each per
 document (1,000,000 tokens). Both samplers start from a random assignment, use α = β = 1, run

@@ -1,4 +1,4 @@
-"""Cost of one world step (issue 4): perception + partner, and the arm's motions.
+"""Cost of one world step (docs/world.md): perception + partner, and the arm's motions.
 
 ``step_ms`` is what the robot pays per step besides moving: render the head camera, segment the
 desk from depth, compute the features of every candidate and let the partner react, measured on

@@ -1,4 +1,4 @@
-"""Render the world's documentation figures and measure the features' accuracy (issue 4).
+"""Render the world's documentation figures and measure the features' accuracy (docs/world.md).
 
 Writes ``docs/world_scene.png`` (the room seen from the side, the head camera's colour image
 with the detected candidates, and their height map above the fitted table plane) and

@@ -1,10 +1,11 @@
-"""A small known grammar of the partner's utterances, for the language tests (paper-notes §5.5).
+"""A small known grammar of the partner's utterances, for the language tests (paper §4.1, Table 2).
 
-Each step has an object category, a motion and a reward sign (reward table of §5.4: grasp is
-right for stuffed toys and balls, shake for maracas and spray cans, clean-up is always good,
-pick-up is neutral). The partner says "X wo tsukame" for a pick-up and otherwise one of
-"X wo V no ha ii ne / ii yo / dame desu / dame da yo" or "sore ha ii ne / dame da yo". So "good
-to shake a stuffed toy" is never said. :func:`parse` is the judge of generated sentences.
+Each step has an object category, a motion and a reward sign (the reward table of
+cogarch/world/partner.py: grasp is right for stuffed toys and balls, shake for maracas and spray
+cans, clean-up is always good, pick-up is neutral). The partner says "X wo tsukame" for a pick-up
+and otherwise one of "X wo V no ha ii ne / ii yo / dame desu / dame da yo" or "sore ha ii ne /
+dame da yo". So "good to shake a stuffed toy" is never said. :func:`parse` is the judge of
+generated sentences.
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ CONCEPT_OF = {
 
 
 def reward_sign(category: str, motion: str) -> str:
-    """The partner's reward sign for doing ``motion`` to an object of ``category`` (§5.4)."""
+    """The partner's reward sign for ``motion`` on an object of ``category`` (world/partner.py)."""
     if motion == "pick_up":
         return "zero"
     if motion == "clean_up" or category in GOOD[motion]:

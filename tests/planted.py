@@ -133,7 +133,7 @@ def multilayer_corpus(
 
 
 def check_counts(model: MLDA, token_mass: np.ndarray | None = None) -> None:
-    """The sampler's count arrays agree with its token assignments (paper-notes §3.1 N's).
+    """The sampler's count arrays agree with its token assignments (paper Appendix A's N).
 
     N_jk, N_mkw, N_mk are non-negative, equal a recount of the assigned tokens, N_mk = Σ_w N_mkw
     within each modality, Σ_j N_jk = Σ_m N_mk, and (if given) every document holds its token mass.

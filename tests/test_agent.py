@@ -1,4 +1,5 @@
-"""Tests of the integrated model (issue 5 item 2): online learning, acting, language, persistence.
+"""Tests of the integrated model (paper §3.4, Algorithm 1): online learning, acting, language,
+persistence.
 
 Episodes are built directly, without the 3-D world: every object category has a planted visual
 prototype (its own block of features), the motions follow the desk protocol (pick up from the

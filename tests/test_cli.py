@@ -1,4 +1,4 @@
-"""Tests of the ``cogarch`` command line (issue 5 items 6–7), through the installed console script.
+"""Tests of the ``cogarch`` command line (``cogarch.cli``), through the installed console script.
 
 ``understand`` and ``describe`` work from the shared small run's directory; errors (bad
 arguments, missing or corrupt run directories, empty sentences) must exit with status 2 and

@@ -1,4 +1,4 @@
-"""Tests of the paper's experiment (issue 5 items 3–5, 7): protocol, outputs, resume, evaluations.
+"""Tests of the paper's experiment (paper §4.1, §5): protocol, outputs, resume, evaluations.
 
 One small end-to-end run (``experiment_fixtures.SMALL``, 2 episodes × 12 steps) is shared by
 the tests of its outputs; the resume test runs the same configuration again in its own directory,

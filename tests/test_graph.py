@@ -1,4 +1,4 @@
-"""Tests of the message-passing graph (design.md "graph"; issue 2, item 2)."""
+"""Tests of the message-passing graph (``cogarch.graph``; paper §3.4, Algorithm 1)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""BHMM (paper-notes §3.4.2): exact conditional, exact sampler, POS recovery, concept states."""
+"""BHMM (paper Appendix C): exact conditional, exact sampler, POS recovery, concept states."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Coupling of the BHMM and the mMLDA (paper Eq. 11, Algorithm 1; paper-notes §3.4.1, §3.4.3)."""
+"""Coupling of the BHMM and the mMLDA (paper Eq. 11, Algorithm 1, Appendix C)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Sentence generation (Fig. 5D, paper-notes §3.5): observation → concepts → states → words."""
+"""Sentence generation (Fig. 5D, Appendix D): observation → concepts → states → words."""
 
 from __future__ import annotations
 

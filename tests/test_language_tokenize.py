@@ -1,4 +1,4 @@
-"""Tokenizer: romanized whitespace path and the kana / kanji path through MeCab (paper-notes §2)."""
+"""Tokenizer: romanized whitespace path and the kana / kanji path through MeCab (paper §3.1.1)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of the multimodal LDA (paper-notes §3.1–3.3; issue 2, items 3 and 5)."""
+"""Tests of the multimodal LDA (paper Appendix A, Eq. A-1, and Appendix B)."""
 
 from __future__ import annotations
 

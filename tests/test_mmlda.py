@@ -1,4 +1,4 @@
-"""Tests of the multilayer MLDA on the message-passing graph (paper Eqs. 8–10; issue 2, item 4)."""
+"""Tests of the multilayer MLDA on the message-passing graph (paper Eqs. 8–10)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Tests of the simulated partner: reward table, utterances and judge (paper-notes §5.3–5.5)."""
+"""Tests of the simulated partner: reward table, utterances and judge (paper §4.1, Figs. 6D, 7B)."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.world.lexicon import LEXICON, TEMPLATES, expansions, language
 from cogarch.world.partner import Partner, parse, reward_for, table2_sentences
 
-# Fresh held object (nothing done yet), paper-notes §5.4 proposal, written out independently.
+# Fresh held object (nothing done yet): the table of cogarch/world/partner.py, written out anew.
 FRESH = {
     ("stuffed_toy", "grasp"): 1,
     ("stuffed_toy", "shake"): -1,
@@ -31,7 +31,7 @@ HISTORIES = [
 
 
 def expected_reward(category: str, motion: str, history: tuple[str, ...]) -> int:
-    """Reward of a held object's step, from FRESH and options (a) + (b) of §5.4."""
+    """Reward of a held object's step, from FRESH and rules (a) + (b) of world/partner.py."""
     if motion == "pick_up":
         return 0
     if motion == "clean_up":
@@ -43,7 +43,7 @@ Step = tuple[str, str, bool, tuple[str, ...]]
 
 
 def random_robot(seed: int, n_steps: int) -> Iterator[Step]:
-    """A robot acting at random under the desk protocol of design.md "The world"."""
+    """A robot acting at random under the desk protocol of paper §4.1 (Fig. 7A)."""
     rng = np.random.default_rng(seed)
     held: str | None = None
     done: list[str] = []

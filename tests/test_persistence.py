@@ -1,4 +1,4 @@
-"""Tests of model persistence: atomic directories, versions, corrupt files (design.md)."""
+"""Tests of ``cogarch.persistence``: atomic directories and files, versions, corrupt files."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 """The experiment's figures and report (paper Table 1, Table 2, Figs. 8–13) from a results dict.
 
-The results are synthetic — drawn from a small seeded generator in the schema of design.md's
-"Results contract" — because these tests check the renderer, not the model.
+The results are synthetic — drawn from a small seeded generator in the schema of ``results.json``
+(docs/architecture.md) — because these tests check the renderer, not the model.
 """
 
 from __future__ import annotations
@@ -122,7 +122,7 @@ def _bhmm_graph(rng: np.random.Generator, states: int = 24) -> dict[str, Any]:
 
 
 def make_results(seed: int = 3) -> dict[str, Any]:
-    """A plausible results dictionary in the schema of design.md's results contract."""
+    """A plausible results dictionary in the schema of ``results.json``."""
     rng = np.random.default_rng(seed)
     model1, model2 = _understanding(rng, 0.05), _understanding(rng, 0.4)
     return {

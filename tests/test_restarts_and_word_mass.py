@@ -1,4 +1,4 @@
-"""``n_init`` chains of MLDA, and the retained word mass of Eq. 11 (issue 2 items 3–4)."""
+"""``n_init`` chains of MLDA, and the retained word mass of Eq. 11."""
 
 from __future__ import annotations
 

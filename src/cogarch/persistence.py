@@ -1,4 +1,4 @@
-"""Atomic model directories: ``model.json`` + ``arrays.npz`` (design.md, "Persistence").
+"""Atomic model directories: ``model.json`` + ``arrays.npz`` (docs/architecture.md).
 
 Every saved model is a directory holding a JSON document (format version, kind, hyperparameters,
 vocabularies, random-generator state) and one ``.npz`` archive of arrays. :func:`save_directory`
@@ -151,7 +151,7 @@ def generator_from_state(state: dict[str, Any]) -> np.random.Generator:
 
 
 def as_generator(random_state: int | np.random.Generator | None) -> np.random.Generator:
-    """The convention of design.md: an int seed or a generator threaded through the whole run."""
+    """The run's generator: from an int seed or None, or the generator itself (threaded through)."""
     if isinstance(random_state, np.random.Generator):
         return random_state
     if random_state is None or isinstance(random_state, int | np.integer):

@@ -1,8 +1,8 @@
-"""From per-modality histograms to the flat token arrays the Gibbs kernel reads (paper-notes §2).
+"""From per-modality histograms to the flat token arrays the Gibbs kernel reads (paper §3.1).
 
 Serket scales each row of modality m to ``ω_m`` tokens and truncates to int, which loses up to
 ``dim_m - 1`` tokens per row. We round by largest remainder instead, so every non-empty row holds
-exactly ``ω_m`` tokens (issue 2).
+exactly ``ω_m`` tokens.
 """
 
 from __future__ import annotations

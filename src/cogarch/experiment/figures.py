@@ -1,7 +1,7 @@
 """The experiment's figures (paper Figs. 8–13) as pure functions of a results dictionary.
 
-Every ``plot_*`` function takes the results dictionary of design.md's "Results contract" (what
-``results.json`` holds) and a PNG path, draws one figure with matplotlib's Agg canvas (no display,
+Every ``plot_*`` function takes the results dictionary (what ``results.json`` holds;
+docs/architecture.md) and a PNG path, draws one figure with matplotlib's Agg canvas (no display,
 no pyplot state) and writes it atomically. Parts of a figure whose data is absent from a partial
 run (e.g. model 2, the BHMM log-likelihood) are left out; :func:`draw_all` draws every figure
 whose top-level key is present.

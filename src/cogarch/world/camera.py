@@ -4,7 +4,7 @@ The camera renders with pybullet's CPU renderer (``ER_TINY_RENDERER``), so it wo
 and deterministically. :meth:`Camera.render` returns a :class:`Frame` with the colour image,
 metric depth along the optical axis and, for tests only, the simulator's segmentation mask;
 :meth:`Camera.back_project` turns a depth image into world-frame points (the "point cloud of the
-head-mounted RGB-D sensor", paper-notes §2).
+RGB-D sensor installed on the head", paper §4.1).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Object features: one non-negative integer histogram per crop (paper-notes §2, "Object w^O").
+"""Object features: one non-negative integer histogram per crop (paper §3.1.1).
 
 The paper fed each crop through AlexNet and kept fc7 as a histogram. Without downloadable
 weights we use a classical stand-in behind the same interface, :class:`FeatureExtractor`:

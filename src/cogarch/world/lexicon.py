@@ -1,9 +1,9 @@
-"""Lexicon and grammar of the simulated human partner, exposed as data (paper-notes §5.5, §5.7).
+"""Lexicon and grammar of the simulated human partner, exposed as data (paper §4.1, Table 2).
 
 The partner speaks romanized Japanese, one sentence per utterance, words separated by spaces
-(the form the text-level tokenizer and MeCab romanization produce, design.md "language"). The
-same data is the *judge* of sentences the robot generates (Fig. 10) and the source of the 24
-evaluation sentences of the paper's Table 2 (Fig. 12).
+(the form the text-level tokenizer and MeCab romanization of :mod:`cogarch.language.tokenize`
+produce). The same data is the *judge* of sentences the robot generates (Fig. 10) and the source
+of the 24 evaluation sentences of the paper's Table 2 (Fig. 12).
 
 Grammar. A sentence is one of the :data:`TEMPLATES` with every ``{SLOT}`` filled by one phrase
 of :data:`SLOTS`; :func:`language` is the set of all of them and is what the judge accepts, so
@@ -11,23 +11,25 @@ the novel Table-2 sentences such as "nuigurumi wo huru no ha ii ne" are grammati
 the partner never says them. The partner only says sentences that are true of the step
 (:func:`expansions`): every word that means something means the true object, motion or reward
 sign. It therefore never says "good to shake a stuffed toy", which would need a positive reward
-for shaking a stuffed toy, and the reward table never gives one (paper-notes §5.4).
+for shaking a stuffed toy, and the reward table never gives one (the paper: the sentence "is not
+actually observed because it violates the experimental setting", §6).
 
 Meaning is lexical (:func:`parse`): object nouns denote categories, verbs (any form) denote
 motions, the evaluation heads "ii" / "dame" denote the positive / negative reward sign, and the
 imperative "tsukame" denotes reward sign zero: it only ever requests the pick-up from the desk,
-which the reward table always rewards 0 (paper-notes §5.7 proposes reward class r = 0 for the
-"X wo tsukame" sentences). Everything else is a function word or an attribute without meaning.
+which the reward table always rewards 0 (the paper does not say which reward the "X wo tsukame"
+sentences of Table 2 denote; pick-up from the desk is never rewarded, so we read them as r = 0).
+Everything else is a function word or an attribute without meaning.
 
 Attributes are category-consistent: the partner only uses an adjective that is true of every
-object of the category ("yawarakai boru da ne", the paper's "it's a soft ball", §5.5). Some are
+object of the category ("yawarakai boru da ne", the paper's "it's a soft ball", §4.1). Some are
 shared by two categories (yawarakai: stuffed toy and ball; katai: maraca and spray can), so they
 hint at the category without naming it. The judge does not check attribute agreement: attributes
 carry no meaning in a :class:`Parse`.
 
-Spelling. Table 2 of paper.txt writes "katazakeru"; that is a typo for katazukeru ("clean up",
-paper-notes §5.2), which is what this lexicon uses. Hepburn/Kunrei romanization is mixed as in
-the paper ("tsukame", "huru").
+Spelling. The paper's Table 2 writes "katazakeru"; that is a typo for katazukeru ("clean up", as
+Table 2's translations say), which is what this lexicon uses. Hepburn/Kunrei romanization is
+mixed as in the paper ("tsukame", "huru").
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ from cogarch.names import CATEGORIES
 
 @dataclass(frozen=True)
 class Lexicon:
-    """The partner's words, grouped by what they denote (paper-notes §5.5)."""
+    """The partner's words, grouped by what they denote (paper §4.1, Table 2)."""
 
     objects: Mapping[str, str]
     """Category → noun phrase; "supure kan" is two words."""
@@ -183,7 +185,7 @@ def language() -> frozenset[str]:
 
 @dataclass(frozen=True)
 class Parse:
-    """What a sentence says (paper-notes §5.7, Fig. 10 judging).
+    """What a sentence says (the judging of paper Fig. 10A).
 
     ``object`` / ``motion`` / ``reward`` are canonical names (``cogarch.names``), or None when
     the sentence does not express that concept.
@@ -260,7 +262,7 @@ def table2_sentences() -> list[tuple[str, str, str, str]]:
     """The paper's 24 evaluation sentences as (sentence, category, motion, reward sign).
 
     Objects in ``CATEGORIES`` order, then the six patterns of :data:`TABLE2_PATTERNS`
-    (paper-notes §5.5; "tsukame" sentences have reward sign zero, §5.7).
+    (paper Table 2; "tsukame" sentences have reward sign zero, see the module docstring).
     """
     return [
         (pattern.format(LEXICON.objects[c]), c, motion, sign)

@@ -1,4 +1,4 @@
-"""The 24 toys of the experiment as data (design.md, "The world"; paper-notes §5.1).
+"""The 24 toys of the experiment as data (paper §4.1, Fig. 6B; docs/world.md).
 
 Four categories x six instances; groups data1, data2 (learning) and test (generalization), two
 instances per category in each. Instances of a category differ in colour, size and detail;

@@ -1,23 +1,27 @@
-"""The simulated human partner: reward table and utterances (paper-notes §5.3–5.5).
+"""The simulated human partner: reward table and utterances (paper §4.1, Figs. 6D, 7B).
 
 After every robot step the partner types a reward and speaks one or two sentences about the
-object and the motion (paper-notes §5.3, "Human feedback"). :func:`reward_for` is the reward
-table; :class:`Partner` adds the utterances, drawn from the grammar of :mod:`.lexicon`, which is
-also the judge (:func:`parse`, :func:`table2_sentences`, re-exported here).
+object and the motion (paper §4.1, Fig. 7B). :func:`reward_for` is the reward table;
+:class:`Partner` adds the utterances, drawn from the grammar of :mod:`.lexicon`, which is also
+the judge (:func:`parse`, :func:`table2_sentences`, re-exported here).
 
-Reward table (paper-notes §5.4, the proposal with both of its options (a) and (b)):
+Reward table. The paper gives the rewards only as a figure (Fig. 6D); this table follows what its
+text says: the robot learns to pick an object up, do the appropriate motion and clean it up
+(§4.1, Fig. 7A), grasping a ball is rewarded (§4.1), and "good to shake stuffed animal" is never
+said (§6). For that cycle to be the best one, repeating the right motion must not keep paying,
+hence rules (a) and (b):
 
 - pick-up from the desk: 0;
-- pick-up while holding (nothing moves): 0, and the partner says nothing (§5.3);
+- pick-up while holding (nothing moves, paper §4.1): 0, and the partner says nothing (§6);
 - grasp / shake that is right for the category: +1 (grasp for stuffed toy and ball, shake for
   maraca and spray can, :data:`RIGHT_MOTION`);
 - grasp / shake that is wrong for the category: −1;
-- grasp / shake already done on this held object: 0 (option a, checked before right / wrong);
-- clean-up after the right motion was done on this object: +1 (option b);
-- clean-up otherwise: 0 (option b).
+- grasp / shake already done on this held object: 0 (rule a, checked before right / wrong);
+- clean-up after the right motion was done on this object: +1 (rule b);
+- clean-up otherwise: 0 (rule b).
 
-So the best return comes from the cycle pick-up → right motion → clean-up (paper §"Experiment",
-paper-notes §5.4), worth +2 per object, and a repeated wrong motion costs nothing more.
+So the best return comes from the cycle pick-up → right motion → clean-up, worth +2 per object,
+and a repeated wrong motion costs nothing more.
 """
 
 from __future__ import annotations
@@ -46,7 +50,7 @@ __all__ = [
 RIGHT_MOTION: Final[Mapping[str, str]] = MappingProxyType(
     {"stuffed_toy": "grasp", "ball": "grasp", "maraca": "shake", "spray_can": "shake"}
 )
-"""Category → the motion that is rewarded +1 on it (paper-notes §5.4)."""
+"""Category → the motion that is rewarded +1 on it (paper Fig. 6D; see the module docstring)."""
 
 _REWARD: Final = MappingProxyType(
     {
@@ -82,7 +86,7 @@ _SPEECH: Final[Mapping[str, Mapping[str, int]]] = MappingProxyType(
         "unearned_clean_up": MappingProxyType({"report": 3, "description": 1}),
     }
 )
-"""Kind of step → template → relative weight of the partner choosing it (paper-notes §5.5).
+"""Kind of step → template → relative weight of the partner choosing it (paper §4.1, Table 2).
 
 Evaluations ("... no ha ii ne", "sore ha ii ne", "dame da yo") are only spoken when the reward is
 non-zero, since they carry its sign; zero-reward steps get the "tsukame" imperative, reports
@@ -120,7 +124,7 @@ def _step_kind(category: str, motion: str, was_holding: bool, motions_done: Sequ
 
 
 def reward_for(category: str, motion: str, was_holding: bool, motions_done: Sequence[str]) -> int:
-    """Reward (+1 / 0 / −1) the partner gives for one step (paper-notes §5.4).
+    """Reward (+1 / 0 / −1) the partner gives for one step (the module docstring's table).
 
     Args:
         category: canonical category of the object picked up or held.
@@ -145,7 +149,7 @@ class Feedback:
 
 
 class Partner:
-    """Simulated human partner: reward table plus utterances (paper-notes §5.3–5.5).
+    """Simulated human partner: reward table plus utterances (paper §4.1, Figs. 6D, 7B).
 
     Args:
         random_state: seed or ``numpy.random.Generator`` (a Generator is used, not copied, so

@@ -1,4 +1,4 @@
-"""Tabletop segmentation from the head camera's depth (paper-notes §2, "Object w^O").
+"""Tabletop segmentation from the head camera's depth (paper §3.1.1, §4.1).
 
 The classic tabletop pipeline: back-project the depth image to a point cloud, fit the table plane
 (RANSAC on a pixel subsample, then least squares on the inliers), keep the points that lie above

@@ -9,7 +9,7 @@ Layout (:meth:`Scene.lay_out`): the toys of one group are put on the desk at ran
 yaw angles from the given generator, such that their image silhouettes are disjoint and inside
 the camera image, so every toy is fully visible. Motions (:meth:`Scene.pick_up`,
 :meth:`Scene.grasp`, :meth:`Scene.shake`, :meth:`Scene.clean_up`) are the four hand-designed
-trajectories of paper-notes §5.2, executed by :class:`~cogarch.world.arm.Arm`.
+trajectories of paper Fig. 6C, executed by :class:`~cogarch.world.arm.Arm`.
 """
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ class _Body:
 
 
 class Scene:
-    """The simulated experiment room (design.md, "The world").
+    """The simulated experiment room (paper §4.1, Fig. 6; docs/world.md).
 
     Args:
         camera: head camera configuration.
@@ -289,7 +289,7 @@ class Scene:
         """Render the head camera (``segmentation`` for tests only)."""
         return self.camera.render(segmentation)
 
-    # -- motions (paper-notes §5.2) ----------------------------------------------------------
+    # -- motions (paper Fig. 6C) -------------------------------------------------------------
 
     def pick_up(self, object_id: str) -> float:
         """Reach the toy from above, close the gripper on it and lift it to the home pose.
