@@ -34,8 +34,8 @@ ROOT = Path(__file__).resolve().parent.parent
 
 @pytest.fixture
 def results(small_run) -> dict[str, Any]:
-    """The small run's results.json with the keys the experiment is to add before writing."""
-    return {"version": RESULTS_VERSION, "kind": "experiment", **copy.deepcopy(small_run.results)}
+    """A copy of the small run's results.json."""
+    return copy.deepcopy(small_run.results)
 
 
 def learn_results(with_labels: bool) -> dict[str, Any]:
@@ -66,11 +66,14 @@ def json_schema_errors(value: Any) -> list[str]:
     return [e.message for e in validator.iter_errors(value)]
 
 
-def test_a_real_run_validates_once_version_and_kind_are_added(small_run, results):
-    validate_results(results)
-    assert json_schema_errors(results) == []
+def test_a_real_run_validates_and_names_its_version_and_kind(small_run, results):
+    assert small_run.results["version"] == RESULTS_VERSION
+    assert small_run.results["kind"] == "experiment"
+    validate_results(small_run.results)
+    assert json_schema_errors(small_run.results) == []
+    without_kind = {k: v for k, v in small_run.results.items() if k != "kind"}
     with pytest.raises(DataError, match=r"^results\.json: kind: missing$"):
-        validate_results(small_run.results)
+        validate_results(without_kind)
 
 
 def test_the_keys_that_only_model1_has_are_optional(results):

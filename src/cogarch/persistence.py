@@ -1,4 +1,4 @@
-"""Atomic model directories: ``model.json`` + ``arrays.npz`` (design.md, "Persistence").
+"""Atomic model directories: ``model.json`` + ``arrays.npz`` (docs/architecture.md).
 
 Every saved model is a directory holding a JSON document (format version, kind, hyperparameters,
 vocabularies, random-generator state) and one ``.npz`` archive of arrays. :func:`save_directory`
@@ -32,6 +32,28 @@ _ARRAYS = "arrays.npz"
 def _fsync_file(path: Path) -> None:
     with open(path, "rb") as handle:
         os.fsync(handle.fileno())
+
+
+def write_atomically(path: str | os.PathLike[str], data: bytes) -> Path:
+    """Write ``data`` to ``path`` via a temporary file in the same directory and ``os.replace``.
+
+    A reader sees either the previous file or the complete new one; the temporary file is removed
+    if anything fails. Missing parent directories are created. Returns the path.
+    """
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            os.fchmod(handle.fileno(), 0o644)
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, target)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return target
 
 
 def save_directory(
@@ -133,7 +155,7 @@ def generator_from_state(state: dict[str, Any]) -> np.random.Generator:
 
 
 def as_generator(random_state: int | np.random.Generator | None) -> np.random.Generator:
-    """The convention of design.md: an int seed or a generator threaded through the whole run."""
+    """The run's generator: from an int seed or None, or the generator itself (threaded through)."""
     if isinstance(random_state, np.random.Generator):
         return random_state
     if random_state is None or isinstance(random_state, int | np.integer):

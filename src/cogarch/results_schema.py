@@ -372,6 +372,9 @@ class LearnResults:
     concept_accuracy: dict[str, float] | None = None
     """Paper Table 1 for this data: per labelled concept, the Hungarian-matched accuracy of its
     categories; present only when the data held labels."""
+    category_names: dict[str, list[str]] | None = None
+    """Per labelled concept, the label that names each of its categories (Hungarian matching
+    on the learnt rows); present only when the data held labels."""
 
 
 def results_json_schema() -> dict[str, Any]:

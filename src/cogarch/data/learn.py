@@ -24,7 +24,8 @@ from cogarch.data.dataset import UTTERANCES, Dataset, read_dataset
 from cogarch.data.report import render_report
 from cogarch.data.words import tokenized, vocabulary
 from cogarch.errors import DataError, InputError
-from cogarch.experiment.evaluate import matched_accuracy, matching
+from cogarch.matching import matched_accuracy, matching
+from cogarch.results_schema import validate_results
 
 __all__ = ["RESULTS_VERSION", "Progress", "concept_accuracy", "learn"]
 
@@ -135,6 +136,7 @@ def learn(
             "total_s": time.perf_counter() - start,
             "learn_s_per_episode": learn_s,
         }
+        validate_results(results)
         (tmp / "results.json").write_text(json.dumps(results, indent=1), encoding="utf-8")
         (tmp / "report.html").write_text(render_report(results), encoding="utf-8")
     return results

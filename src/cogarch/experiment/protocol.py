@@ -27,9 +27,8 @@ from cogarch.config import bounded, check, from_mapping, to_mapping
 from cogarch.errors import InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.experiment import evaluate
-from cogarch.experiment.figures import write_atomically
 from cogarch.experiment.report import write_report
-from cogarch.persistence import load_directory, save_directory
+from cogarch.persistence import load_directory, save_directory, write_atomically
 from cogarch.results_schema import RESULTS_VERSION, validate_results
 from cogarch.world import TabletopEnv
 from cogarch.world.lexicon import LEXICON
