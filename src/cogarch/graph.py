@@ -1,4 +1,4 @@
-"""SERKET-style message passing between modules (Nakamura et al. 2018; design.md "graph").
+"""SERKET-style message passing between modules (Nakamura et al. 2018).
 
 A :class:`Module` owns its latent variables and exposes named input and output ports. A
 :class:`Graph` joins an output port to input ports by named edges; each edge carries a typed

@@ -1,7 +1,7 @@
-"""Canonical names used everywhere (design.md, "Canonical names").
+"""Canonical names used everywhere (results.json, the CLI, the object catalogue).
 
 Index order matters: a one-hot motion vector w^M has ``MOTIONS[i]`` at index ``i`` and a one-hot
-reward vector w^R has ``REWARD_SIGNS[i]`` at index ``i`` (r < 0, r = 0, r > 0, paper-notes §2).
+reward vector w^R has ``REWARD_SIGNS[i]`` at index ``i`` (r < 0, r = 0, r > 0).
 """
 
 from typing import Final
@@ -15,7 +15,7 @@ GROUPS: Final = ("data1", "data2", "test")
 
 
 def reward_sign(reward: float) -> str:
-    """Map a scalar reward to its sign name (the three cases of w^R, paper-notes §2)."""
+    """Map a scalar reward to its sign name (the three cases of w^R)."""
     if reward < 0:
         return "negative"
     if reward > 0:

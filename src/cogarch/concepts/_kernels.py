@@ -1,6 +1,6 @@
-"""Numba kernels of the collapsed Gibbs sampler of multimodal LDA (paper-notes §3.1, Eq. A-1).
+"""Numba kernels of the collapsed Gibbs sampler of multimodal LDA (paper §3.1, Eq. A-1).
 
-Layout, chosen for speed (issue 2): tokens are flat arrays sorted by document and, within a
+Layout, chosen for speed: tokens are flat arrays sorted by document and, within a
 document, by modality; ``n_wk`` is feature-major ``(V_total, K)`` so the K counts read for one
 token are contiguous; ``1 / (N_mk + W_m beta_m)`` is cached per (modality, category) and only the
 two entries a move touches are recomputed; the document factor ``(N_jk + alpha) P(z=k | upper)``

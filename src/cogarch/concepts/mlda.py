@@ -1,4 +1,4 @@
-"""Multimodal LDA by collapsed Gibbs sampling (Nakamura et al. 2009; paper-notes §3.1–3.3).
+"""Multimodal LDA by collapsed Gibbs sampling (Nakamura et al. 2009; paper §3.1–3.3).
 
 Generative model (Eq. A-1's model): ``θ_j ~ Dir(α)``; for each modality m and token i of
 document j, ``z ~ Mult(θ_j)``, ``w ~ Mult(φ^m_z)``; ``φ^m_k ~ Dir(β_m)``. One category variable
@@ -6,7 +6,7 @@ is shared by every modality, so a document's words and its vision predict each o
 
 The paper's extensions are here too: a document-level prior message ``P(z | upper)`` multiplied
 into every token's conditional (Eq. 10), online learning in which earlier documents keep their
-assignments (paper-notes §4 "Online learning"), and recognition with frozen topic–feature counts
+assignments (the paper's online rule, §3.3), and recognition with frozen topic–feature counts
 (Appendix B) that also predicts missing modalities.
 """
 
@@ -41,7 +41,7 @@ def _kernel_seed(rng: np.random.Generator) -> np.ndarray:
 
 @register_concept_model("mlda")
 class MLDA:
-    """Multimodal LDA (paper-notes §3.1) with the Eq. 10 prior message and online learning.
+    """Multimodal LDA (paper §3.1) with the Eq. 10 prior message and online learning.
 
     Parameters
     ----------
@@ -314,7 +314,7 @@ class MLDA:
 
     @property
     def theta_(self) -> np.ndarray:
-        """``θ_jk = (N_jk + α) / (N_j + Kα)`` for every document seen (paper-notes §3.1)."""
+        """``θ_jk = (N_jk + α) / (N_j + Kα)`` for every document seen ."""
         self._check_fitted()
         return self._theta(self._n_dk)
 

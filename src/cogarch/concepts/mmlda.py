@@ -73,8 +73,8 @@ class MultilayerMLDA:
     n_top:
         Categories of the top-level concept (24 in the paper).
     top_weight:
-        ω of each top modality: a lower posterior is scaled to this many tokens. paper-notes §2
-        proposes 100–1000; 100 already resolves a posterior to 1 % and makes the top, which
+        ω of each top modality: a lower posterior is scaled to this many tokens. The authors'
+        scripts use 100–1000; 100 already resolves a posterior to 1 % and makes the top, which
         has the most categories, ten times cheaper than 1000.
     n_rounds:
         Whole-model message-passing updates per learning call (n = 5 in Algorithm 1).
@@ -249,7 +249,7 @@ class MultilayerMLDA:
     ) -> dict[str, np.ndarray]:
         """Posteriors of every concept and of the top for new data (frozen parameters).
 
-        Lower and top alternate ``n_recognition_rounds`` times (paper-notes §3.3), each lower
+        Lower and top alternate ``n_recognition_rounds`` times (Appendix B), each lower
         update using the top's latest Eq. 9 prediction as its Eq. 10 prior; a lower concept whose
         modalities are all missing therefore returns the top's prediction, which is how words
         alone predict an object, or vision alone predicts words.

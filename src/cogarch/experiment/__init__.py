@@ -1,1 +1,1 @@
-"""The paper's experiment (§4): protocol, evaluations, results, figures and report (issue 5)."""
+"""The paper's experiment (§4): protocol, evaluations, results, figures and report."""

@@ -1,4 +1,4 @@
-"""The paper's experiment (paper §4, paper-notes §5): online learning, test episode, evaluation.
+"""The paper's experiment (paper §4): online learning, test episode, evaluation.
 
 1. ``episodes`` × ``steps`` steps on data1 / data2 (desk protocol of the world); after each
    episode the robot learns it (Algorithm 1, online rule) and a checkpoint is written.

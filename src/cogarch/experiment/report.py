@@ -26,9 +26,9 @@ import jinja2
 
 from cogarch.experiment.figures import MODEL_LABELS, MODELS, Results, draw_all
 from cogarch.experiment.paper_numbers import (
-    FACT,
     FIG10_N,
     FIG10B,
+    STATED,
     TABLE1,
     TABLE2_MODEL1,
     TABLE2_MODEL2,
@@ -73,7 +73,7 @@ def _number(value: float) -> str:
 
 def _reference(reference: Reference) -> Cell:
     """A paper number; one the paper states outright shows no tag, an inferred one its tag."""
-    tag = "" if reference.tag == FACT else reference.tag
+    tag = "" if reference.tag == STATED else reference.tag
     return Cell(str(reference.value), "num", tag=tag)
 
 

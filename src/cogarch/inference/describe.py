@@ -1,4 +1,4 @@
-"""Sentence generation from an observation (paper Fig. 5D; paper-notes §3.5, Appendix D).
+"""Sentence generation from an observation (paper Fig. 5D, §3.5, Appendix D).
 
 For one observation (every sensor modality, e.g. w^O, w^M, w^R), without words:
 

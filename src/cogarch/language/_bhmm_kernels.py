@@ -1,4 +1,4 @@
-"""Numba kernels of the collapsed Gibbs sampler of the bigram BHMM (paper-notes §3.4.2, Eq. A-11).
+"""Numba kernels of the collapsed Gibbs sampler of the bigram BHMM (paper §3.4.2, Eq. A-11).
 
 Layout: the words of all sentences are one flat ``int64`` array, ``offsets[j]:offsets[j + 1]``
 being sentence j (no boundary tokens are stored); ``states`` is parallel to ``words``. State 0

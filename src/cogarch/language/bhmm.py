@@ -1,4 +1,4 @@
-"""Bayesian HMM of Goldwater & Griffiths (2007), bigram version (paper-notes §3.4.2).
+"""Bayesian HMM of Goldwater & Griffiths (2007), bigram version (paper §3.4.2).
 
 Model. A sentence is BOS w_1 … w_L EOS. Hidden states s_l ∈ {1..S} are parts of speech; state 0
 is BOS and state S + 1 is EOS, both fixed. Every state i ∈ {BOS, 1..S} has a successor
@@ -19,7 +19,7 @@ many-to-one accuracy 0.41–0.66 without, 0.95–1.0 with). ``n_type_moves=0`` i
 sampler.
 
 Concept states. States 1..C (C = 3: object, motion, reward) are linked to the concepts
-(paper-notes §3.4.2, "Three of the states are linked to the concepts"). The word → concept
+(paper §3.4.2, "Three of the states are linked to the concepts"). The word → concept
 scores of P3C (§3.4.1) are used "as an initial value": a word with positive scores starts in
 the state of a concept drawn with probability proportional to its scores, every other word in a
 uniformly random state. The states are exchangeable in the model, so the sampler may move a
@@ -118,7 +118,7 @@ def _boundaries(offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 class BHMM:
-    """Bigram Bayesian HMM with concept-linked states (paper-notes §3.4.2), learnt online.
+    """Bigram Bayesian HMM with concept-linked states (paper §3.4.2), learnt online.
 
     Parameters (keyword-only)
     -------------------------

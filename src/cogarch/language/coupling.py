@@ -1,4 +1,4 @@
-"""The language module on the graph: P3C, BHMM, P4C and Eq. 11 (paper-notes §3.4, §4).
+"""The language module on the graph: P3C, BHMM, P4C and Eq. 11 (paper §3.4, Algorithm 1).
 
 P3C (concept → BHMM) is the mutual information between each word and each category of a
 concept, computed from the word-modality counts ``N_vk`` of the lower MLDA; it yields the

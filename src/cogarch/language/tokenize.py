@@ -1,4 +1,4 @@
-"""Utterances → word lists, in the romanized spelling of the paper's Table 2 (paper-notes §2, §5.5).
+"""Utterances → word lists, in the romanized spelling of the paper's Table 2 (§4.1).
 
 Romanized utterances ("boru wo nigiru no ha ii ne") are split on whitespace. Utterances written
 in kana / kanji ("ぬいぐるみを振るのはいいね") are segmented by MeCab (fugashi + unidic-lite, the
@@ -120,7 +120,7 @@ def _clean(word: str) -> str:
 
 
 def tokenize(text: str) -> list[str]:
-    """Split an utterance into romanized words (paper-notes §2: MeCab segmentation).
+    """Split an utterance into romanized words (MeCab segmentation for kana / kanji).
 
     Romanized text is lower-cased and split on whitespace; punctuation around words is removed.
     Text containing kana or kanji is segmented by MeCab; each word is romanized from its reading

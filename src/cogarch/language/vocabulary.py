@@ -1,4 +1,4 @@
-"""Word ↔ id maps, bags of words w^w and id sequences (paper-notes §2, "Words w^w").
+"""Word ↔ id maps, bags of words w^w and id sequences (paper §3.1.1, the words w^w).
 
 The bag of words of an utterance is the word-count vector w^w of the lower MLDAs' word
 modalities; the id sequence (same words, in order) is what the BHMM reads. Both come from the

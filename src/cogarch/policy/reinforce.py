@@ -1,4 +1,4 @@
-"""REINFORCE over the top-level concept (paper Eqs. 4–7, Williams 1992; paper-notes §3.6).
+"""REINFORCE over the top-level concept (paper Eqs. 4–7, Williams 1992).
 
 The state is the top-concept posterior ``ẑ_t`` (Eq. 3) and the action the next top concept.
 With ``ψ(e_k, ẑ) = e_k ⊗ ẑ`` (Eq. 5) the K² parameters λ reshape to a ``(K, K)`` matrix Λ and the
@@ -96,7 +96,7 @@ class Reinforce:
 
         ``states[i]`` is ``ẑ_{t−1}``, ``next_states[i]`` is ``ẑ_t`` (its argmax is the action
         ``k_t``), ``rewards[i]`` is the immediate reward ``R_t``. The baseline ``b̄`` is the mean
-        reward of the batch (paper-notes §3.6).
+        reward of the batch (Eq. 6).
         """
         prev = self._check_states(states, "states")
         nxt = self._check_states(next_states, "next_states")

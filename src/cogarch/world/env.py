@@ -1,4 +1,4 @@
-"""The simulated experiment as a Gymnasium environment (paper-notes §5.1–5.3).
+"""The simulated experiment as a Gymnasium environment (paper §4.1, Figs. 6–7).
 
 One step of the paper's interaction (Fig. 7B):
 
@@ -23,7 +23,7 @@ Observation (a ``Dict`` space; ``D = feature_dim``, ``N = max_candidates``):
   left to right in the image, zero rows after the last one;
 - ``mask`` (N,) int8: 1 for the rows that are real candidates;
 - ``held`` (D,) int64: the features of the held object, taken when it was picked up (zero when
-  not holding; paper-notes §5.3, w^O_t = w^O_{t-1});
+  not holding; while it is held, w^O_t = w^O_{t-1});
 - ``holding`` int: 1 while an object is held.
 
 ``info`` carries ``observations`` (the row of every sensor modality, :mod:`cogarch.world.sensors`),
