@@ -18,11 +18,13 @@ which builds a full scale-space pyramid per crop and costs about 5 ms per 64 x 6
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from typing import Protocol, Self, runtime_checkable
 
 import cv2
 import numpy as np
+from scipy.cluster.vq import kmeans2
 
 from cogarch.errors import InputError
 from cogarch.numerics import largest_remainder
@@ -64,13 +66,16 @@ def nearest(points: np.ndarray, centres: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def kmeans(data: np.ndarray, k: int, rng: np.random.Generator, iterations: int = 30) -> np.ndarray:
-    """Lloyd's k-means with k-means++ seeding; returns the centres (k, d) float32.
+    """The ``k`` centres (k, d) float32 of ``data``: k-means++ seeding, then SciPy's Lloyd
+    iterations (``scipy.cluster.vq.kmeans2``); deterministic for a given generator state.
 
-    Deterministic for a given generator state. Empty clusters keep their previous centre.
-    Kept rather than a library's: OpenCV's ``cv2.kmeans`` seeds from its own generator and
-    SciPy's ``kmeans2`` accumulates the means differently, and both gave other codebooks that,
-    measured on the default experiment (seed 0), made the policy and Table 2 worse; SciPy's
-    k-means++ seeding also takes about 15 s for the 256 relief words, against 0.5 s here.
+    The seeding draws each new centre with probability proportional to the squared distance to
+    the nearest centre so far, keeping those distances up to date with one :func:`nearest` call
+    per centre: ``kmeans2``'s own k-means++ recomputes the distances to every centre chosen so
+    far and takes about 15 s for the 256-word relief codebook, against 0.5 s here. OpenCV's
+    ``cv2.kmeans`` is as fast but seeds from its own generator; its codebooks made the default
+    experiment (seed 0) worse, while these give the default run's results of the hand-written
+    Lloyd loop they replace. An empty cluster keeps its previous centre.
     """
     x = np.ascontiguousarray(data, dtype=np.float32)
     if len(x) < k:
@@ -83,17 +88,10 @@ def kmeans(data: np.ndarray, k: int, rng: np.random.Generator, iterations: int =
         idx = rng.choice(len(x), p=dist / total) if total > 0 else rng.integers(len(x))
         centres[j] = x[idx]
         dist = np.minimum(dist, nearest(x, centres[j : j + 1])[1])
-    assign = np.full(len(x), -1)
-    for _ in range(iterations):
-        new = nearest(x, centres)[0]
-        if np.array_equal(new, assign):
-            break
-        assign = new
-        for j in range(k):
-            members = x[assign == j]
-            if len(members):
-                centres[j] = members.mean(axis=0)
-    return centres
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # "one of the clusters is empty"
+        found, _ = kmeans2(x, centres, iter=iterations, minit="matrix", missing="warn")
+    return np.ascontiguousarray(found, dtype=np.float32)
 
 
 def dense_sift(image: np.ndarray, step: int, cell: int) -> np.ndarray:
