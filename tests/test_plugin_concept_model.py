@@ -20,8 +20,9 @@ from cogarch.agent_config import AgentConfig
 from cogarch.concepts import ConceptSpec, MultilayerMLDA, SamplerSettings, register_concept_model
 from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
+from cogarch.matching import hungarian_accuracy
 from cogarch.persistence import as_generator, load_directory, save_directory
-from planted import matched_accuracy, multilayer_corpus
+from planted import multilayer_corpus
 
 _KIND = "GaussianMixtureConcept"
 
@@ -166,16 +167,16 @@ def test_a_gaussian_mixture_joins_the_mlda_concepts_on_the_graph() -> None:
     mmlda, episode, data = _fit(0)
     assert isinstance(mmlda.lower_["size"], GaussianMixtureConcept)
     posterior = mmlda.posteriors()
-    assert matched_accuracy(episode.object, posterior["size"].argmax(axis=1)) >= 0.95
-    assert matched_accuracy(episode.object, posterior["object"].argmax(axis=1)) >= 0.95
+    assert hungarian_accuracy(episode.object, posterior["size"].argmax(axis=1)) >= 0.95
+    assert hungarian_accuracy(episode.object, posterior["object"].argmax(axis=1)) >= 0.95
     # Through the top, the size alone now predicts the object concept (Eq. 9 into Eq. 10).
     test, test_data = _with_size(7)
     out = mmlda.transform({"size": test_data["size"]})
-    assert matched_accuracy(test.object, out["object"].argmax(axis=1)) >= 0.9
+    assert hungarian_accuracy(test.object, out["object"].argmax(axis=1)) >= 0.9
     # And vision alone predicts the size concept through the top (chance: 0.25), and with it
     # the size itself (the mixture's predicted modality is its expected value).
     out = mmlda.transform({"vision": test_data["vision"]})
-    assert matched_accuracy(test.object, out["size"].argmax(axis=1)) >= 0.75
+    assert hungarian_accuracy(test.object, out["size"].argmax(axis=1)) >= 0.75
     size = mmlda.predict_modality("size", "size", out["size"])
     assert size.shape == (len(test.object), 2)
     assert np.all(size.min(axis=0) > 1.5) and np.all(size.max(axis=0) < 6.5)
@@ -219,7 +220,7 @@ def test_a_configuration_names_the_model_and_the_whole_architecture_learns() -> 
     model = IntegratedModel(words, config, random_state=0)
     model.learn_episode(Episode(rows, utterances))
     posterior = model.learnt_posteriors()
-    assert matched_accuracy(episode.object, posterior["size"].argmax(axis=1)) >= 0.95
+    assert hungarian_accuracy(episode.object, posterior["size"].argmax(axis=1)) >= 0.95
     predicted = model.predict_modalities(Episode({"vision": data["vision"][:10]}))
     assert predicted["size"].shape == (10, 2)
 

@@ -26,6 +26,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from cogarch.errors import InputError
+
 
 class Phase(StrEnum):
     """What a graph run does: learn new documents (Algorithm 1) or recognise (Appendix B)."""
@@ -55,7 +57,7 @@ class Port:
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
-            raise ValueError(
+            raise InputError(
                 f"port {self.name!r}: unknown kind {self.kind!r}; use one of {sorted(KINDS)}"
             )
 
@@ -65,15 +67,15 @@ class Port:
             want is not None and want != got
             for want, got in zip(self.shape, data.shape, strict=True)
         ):
-            raise ValueError(f"{where}: shape {data.shape} does not match port shape {self.shape}")
+            raise InputError(f"{where}: shape {data.shape} does not match port shape {self.shape}")
 
     def check(self, data: np.ndarray, where: str) -> None:
         """Raise ``ValueError`` if ``data`` does not fit this port's shape or kind."""
         self.check_shape(data, where)
         if not np.all(np.isfinite(data)):
-            raise ValueError(f"{where}: message contains NaN or infinite values")
+            raise InputError(f"{where}: message contains NaN or infinite values")
         if self.kind != "weights" and np.any(data < 0):
-            raise ValueError(f"{where}: {self.kind} message has negative entries")
+            raise InputError(f"{where}: {self.kind} message has negative entries")
 
 
 @dataclass(frozen=True)
@@ -122,7 +124,7 @@ class Edge:
 def _split(endpoint: str) -> tuple[str, str]:
     module, sep, port = endpoint.partition(".")
     if not sep or not module or not port:
-        raise ValueError(f"endpoint {endpoint!r} must be written 'module.port'")
+        raise InputError(f"endpoint {endpoint!r} must be written 'module.port'")
     return module, port
 
 
@@ -144,24 +146,24 @@ class Graph:
     def add(self, module: Module) -> None:
         """Add a module; its name must be new."""
         if module.name in self.modules:
-            raise ValueError(f"a module named {module.name!r} is already in the graph")
+            raise InputError(f"a module named {module.name!r} is already in the graph")
         self.modules[module.name] = module
 
     def connect(self, name: str, source: str, target: str) -> None:
         """Join output port ``source`` to input port ``target`` by an edge called ``name``."""
         if name in self.edges:
-            raise ValueError(f"an edge named {name!r} is already in the graph")
+            raise InputError(f"an edge named {name!r} is already in the graph")
         if any(edge.target == target for edge in self.edges.values()):
-            raise ValueError(f"input {target!r} already has an edge")
+            raise InputError(f"input {target!r} already has an edge")
         self.edges[name] = Edge(name, source, target)
 
     def _port(self, endpoint: str, side: str) -> Port:
         module_name, port_name = _split(endpoint)
         if module_name not in self.modules:
-            raise ValueError(f"unknown module {module_name!r} in {endpoint!r}")
+            raise InputError(f"unknown module {module_name!r} in {endpoint!r}")
         ports = getattr(self.modules[module_name], side)
         if port_name not in ports:
-            raise ValueError(
+            raise InputError(
                 f"module {module_name!r} has no {side[:-1]} port {port_name!r}; "
                 f"it has {sorted(ports)}"
             )
@@ -172,7 +174,7 @@ class Graph:
         for edge in self.edges.values():
             out, inp = self._port(edge.source, "outputs"), self._port(edge.target, "inputs")
             if out.kind != inp.kind:
-                raise ValueError(
+                raise InputError(
                     f"edge {edge.name!r}: {edge.source} sends {out.kind!r} "
                     f"but {edge.target} expects {inp.kind!r}"
                 )
@@ -180,7 +182,7 @@ class Graph:
                 a is not None and b is not None and a != b
                 for a, b in zip(out.shape, inp.shape, strict=True)
             ):
-                raise ValueError(
+                raise InputError(
                     f"edge {edge.name!r}: shape {out.shape} of {edge.source} does not match "
                     f"shape {inp.shape} of {edge.target}"
                 )
@@ -189,15 +191,15 @@ class Graph:
             for port in module.inputs.values():
                 endpoint = f"{module.name}.{port.name}"
                 if port.required and endpoint not in wired:
-                    raise ValueError(f"required input {endpoint!r} has no edge")
+                    raise InputError(f"required input {endpoint!r} has no edge")
         for entry in schedule:
             names = (entry,) if isinstance(entry, str) else tuple(entry)
             for name in names:
                 if name not in self.modules:
-                    raise ValueError(f"schedule names unknown module {name!r}")
+                    raise InputError(f"schedule names unknown module {name!r}")
                 if names.count(name) > 1:
                     # Two threads would update the same latent variables at once.
-                    raise ValueError(f"module {name!r} appears twice in one schedule entry")
+                    raise InputError(f"module {name!r} appears twice in one schedule entry")
 
     def run(self, schedule: Sequence[str | tuple[str, ...]], rounds: int = 1) -> None:
         """Validate, then update the modules in ``schedule`` order, ``rounds`` times.
@@ -206,7 +208,7 @@ class Graph:
         module reads the newest message on each of its inputs when it next updates.
         """
         if rounds < 1:
-            raise ValueError(f"rounds must be >= 1, got {rounds}")
+            raise InputError(f"rounds must be >= 1, got {rounds}")
         self.validate(schedule)
         for _ in range(rounds):
             for entry in schedule:
@@ -243,14 +245,14 @@ class Graph:
         }
         missing = [p.name for p in module.inputs.values() if p.required and p.name not in inbox]
         if missing:
-            raise ValueError(f"module {name!r} cannot update: no message yet on {missing}")
+            raise InputError(f"module {name!r} cannot update: no message yet on {missing}")
         return inbox
 
     def _deliver(self, name: str, sent: Mapping[str, np.ndarray]) -> None:
         module = self.modules[name]
         unknown = set(sent) - set(module.outputs)
         if unknown:
-            raise ValueError(f"module {name!r} sent on unknown output ports {sorted(unknown)}")
+            raise InputError(f"module {name!r} sent on unknown output ports {sorted(unknown)}")
         for edge in self.edges.values():
             src_module, src_port = _split(edge.source)
             if src_module != name or src_port not in sent:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cogarch.errors import InputError
 from cogarch.numerics import largest_remainder
 
 
@@ -26,32 +27,32 @@ def check_histograms(
     dimension, negative, NaN or infinite entries, or disagreeing numbers of documents.
     """
     if isinstance(X, np.ndarray) or not isinstance(X, Sequence) or len(X) == 0:
-        raise ValueError("X must be a non-empty list of (n_docs, dim) arrays, one per modality")
+        raise InputError("X must be a non-empty list of (n_docs, dim) arrays, one per modality")
     if dims is not None and len(X) != len(dims):
-        raise ValueError(f"expected {len(dims)} modalities, got {len(X)}")
+        raise InputError(f"expected {len(dims)} modalities, got {len(X)}")
     out: list[np.ndarray | None] = []
     n_docs: int | None = None
     for m, block in enumerate(X):
         if block is None:
             if not allow_missing:
-                raise ValueError(f"modality {m} is missing (None); every modality is needed here")
+                raise InputError(f"modality {m} is missing (None); every modality is needed here")
             out.append(None)
             continue
         arr = np.asarray(block, dtype=np.float64)
         if arr.ndim != 2:
-            raise ValueError(f"modality {m} must be 2-D (n_docs, dim), got shape {arr.shape}")
+            raise InputError(f"modality {m} must be 2-D (n_docs, dim), got shape {arr.shape}")
         if dims is not None and arr.shape[1] != dims[m]:
-            raise ValueError(f"modality {m} has dimension {arr.shape[1]}, expected {dims[m]}")
+            raise InputError(f"modality {m} has dimension {arr.shape[1]}, expected {dims[m]}")
         if not np.all(np.isfinite(arr)):
-            raise ValueError(f"modality {m} contains NaN or infinite values")
+            raise InputError(f"modality {m} contains NaN or infinite values")
         if np.any(arr < 0):
-            raise ValueError(f"modality {m} contains negative values")
+            raise InputError(f"modality {m} contains negative values")
         if n_docs is not None and arr.shape[0] != n_docs:
-            raise ValueError(f"modality {m} has {arr.shape[0]} documents, expected {n_docs}")
+            raise InputError(f"modality {m} has {arr.shape[0]} documents, expected {n_docs}")
         n_docs = arr.shape[0]
         out.append(arr)
     if n_docs is None and not allow_missing:
-        raise ValueError("every modality is missing")
+        raise InputError("every modality is missing")
     return out, n_docs
 
 
@@ -74,7 +75,7 @@ def scale_counts(
     if weight is None:
         rounded = np.rint(X)
         if not np.allclose(X, rounded, rtol=0.0, atol=1e-6):
-            raise ValueError("without modality weights the counts must be integers")
+            raise InputError("without modality weights the counts must be integers")
         return rounded.astype(np.int64)
     total = np.rint(np.full(X.shape[0], float(weight)) if retained is None else weight * retained)
     sums = X.sum(axis=1)

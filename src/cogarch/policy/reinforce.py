@@ -16,6 +16,7 @@ import os
 
 import numpy as np
 
+from cogarch.errors import InputError, ModelFileError
 from cogarch.persistence import (
     as_generator,
     generator_from_state,
@@ -58,9 +59,9 @@ class Reinforce:
         random_state: int | np.random.Generator | None = None,
     ) -> None:
         if n_states < 1:
-            raise ValueError(f"n_states must be >= 1, got {n_states}")
+            raise InputError(f"n_states must be >= 1, got {n_states}")
         if not learning_rate > 0:
-            raise ValueError(f"learning_rate must be > 0, got {learning_rate}")
+            raise InputError(f"learning_rate must be > 0, got {learning_rate}")
         self.n_states = n_states
         self.learning_rate = learning_rate
         self.init_scale = init_scale
@@ -72,9 +73,9 @@ class Reinforce:
     def _check_states(self, states: np.ndarray, name: str) -> np.ndarray:
         arr = np.asarray(states, dtype=np.float64)
         if arr.ndim != 2 or arr.shape[1] != self.n_states:
-            raise ValueError(f"{name} must have shape (n, {self.n_states}), got {arr.shape}")
+            raise InputError(f"{name} must have shape (n, {self.n_states}), got {arr.shape}")
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
-            raise ValueError(f"{name} must be finite and non-negative")
+            raise InputError(f"{name} must be finite and non-negative")
         return arr
 
     def policy(self, state: np.ndarray) -> np.ndarray:
@@ -102,13 +103,13 @@ class Reinforce:
         nxt = self._check_states(next_states, "next_states")
         r = np.asarray(rewards, dtype=np.float64)
         if prev.shape != nxt.shape or r.shape != (prev.shape[0],):
-            raise ValueError(
+            raise InputError(
                 f"states {prev.shape}, next_states {nxt.shape} and rewards {r.shape} disagree"
             )
         if prev.shape[0] == 0:
-            raise ValueError("update needs at least one transition")
+            raise InputError("update needs at least one transition")
         if not np.all(np.isfinite(r)):
-            raise ValueError("rewards must be finite")
+            raise InputError("rewards must be finite")
         advantage = r - r.mean()
         actions = nxt.argmax(axis=1)
         pi = _softmax(prev @ self.weights_.T)
@@ -131,7 +132,7 @@ class Reinforce:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Reinforce:
-        """Load a policy saved by :meth:`save` (``ValueError`` if corrupt or foreign)."""
+        """Load a policy saved by :meth:`save` (ModelFileError if corrupt or foreign)."""
         meta, arrays = load_directory(path, _KIND)
         try:
             model = cls(**meta["params"])
@@ -139,8 +140,8 @@ class Reinforce:
             model._rng = model.random_state = generator_from_state(meta["rng"])
             weights = np.asarray(arrays["weights"], dtype=np.float64)
         except (KeyError, TypeError) as exc:
-            raise ValueError(f"{path}: corrupt Reinforce model ({exc!r})") from exc
+            raise ModelFileError(f"{path}: corrupt Reinforce model ({exc})") from exc
         if weights.shape != (model.n_states, model.n_states):
-            raise ValueError(f"{path}: weights have shape {weights.shape}")
+            raise ModelFileError(f"{path}: weights have shape {weights.shape}")
         model.weights_ = weights
         return model

@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet as p
 
+from cogarch.errors import InputError
+
 __all__ = ["Camera", "CameraConfig", "Frame"]
 
 
@@ -34,11 +36,11 @@ class CameraConfig:
 
     def __post_init__(self) -> None:
         if self.width < 32 or self.height < 32:
-            raise ValueError(f"camera image must be at least 32x32, got {self.width}x{self.height}")
+            raise InputError(f"camera image must be at least 32x32, got {self.width}x{self.height}")
         if not 0.0 < self.fov < 170.0:
-            raise ValueError(f"camera fov must be in (0, 170) degrees, got {self.fov}")
+            raise InputError(f"camera fov must be in (0, 170) degrees, got {self.fov}")
         if not 0.0 < self.near < self.far:
-            raise ValueError(f"need 0 < near < far, got near={self.near}, far={self.far}")
+            raise InputError(f"need 0 < near < far, got near={self.near}, far={self.far}")
 
 
 @dataclass(frozen=True)
@@ -103,7 +105,7 @@ class Camera:
         """World-frame points (H, W, 3) float32 of every pixel of a metric ``depth`` image."""
         c = self.config
         if depth.shape != (c.height, c.width):
-            raise ValueError(f"depth must be {(c.height, c.width)}, got {depth.shape}")
+            raise InputError(f"depth must be {(c.height, c.width)}, got {depth.shape}")
         return self._eye + depth[..., None].astype(np.float32) * self._rays
 
     def project(self, points: np.ndarray) -> np.ndarray:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cogarch.errors import InputError
 from cogarch.world.objects import toy
 from cogarch.world.perception import Crop, TabletopSegmenter
 from cogarch.world.scene import Scene
@@ -44,7 +45,7 @@ def render_crops(
     The desk is left with the last layout; the hand must be empty.
     """
     if n_layouts < 1:
-        raise ValueError(f"n_layouts must be at least 1, got {n_layouts}")
+        raise InputError(f"n_layouts must be at least 1, got {n_layouts}")
     crops: list[Crop] = []
     ids: list[str] = []
     for group in groups:

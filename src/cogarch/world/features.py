@@ -175,15 +175,15 @@ class BovwColourExtractor:
         random_state: int | np.random.Generator | None = None,
     ) -> None:
         if n_words < 1 or n_relief_words < 0:
-            raise ValueError(
+            raise InputError(
                 f"need n_words >= 1 and n_relief_words >= 0, got {n_words}, {n_relief_words}"
             )
         if min(grid_step, relief_step, cell, hue_bins) < 1 or colour_counts < 0:
-            raise ValueError(
+            raise InputError(
                 "grid_step, relief_step, cell and hue_bins must be positive, colour_counts >= 0"
             )
         if relief_scale <= 0.0:
-            raise ValueError(f"relief_scale must be positive, got {relief_scale}")
+            raise InputError(f"relief_scale must be positive, got {relief_scale}")
         self.n_words = n_words
         self.n_relief_words = n_relief_words
         self.grid_step = grid_step
@@ -206,7 +206,7 @@ class BovwColourExtractor:
     def fit(self, crops: Sequence[Crop]) -> Self:
         """Learn the codebooks ``codebook_`` and ``relief_codebook_`` from ``crops``."""
         if not crops:
-            raise ValueError("fit needs at least one crop")
+            raise InputError("fit needs at least one crop")
         rng = np.random.default_rng(self.random_state)
         self.codebook_ = kmeans(np.concatenate([self._grey(c) for c in crops]), self.n_words, rng)
         if self.n_relief_words:
@@ -217,7 +217,7 @@ class BovwColourExtractor:
     def transform(self, crops: Sequence[Crop]) -> np.ndarray:
         """Features (n, dim) int64: grey words, relief words, colour counts."""
         if not hasattr(self, "codebook_"):
-            raise ValueError("BovwColourExtractor is not fitted; call fit(crops) first")
+            raise InputError("BovwColourExtractor is not fitted; call fit(crops) first")
         out = np.zeros((len(crops), self.dim), dtype=np.int64)
         a, b = self.n_words, self.n_words + self.n_relief_words
         for i, crop in enumerate(crops):

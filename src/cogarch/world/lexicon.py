@@ -42,6 +42,7 @@ from functools import cache
 from types import MappingProxyType
 from typing import Final
 
+from cogarch.errors import InputError
 from cogarch.names import CATEGORIES
 
 
@@ -165,7 +166,7 @@ def template_sentences(template: str, judge: bool = False) -> tuple[str, ...]:
     """Every sentence of ``template``, any phrase in any slot (:data:`JUDGE_SLOTS` with
     ``judge``, else :data:`SLOTS`), sorted."""
     if template not in TEMPLATES:
-        raise ValueError(f"unknown template {template!r}; expected one of {tuple(TEMPLATES)}")
+        raise InputError(f"unknown template {template!r}; expected one of {tuple(TEMPLATES)}")
     pattern = TEMPLATES[template]
     slots = re.findall(r"\{(\w+)\}", pattern)
     fillers = JUDGE_SLOTS if judge else SLOTS

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from cogarch.errors import InputError
 from cogarch.world.camera import Camera, Frame
 
 __all__ = ["Candidate", "Crop", "SegmenterConfig", "TabletopSegmenter", "fit_plane"]
@@ -67,15 +68,15 @@ class SegmenterConfig:
 
     def __post_init__(self) -> None:
         if not 0.0 < self.min_height < self.max_height:
-            raise ValueError(
+            raise InputError(
                 f"need 0 < min_height < max_height, got {self.min_height}, {self.max_height}"
             )
         if self.plane_tolerance <= 0.0:
-            raise ValueError(f"plane_tolerance must be positive, got {self.plane_tolerance}")
+            raise InputError(f"plane_tolerance must be positive, got {self.plane_tolerance}")
         if self.ransac_iterations < 1 or self.subsample < 1 or self.min_area < 1:
-            raise ValueError("ransac_iterations, subsample and min_area must be at least 1")
+            raise InputError("ransac_iterations, subsample and min_area must be at least 1")
         if self.crop_size < 16:
-            raise ValueError(f"crop_size must be at least 16, got {self.crop_size}")
+            raise InputError(f"crop_size must be at least 16, got {self.crop_size}")
 
 
 def fit_plane(
@@ -86,21 +87,21 @@ def fit_plane(
     Returns the unit normal ``n`` and offset ``d`` of ``n . x + d = 0``.
     """
     if len(points) < 3:
-        raise ValueError(f"need at least 3 points to fit a plane, got {len(points)}")
+        raise InputError(f"need at least 3 points to fit a plane, got {len(points)}")
     # All hypotheses at once: one plane through each random triple of points.
     triples = points[rng.integers(0, len(points), size=(iterations, 3))]
     normals = np.cross(triples[:, 1] - triples[:, 0], triples[:, 2] - triples[:, 0])
     norms = np.linalg.norm(normals, axis=1)
     ok = norms > 1e-9
     if not ok.any():
-        raise ValueError("no plane found in the depth image (degenerate points)")
+        raise InputError("no plane found in the depth image (degenerate points)")
     normals = normals[ok] / norms[ok, None]
     offsets = np.einsum("ij,ij->i", normals, triples[ok, 0])
     counts = (np.abs(_times(points, normals.T) - offsets) < tolerance).sum(axis=0)
     k = int(np.argmax(counts))
     best = np.abs(_times(points, normals[k]) - offsets[k]) < tolerance
     if best.sum() < 3:
-        raise ValueError("no plane found in the depth image (is the table in view?)")
+        raise InputError("no plane found in the depth image (is the table in view?)")
     inl = points[best]
     centre = inl.mean(axis=0)
     normal = np.linalg.svd(inl - centre, full_matrices=False)[2][-1]
