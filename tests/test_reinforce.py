@@ -13,21 +13,31 @@ def _log_pi(weights: np.ndarray, state: np.ndarray, action: int) -> float:
     return float(logits[action] - np.log(np.exp(logits - logits.max()).sum()) - logits.max())
 
 
-def test_closed_form_gradient_matches_finite_differences() -> None:
+def test_update_is_the_closed_form_gradient_step_checked_by_finite_differences() -> None:
+    """Eqs. 6–7: λ moves by η Σ_t (R_t − b̄) ∇ log π(k_t | ẑ_{t−1}), with b̄ the mean reward."""
     rng = np.random.default_rng(3)
-    policy = Reinforce(n_states=5, init_scale=0.5, random_state=1)
-    state = rng.dirichlet(np.ones(5))
-    grad = policy.log_policy_gradient(state, action=2)
-    numeric = np.zeros_like(grad)
+    policy = Reinforce(n_states=5, learning_rate=0.5, init_scale=0.5, random_state=1)
+    states = rng.dirichlet(np.ones(5), size=3)
+    nexts = np.eye(5)[[2, 0, 4]]
+    rewards = np.array([1.0, -1.0, 0.5])
+    advantage = rewards - rewards.mean()
+
+    def objective(w: np.ndarray) -> float:
+        rows = zip(advantage, states, nexts, strict=True)
+        return sum(a * _log_pi(w, s, int(n.argmax())) for a, s, n in rows)
+
+    before = policy.weights_.copy()
+    numeric = np.zeros_like(before)
     eps = 1e-6
     for i in range(5):
         for j in range(5):
-            w = policy.weights_.copy()
+            w = before.copy()
             w[i, j] += eps
-            up = _log_pi(w, state, 2)
+            up = objective(w)
             w[i, j] -= 2 * eps
-            numeric[i, j] = (up - _log_pi(w, state, 2)) / (2 * eps)
-    np.testing.assert_allclose(grad, numeric, atol=1e-7)
+            numeric[i, j] = (up - objective(w)) / (2 * eps)
+    policy.update(states, nexts, rewards)
+    np.testing.assert_allclose((policy.weights_ - before) / 0.5, numeric, atol=1e-7)
 
 
 def test_policy_is_a_distribution_for_single_and_batched_states() -> None:

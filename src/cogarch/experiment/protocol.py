@@ -137,15 +137,6 @@ def run_episode(
     return EpisodeLog(episode, actions, truth, decision_ms), obs
 
 
-def load_episode_log(path: str | Path) -> EpisodeLog:
-    """The test episode a run saved in ``DIR/test_episode`` (observations and ground truth)."""
-    meta, arrays = load_directory(path, _EPISODE_LOG)
-    try:
-        return EpisodeLog.from_state(meta, arrays, "")
-    except (KeyError, TypeError, ValueError) as exc:
-        raise ModelFileError(f"{path}: corrupt episode log ({exc})") from exc
-
-
 def _replay(env: TabletopEnv, logs: list[EpisodeLog]) -> dict[str, Any]:
     """Bring the world back to where the logged run left it, by replaying its actions."""
     obs = None

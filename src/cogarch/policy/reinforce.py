@@ -85,13 +85,6 @@ class Reinforce:
         out = _softmax(batch @ self.weights_.T)
         return out.reshape(arr.shape)
 
-    def log_policy_gradient(self, state: np.ndarray, action: int) -> np.ndarray:
-        """``∇_Λ log π(action | state) = (e_action − π(· | state)) stateᵀ`` (Eqs. 4–6)."""
-        state = np.asarray(state, dtype=np.float64)
-        e = np.zeros(self.n_states)
-        e[action] = 1.0
-        return np.outer(e - self.policy(state), state)
-
     def update(self, states: np.ndarray, next_states: np.ndarray, rewards: np.ndarray) -> Reinforce:
         """One REINFORCE step (Eqs. 6–7) on a batch of transitions.
 
