@@ -348,21 +348,22 @@ class Language:
         utterances (:meth:`BHMM.partial_fit`, which initialises only words never heard before
         from P3C) and later calls continue warm (:meth:`BHMM.resample`); otherwise the BHMM is
         re-learnt on every utterance (:meth:`BHMM.fit`). The states are then linked to the
-        concepts with
-        :func:`word_information` of the expected word–category counts ``Σ_j w^w_jv P(k | j)``
-        over all documents learnt. These use the words as spoken, whereas ``N_vk`` counts the
-        words as re-weighted by the previous P4C message (Eq. 11), in which a word the BHMM gave
-        a small weight has few tokens and a badly estimated ``P(k | v)``.
+        concepts with :func:`word_information` of the expected word–category counts
+        ``Σ_j w^w_jv P(k | j)`` over all documents learnt. These use the words as spoken,
+        whereas ``N_vk`` counts the words as re-weighted by the previous P4C message (Eq. 11),
+        in which a word the BHMM gave a small weight has few tokens and a badly estimated
+        ``P(k | v)``.
         """
         bhmm = self._require_bhmm()
         self._record_posteriors(posteriors)
         if not self.sequences_:
             return  # no utterance yet: nothing to learn, the words keep w^{wC} = w^w
-        scores = concept_scores(word_counts, self.threshold)
+        n_words = len(self.vocabulary)
         if not self.online:
-            bhmm.fit(self.sequences_, len(self.vocabulary), scores)
+            bhmm.fit(self.sequences_, n_words, concept_scores(word_counts, self.threshold))
         elif self._staged:
-            bhmm.partial_fit(self.sequences_[self._n_learnt :], len(self.vocabulary), scores)
+            new = self.sequences_[self._n_learnt :]
+            bhmm.partial_fit(new, n_words, concept_scores(word_counts, self.threshold))
             self._n_learnt, self._staged = len(self.sequences_), False
         else:
             bhmm.resample()
