@@ -28,6 +28,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/world_step.py
 	$(BIN)/python benchmarks/language_accuracy.py
 	$(BIN)/python benchmarks/experiment.py
+	$(BIN)/python benchmarks/long_run.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples

@@ -9,7 +9,8 @@ five episodes ending there, as single episodes vary with the machine's load; the
 are printed too. Also prints the run's Table 2 (``understanding.model1``) and generation summary.
 A run takes several minutes.
 
-    python benchmarks/long_run.py [--episodes 100] [--seed 5] [--out DIR] [--json]
+    python benchmarks/long_run.py [--episodes 100] [--seed 5] [--bhmm online|refit] [--out DIR]
+        [--json]
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from cogarch.agent_config import AgentConfig
 from cogarch.experiment.protocol import Experiment, ExperimentConfig
 
 TARGET_RATIO = 1.5
@@ -71,13 +73,20 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=5)
     parser.add_argument("--out", type=Path, default=None, help="run directory (default: temp)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument(
+        "--bhmm",
+        choices=("online", "refit"),
+        default="online",
+        help="learn the BHMM online (language.online = true) or refit it on every sentence",
+    )
     args = parser.parse_args()
+    agent = AgentConfig().with_changes({"language": {"online": args.bhmm == "online"}})
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp) / "run"
         start = time.perf_counter()
-        config = ExperimentConfig(seed=args.seed, episodes=args.episodes)
+        config = ExperimentConfig(seed=args.seed, episodes=args.episodes, agent=agent)
         results = Experiment(out, config).run()
-        found = figures(results, time.perf_counter() - start)
+        found = {"bhmm": args.bhmm, **figures(results, time.perf_counter() - start)}
     if args.json:
         print(json.dumps(found))
         return

@@ -137,6 +137,7 @@ class IntegratedModel:
                 delta=lang.delta,
                 n_iter=lang.n_iter,
                 n_type_moves=lang.n_type_moves,
+                n_rejuvenate=lang.n_rejuvenate,
                 concepts=with_words,
                 random_state=rng,
             )
@@ -148,6 +149,7 @@ class IntegratedModel:
             epsilon=lang.epsilon,
             link_threshold=lang.link_threshold,
             modality=lang.word_modality,
+            online=lang.online,
         )
 
     # ------------------------------------------------------------------ learning
@@ -234,11 +236,11 @@ class IntegratedModel:
 
         Modalities the episode lacks are left out (recognition from the others)."""
         self._check_fitted()
+        seen = [m for m in self.config.sensor_modalities() if m in episode.observations]
+        data = {m: episode.observations[m] for m in seen}
         words = self._words(episode, learn=False)
-        data = {m: episode.observations[m] for m in self.config.sensor_modalities()
-                if m in episode.observations}  # fmt: skip
-        if self.config.word_modality is not None:
-            data[self.config.word_modality] = words
+        if words is not None:
+            data[str(self.config.word_modality)] = words
         return self.concepts_.transform(data, self._couplings())
 
     def learnt_posteriors(self) -> dict[str, np.ndarray]:
@@ -363,8 +365,7 @@ class IntegratedModel:
         }
         arrays = {}
         for i, episode in enumerate(self.episodes_):
-            for key, value in episode.to_state()[1].items():
-                arrays[f"episode{i}_{key}"] = value
+            arrays.update(episode.to_state(f"episode{i}_")[1])
         children = {
             "concepts": self.concepts_.save,
             "language": self.language_.save,
@@ -383,14 +384,7 @@ class IntegratedModel:
             model._rng = generator_from_state(meta["rng"])
             model.category_names_ = {c: tuple(n) for c, n in meta["category_names"].items()}
             model.episodes_ = [
-                Episode.from_state(
-                    state,
-                    {
-                        k[len(f"episode{i}_") :]: v
-                        for k, v in arrays.items()
-                        if k.startswith(f"episode{i}_")
-                    },
-                )  # fmt: skip
+                Episode.from_state(state, arrays, f"episode{i}_")
                 for i, state in enumerate(meta["episodes"])
             ]
         except (KeyError, TypeError, ValueError) as exc:

@@ -112,6 +112,10 @@ class LanguageConfig:
     the concept) or ``"word"`` (the emission probability of the concept's states).
     ``retain_word_mass`` keeps the share of a sentence's ω that the weights retain instead of
     normalising each weighted row back to ω (:class:`cogarch.concepts.ConceptSpec`).
+    ``online`` learns the BHMM by the paper's online rule (earlier sentences keep their states,
+    ``n_rejuvenate`` of them are resampled per sweep; :meth:`cogarch.language.BHMM.partial_fit`)
+    instead of re-learning it on every sentence heard at every round; see docs/tuning.md for
+    the measured cost and quality of both.
     """
 
     enabled: bool = True
@@ -126,6 +130,8 @@ class LanguageConfig:
     epsilon: float = bounded(0.01, low=0.0, strict=True)
     link_threshold: float = bounded(0.5, low=0.0, high=1.0)
     retain_word_mass: bool = False
+    online: bool = False
+    n_rejuvenate: int = bounded(50, low=0)
 
     def __post_init__(self) -> None:
         check(self)

@@ -83,11 +83,11 @@ class Episode:
             np.concatenate([e.reward for e in episodes]) if all(with_reward) else None,
         )
 
-    def to_state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
-        """JSON part and arrays part, for checkpoints."""
-        arrays = {f"obs_{m}": block for m, block in self.observations.items()}
+    def to_state(self, prefix: str = "") -> tuple[dict[str, Any], dict[str, np.ndarray]]:
+        """JSON part and arrays part (names starting with ``prefix``), for checkpoints."""
+        arrays = {f"{prefix}obs_{m}": block for m, block in self.observations.items()}
         if self.reward is not None:
-            arrays["reward"] = self.reward
+            arrays[f"{prefix}reward"] = self.reward
         meta = {
             "utterances": [list(u) for u in self.utterances],
             "modalities": list(self.modalities),
@@ -95,7 +95,9 @@ class Episode:
         return meta, arrays
 
     @classmethod
-    def from_state(cls, meta: dict[str, Any], arrays: Mapping[str, np.ndarray]) -> Episode:
+    def from_state(
+        cls, meta: dict[str, Any], arrays: Mapping[str, np.ndarray], prefix: str = ""
+    ) -> Episode:
         """Inverse of :meth:`to_state`."""
-        observations = {m: arrays[f"obs_{m}"] for m in meta["modalities"]}
-        return cls(observations, meta["utterances"], arrays.get("reward"))
+        observations = {m: arrays[f"{prefix}obs_{m}"] for m in meta["modalities"]}
+        return cls(observations, meta["utterances"], arrays.get(f"{prefix}reward"))

@@ -76,17 +76,15 @@ class EpisodeLog:
     decision_ms: list[float]
 
     def to_state(self, prefix: str) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
-        meta, arrays = self.episode.to_state()
+        meta, arrays = self.episode.to_state(prefix)
         meta = {**meta, "truth": self.truth, "decision_ms": self.decision_ms}
-        arrays = {f"{prefix}{k}": v for k, v in arrays.items()}
         arrays[f"{prefix}actions"] = np.asarray(self.actions, dtype=np.int64).reshape(-1, 2)
         return meta, arrays
 
     @classmethod
     def from_state(cls, meta: dict[str, Any], arrays: dict[str, np.ndarray], prefix: str):
-        own = {k[len(prefix) :]: v for k, v in arrays.items() if k.startswith(prefix)}
-        episode = Episode.from_state(meta, own)
-        actions = [tuple(int(v) for v in a) for a in own["actions"]]
+        episode = Episode.from_state(meta, arrays, prefix)
+        actions = [tuple(int(v) for v in a) for a in arrays[f"{prefix}actions"]]
         truth = {c: list(v) for c, v in meta["truth"].items()}
         return cls(episode, actions, truth, list(meta["decision_ms"]))
 
