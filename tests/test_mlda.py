@@ -175,6 +175,11 @@ def test_log_likelihood_is_the_collapsed_log_joint() -> None:
     np.testing.assert_allclose(
         model.log_likelihood_[-1], log_joint_by_hand(model, model.assignments_()[1]), rtol=1e-10
     )
+    # Online, the frozen documents' terms are computed once per call: still the whole joint.
+    model.partial_fit(planted_corpus(1).X)
+    np.testing.assert_allclose(
+        model.log_likelihood_[-1], log_joint_by_hand(model, model.assignments_()[1]), rtol=1e-10
+    )
 
 
 @pytest.mark.parametrize("with_prior", [False, True])

@@ -151,17 +151,43 @@ def accumulate_counts(
 
 
 @njit(cache=True)
+def accumulate_doc_terms(
+    n_dk: np.ndarray, alpha: float, start: int, stop: int, total: float
+) -> float:
+    """``total`` plus the document terms ``lnΓ(Kα) − lnΓ(N_j + Kα) + Σ_k (lnΓ(N_jk + α) −
+    lnΓ(α))`` of documents ``start ≤ j < stop``, added one document after the other."""
+    n_k = n_dk.shape[1]
+    lg_a = math.lgamma(alpha)
+    for d in range(start, stop):
+        n_d = 0
+        for k in range(n_k):
+            c = n_dk[d, k]
+            if c > 0:
+                total += math.lgamma(c + alpha) - lg_a
+                n_d += c
+        total += math.lgamma(n_k * alpha) - math.lgamma(n_d + n_k * alpha)
+    return total
+
+
+@njit(cache=True)
 def log_joint(
     n_dk: np.ndarray,
     n_wk: np.ndarray,
     offsets: np.ndarray,
     beta: np.ndarray,
     alpha: float,
+    first_doc: int,
+    frozen: float,
 ) -> float:
     """Collapsed log joint ``log p(W, Z | α, β)`` (Dirichlet–multinomial, Griffiths & Steyvers).
 
     ``Σ_m Σ_k [lnΓ(W_m β_m) − lnΓ(N_mk + W_m β_m) + Σ_w (lnΓ(N_mkw + β_m) − lnΓ(β_m))]
     + Σ_j [lnΓ(Kα) − lnΓ(N_j + Kα) + Σ_k (lnΓ(N_jk + α) − lnΓ(α))]``
+
+    The documents before ``first_doc`` are frozen while an online call samples the others, so
+    their terms are computed once per call and passed as ``frozen``
+    (:func:`accumulate_doc_terms`); the cost of a sweep's log joint then does not grow with the
+    documents learnt before.
     """
     n_k = n_dk.shape[1]
     total = 0.0
@@ -177,13 +203,4 @@ def log_joint(
                     total += math.lgamma(c + b) - lg_b
                     n_mk += c
             total += math.lgamma(width * b) - math.lgamma(n_mk + width * b)
-    lg_a = math.lgamma(alpha)
-    for d in range(n_dk.shape[0]):
-        n_d = 0
-        for k in range(n_k):
-            c = n_dk[d, k]
-            if c > 0:
-                total += math.lgamma(c + alpha) - lg_a
-                n_d += c
-        total += math.lgamma(n_k * alpha) - math.lgamma(n_d + n_k * alpha)
-    return total
+    return accumulate_doc_terms(n_dk, alpha, first_doc, n_dk.shape[0], total) + frozen

@@ -18,7 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint
+from cogarch.concepts._kernels import (
+    accumulate_counts,
+    accumulate_doc_terms,
+    gibbs_sweeps,
+    log_joint,
+)
 from cogarch.concepts.base import SamplerSettings, register_concept_model
 from cogarch.concepts.tokens import Tokens, check_histograms, scale_counts, tokenize
 from cogarch.errors import InputError, ModelFileError, NotFittedError
@@ -285,6 +290,8 @@ class MLDA:
     def _sweep(self, n_sweeps: int) -> None:
         """Run the kernel over the active tokens, recording ``log p(W, Z)`` after each sweep."""
         t = self._tokens
+        alpha, first = float(self.alpha), int(self._first_active_doc)
+        frozen = accumulate_doc_terms(self._n_dk, alpha, 0, first, 0.0)
         for _ in range(n_sweeps):
             gibbs_sweeps(
                 t.doc, t.feat, t.mod, self._z, self._first_active_token, t.size,
@@ -293,7 +300,7 @@ class MLDA:
                 1, _NO_ACC,
             )  # fmt: skip
             self.log_likelihood_.append(
-                log_joint(self._n_dk, self._n_wk, self.offsets_, self.beta_, float(self.alpha))
+                log_joint(self._n_dk, self._n_wk, self.offsets_, self.beta_, alpha, first, frozen)
             )
 
     def _check_fitted(self) -> None:
