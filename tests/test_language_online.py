@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
+from cogarch.errors import InputError
 from cogarch.language import BHMM, Language, Vocabulary, concept_scores, word_information
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, type_moves
 from cogarch.language.bhmm import flatten
@@ -293,3 +294,34 @@ def test_language_save_load_mid_stream_continues_identically(tmp_path, grammar) 
     assert loaded.log_likelihood_ == language.log_likelihood_
     for concept in language.concepts:
         np.testing.assert_array_equal(loaded.word_weights(concept), language.word_weights(concept))
+
+
+def test_the_first_refit_episodes_refit_then_the_online_rule_takes_over(grammar) -> None:
+    """o-LDA's batch initialisation: episodes 1–2 re-learn everything in every round, exactly
+    as the refit module does; from episode 3 only the new sentences are swept."""
+    steps, vocabulary, _ = grammar
+
+    def language(**kwargs) -> Language:
+        bhmm = BHMM(n_iter=10, n_rejuvenate=0, random_state=0)
+        return Language(vocabulary, bhmm=bhmm, **kwargs)
+
+    batch, refit = language(refit_episodes=2), language(online=False)
+    batch_model, refit_model = mmlda(), mmlda()
+    learn_episodes(batch, batch_model, steps, [0, 1])
+    learn_episodes(refit, refit_model, steps, [0, 1])
+    assert batch.log_likelihood_ == refit.log_likelihood_
+    for concept in batch.concepts:
+        np.testing.assert_array_equal(batch.word_weights(concept), refit.word_weights(concept))
+    first = np.concatenate(batch.bhmm.state_sequences_)
+    learn_episodes(batch, batch_model, steps, [2])
+    n_new = sum(len(s) for s in batch.sequences_[60:])
+    assert batch.bhmm.tokens_swept_ == 10 * n_new  # online now: the new sentences only
+    later = np.concatenate(batch.bhmm.state_sequences_)[: first.size]
+    pairs = set(zip(first.tolist(), later.tolist(), strict=True))
+    assert len(pairs) == len({a for a, _ in pairs}) == len({b for _, b in pairs})
+
+
+def test_refit_episodes_must_be_a_count(grammar) -> None:
+    _, vocabulary, _ = grammar
+    with pytest.raises(InputError, match="refit_episodes must be >= 0"):
+        Language(vocabulary, bhmm=BHMM(), refit_episodes=-1)

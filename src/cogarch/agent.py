@@ -150,6 +150,7 @@ class IntegratedModel:
             link_threshold=lang.link_threshold,
             modality=lang.word_modality,
             online=lang.online,
+            refit_episodes=lang.refit_episodes,
         )
 
     # ------------------------------------------------------------------ learning

@@ -114,8 +114,9 @@ class LanguageConfig:
     normalising each weighted row back to ω (:class:`cogarch.concepts.ConceptSpec`).
     ``online`` learns the BHMM by the paper's online rule (earlier sentences keep their states,
     ``n_rejuvenate`` of them are resampled per sweep; :meth:`cogarch.language.BHMM.partial_fit`)
-    instead of re-learning it on every sentence heard at every round; see docs/tuning.md for
-    the measured cost and quality of both.
+    instead of re-learning it on every sentence heard at every round; with ``online``, the
+    first ``refit_episodes`` episodes are still re-learnt (o-LDA's batch initialisation,
+    :class:`cogarch.language.Language`). docs/tuning.md measures the cost and quality of each.
     """
 
     enabled: bool = True
@@ -132,6 +133,7 @@ class LanguageConfig:
     retain_word_mass: bool = False
     online: bool = False
     n_rejuvenate: int = bounded(50, low=0)
+    refit_episodes: int = bounded(5, low=0)
 
     def __post_init__(self) -> None:
         check(self)

@@ -259,6 +259,13 @@ class Language:
     online:
         Learn the BHMM online (:meth:`fit_bhmm`: the earlier utterances keep their states); False
         re-learns it from scratch on every utterance in every round.
+    refit_episodes:
+        With ``online``, the first ``refit_episodes`` learning calls still re-learn the BHMM
+        from scratch in every round; the online rule takes over after them. This is the batch
+        initialisation of o-LDA (Canini, Shi & Griffiths 2009, "Online inference of topics with
+        latent Dirichlet allocation"): an online sampler's early assignments are made while the
+        concepts are still poor and are never revisited, and a few episodes of sentences cost
+        little to re-learn. docs/tuning.md measures it.
 
     Attributes: ``sequences_`` (every utterance learnt, as word ids), ``bags_`` (the bag of
     words of every document learnt), ``posteriors_`` (per concept, the latest category
@@ -277,6 +284,7 @@ class Language:
         link_threshold: float = 0.5,
         modality: str = "words",
         online: bool = True,
+        refit_episodes: int = 0,
     ) -> None:
         if len(vocabulary) == 0:
             raise InputError("the vocabulary is empty")
@@ -288,6 +296,12 @@ class Language:
         self.link_threshold = link_threshold
         self.modality = modality
         self.online = online
+        if isinstance(refit_episodes, bool) or not isinstance(refit_episodes, int | np.integer):
+            raise InputError(f"refit_episodes must be an integer, got {refit_episodes!r}")
+        if refit_episodes < 0:
+            raise InputError(f"refit_episodes must be >= 0, got {refit_episodes}")
+        self.refit_episodes = int(refit_episodes)
+        self._n_episodes = 0  # learning calls so far (the refit_episodes first ones refit)
         self.sequences_: list[np.ndarray] = []
         self._n_learnt = 0  # utterances given to the BHMM (online)
         self._staged = False  # an episode is staged: the next fit_bhmm adds its utterances
@@ -336,6 +350,7 @@ class Language:
         self.sequences_.extend(sequences)
         self.bags_ = np.vstack([self.bags_, bags])
         self._staged = True
+        self._n_episodes += 1
         return bags
 
     # ------------------------------------------------------------------ messages
@@ -359,8 +374,9 @@ class Language:
         if not self.sequences_:
             return  # no utterance yet: nothing to learn, the words keep w^{wC} = w^w
         n_words = len(self.vocabulary)
-        if not self.online:
+        if not self.online or self._n_episodes <= self.refit_episodes:
             bhmm.fit(self.sequences_, n_words, concept_scores(word_counts, self.threshold))
+            self._n_learnt, self._staged = len(self.sequences_), False
         elif self._staged:
             new = self.sequences_[self._n_learnt :]
             bhmm.partial_fit(new, n_words, concept_scores(word_counts, self.threshold))
@@ -430,7 +446,9 @@ class Language:
                 "link_threshold": float(self.link_threshold),
                 "modality": self.modality,
                 "online": bool(self.online),
+                "refit_episodes": self.refit_episodes,
             },
+            "n_episodes": self._n_episodes,
             "n_learnt": self._n_learnt,
             "staged": self._staged,
             "bhmm_params": None if self.bhmm is None else self.bhmm.get_params(),
@@ -477,6 +495,7 @@ class Language:
             if not 0 <= n_learnt <= len(language.sequences_):
                 raise ValueError(f"n_learnt={n_learnt} for {len(language.sequences_)} utterances")
             language._n_learnt, language._staged = n_learnt, bool(meta.get("staged", False))
+            language._n_episodes = int(meta["n_episodes"])
         except (KeyError, TypeError, IndexError, ValueError) as exc:
             raise ModelFileError(f"{path}: corrupt language module ({exc})") from exc
         return language
