@@ -131,7 +131,7 @@ class LanguageConfig:
     epsilon: float = bounded(0.01, low=0.0, strict=True)
     link_threshold: float = bounded(0.5, low=0.0, high=1.0)
     retain_word_mass: bool = False
-    online: bool = False
+    online: bool = True
     n_rejuvenate: int = bounded(50, low=0)
     refit_episodes: int = bounded(5, low=0)
 
