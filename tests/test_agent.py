@@ -579,3 +579,13 @@ def test_a_bad_config_file_is_a_config_error_naming_the_file_and_the_key(tmp_pat
         AgentConfig.load(path)
     message = str(info.value)
     assert message.startswith(f"{path}: {key}: "), message
+
+
+def test_overrides_merge_into_the_concepts_key_by_key():
+    config = AgentConfig().with_changes(
+        {"concepts": {"object": {"n_categories": 5, "modalities": {"touch": 50.0}}}}
+    )
+    assert config.concepts["object"].n_categories == 5
+    assert config.concepts["object"].modalities == {"vision": 100.0, "words": 50.0, "touch": 50.0}
+    assert set(config.concepts) == {"object", "motion", "reward"}
+    assert config.concepts["motion"] == AgentConfig().concepts["motion"]

@@ -255,14 +255,17 @@ class AgentConfig:
             ) from None
 
     def with_changes(self, overrides: dict[str, Any]) -> AgentConfig:
-        """A copy with ``overrides`` merged in (nested tables merge key by key)."""
+        """A copy with ``overrides`` merged in: nested tables merge key by key, so
+        ``{"concepts": {"object": {"modalities": {"touch": 50.0}}}}`` adds a modality to the
+        object concept and keeps everything else (a whole configuration file, as ``cogarch
+        learn`` reads, declares the concepts instead)."""
         return AgentConfig.from_dict(_merge(self.to_dict(), overrides))
 
 
 def _merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
     out = dict(base)
     for key, value in overrides.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict) and key != "concepts":
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
             out[key] = _merge(out[key], value)
         else:
             out[key] = value
