@@ -18,11 +18,8 @@ import base64
 import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import cache
 from pathlib import Path
 from typing import Any, Final
-
-import jinja2
 
 from cogarch.experiment.figures import MODEL_LABELS, MODELS, Results, draw_all
 from cogarch.experiment.paper_numbers import (
@@ -38,6 +35,7 @@ from cogarch.experiment.paper_numbers import (
 )
 from cogarch.names import CONCEPTS
 from cogarch.persistence import write_atomically
+from cogarch.templates import template
 
 REPORT_NAME: Final = "report.html"
 FIGURES_DIR: Final = "figures"
@@ -313,18 +311,6 @@ def _fig12(results: Results) -> Table | None:
 # --- page ---------------------------------------------------------------------------------------
 
 
-@cache
-def _template() -> jinja2.Template:
-    """The page template, loaded once from the package, with autoescaping on."""
-    environment = jinja2.Environment(
-        loader=jinja2.PackageLoader("cogarch.experiment", "templates"),
-        autoescape=True,
-        undefined=jinja2.StrictUndefined,
-        keep_trailing_newline=True,
-    )
-    return environment.get_template(TEMPLATE)
-
-
 def _data_uri(path: Path) -> str:
     """A PNG file as a base64 data URI."""
     return "data:image/png;base64," + base64.b64encode(Path(path).read_bytes()).decode("ascii")
@@ -333,7 +319,7 @@ def _data_uri(path: Path) -> str:
 def render_html(results: Results, figures: Mapping[str, Path]) -> str:
     """The report page for ``results``, embedding the PNGs of ``figures`` (key → path)."""
     generation = results.get("generation")
-    return _template().render(
+    return template("cogarch.experiment", TEMPLATE).render(
         seed=results.get("seed"),
         figures={key: _data_uri(path) for key, path in figures.items()},
         trends=TRENDS,
