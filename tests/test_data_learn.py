@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from cogarch.agent import AgentConfig, IntegratedModel
-from cogarch.data import bridge, read_dataset, write_dataset
+from cogarch.data import read_dataset, write_dataset
 from cogarch.data.learn import learn
 from cogarch.data.predict import predict, to_csv, to_json
 from cogarch.data.report import render_report
@@ -89,9 +89,15 @@ def test_learn_another_seed(tmp_path: Path) -> None:
 
 
 def test_learn_reads_the_agent_file(tmp_path: Path) -> None:
-    config = bridge.load_config(EXAMPLE / "agent.toml")
-    assert bridge.sensor_modalities(config) == ["vision", "motion", "reward"]
-    assert bridge.concept_sizes(config) == {"object": 4, "motion": 4, "reward": 3, "top": 24}
+    config = AgentConfig.load(EXAMPLE / "agent.toml")
+    assert config.sensor_modalities() == ["vision", "motion", "reward"]
+    sizes = {name: c.n_categories for name, c in config.concepts.items()}
+    assert {**sizes, "top": config.top.n_categories} == {
+        "object": 4,
+        "motion": 4,
+        "reward": 3,
+        "top": 24,
+    }
 
 
 def test_learn_without_episodes_or_labels_is_one_batch(tmp_path: Path) -> None:
@@ -121,15 +127,15 @@ def test_bad_data_leaves_no_run(tmp_path: Path) -> None:
 
 def test_a_failure_mid_learn_leaves_no_run(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
     calls = []
-    learn_rows = bridge.learn_rows
+    learn_episode = IntegratedModel.learn_episode
 
-    def failing(*args: object) -> None:
+    def failing(*args: object) -> IntegratedModel:
         calls.append(1)
         if len(calls) == 2:
             raise RuntimeError("killed mid-learn")
-        learn_rows(*args)
+        return learn_episode(*args)
 
-    monkeypatch.setattr(bridge, "learn_rows", failing)
+    monkeypatch.setattr(IntegratedModel, "learn_episode", failing)
     with pytest.raises(RuntimeError, match="killed mid-learn"):
         learn(EXAMPLE, TINY, tmp_path / "run")
     assert len(calls) == 2 and _siblings(tmp_path) == []

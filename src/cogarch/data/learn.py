@@ -18,18 +18,20 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.data import bridge
+from cogarch.agent import IntegratedModel
+from cogarch.agent_config import AgentConfig
 from cogarch.data.atomic import fresh_directory
 from cogarch.data.dataset import UTTERANCES, Dataset, read_dataset
 from cogarch.data.report import render_report
 from cogarch.data.words import tokenized, vocabulary
 from cogarch.errors import DataError, InputError
+from cogarch.experience import Episode
 from cogarch.matching import matched_accuracy, matching
-from cogarch.results_schema import validate_results
+from cogarch.names import TOP
+from cogarch.results_schema import RESULTS_VERSION, validate_results
 
-__all__ = ["RESULTS_VERSION", "Progress", "concept_accuracy", "learn"]
+__all__ = ["Progress", "concept_accuracy", "learn"]
 
-RESULTS_VERSION = 1
 #: ``progress(event, **details)``: ``episode`` (index, total) before each episode is learnt,
 #: ``phase`` (name) for reading, evaluating and writing.
 Progress = Callable[..., None]
@@ -59,6 +61,15 @@ def concept_accuracy(
         names[concept] = matching(truth, predicted, sorted(set(truth)), k)
         accuracy[concept] = matched_accuracy(truth, predicted, names[concept])
     return accuracy, names
+
+
+def _agent_config(config: AgentConfig | Mapping[str, Any] | str | os.PathLike[str]) -> AgentConfig:
+    """An agent configuration from itself, a mapping, or a TOML / JSON file."""
+    if isinstance(config, AgentConfig):
+        return config
+    if isinstance(config, Mapping):
+        return AgentConfig.from_dict(dict(config))
+    return AgentConfig.load(config)
 
 
 def _utterances(dataset: Dataset, root: Path, words: str | None) -> list[tuple[str, ...]] | None:
@@ -91,30 +102,32 @@ def learn(
     """
     start = time.perf_counter()
     report = progress or _silent
-    agent = bridge.load_config(config)
-    sizes = bridge.concept_sizes(agent)
+    agent = _agent_config(config)
+    sizes = {name: c.n_categories for name, c in agent.concepts.items()}
+    sizes[TOP] = agent.top.n_categories
     root = Path(data_dir)
     with fresh_directory(out_dir, InputError) as tmp:
         report("phase", name="reading the dataset")
-        dataset = read_dataset(root, bridge.sensor_modalities(agent), list(sizes))
-        utterances = _utterances(dataset, root, bridge.word_modality(agent))
+        dataset = read_dataset(root, agent.sensor_modalities(), list(sizes))
+        utterances = _utterances(dataset, root, agent.word_modality)
         words = vocabulary(utterances or [])
-        if bridge.word_modality(agent) is not None and not words:
+        if agent.word_modality is not None and not words:
             raise DataError(f"{root / UTTERANCES}: no utterance at all; the concepts read words")
-        model = bridge.new_model(words, agent, seed)
+        model = IntegratedModel(words, agent, random_state=seed)
         slices = dataset.episode_slices()
         learn_s = []
         for index, rows in enumerate(slices):
             report("episode", index=index, total=len(slices))
             began = time.perf_counter()
             observations = {m: v[rows] for m, v in dataset.observations.items()}
-            bridge.learn_rows(model, observations, None if utterances is None else utterances[rows])
+            heard = [] if utterances is None else utterances[rows]
+            model.learn_episode(Episode(observations, heard))  # no rewards: no policy step
             learn_s.append(time.perf_counter() - began)
         report("phase", name="evaluating")
         results: dict[str, Any] = {
             "version": RESULTS_VERSION,
             "kind": "learn",
-            "config": bridge.config_mapping(agent),
+            "config": agent.to_dict(),
             "data": {
                 "n_rows": dataset.n_rows,
                 "n_episodes": len(slices),
@@ -125,13 +138,13 @@ def learn(
             "n_categories": sizes,
         }
         if dataset.labels is not None:
-            posteriors = bridge.learnt_posteriors(model)
-            accuracy, names = concept_accuracy(dataset.labels, posteriors)
+            accuracy, names = concept_accuracy(dataset.labels, model.learnt_posteriors())
             results["concept_accuracy"], results["category_names"] = accuracy, names
-            bridge.name_categories(model, names)
-        results["log_likelihood"] = bridge.log_likelihood(model)
+            for concept, labels in names.items():
+                model.name_categories(concept, labels)
+        results["log_likelihood"] = model.log_likelihood_
         report("phase", name="writing the run")
-        bridge.save_model(model, tmp / "model")
+        model.save(tmp / "model")
         results["timing"] = {
             "total_s": time.perf_counter() - start,
             "learn_s_per_episode": learn_s,

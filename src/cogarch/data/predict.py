@@ -17,10 +17,11 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from cogarch.data import bridge
+from cogarch.agent import IntegratedModel
 from cogarch.data.dataset import UTTERANCES, modality_files, read_dataset
 from cogarch.data.words import known_words, tokenized
 from cogarch.errors import DataError, ModelFileError
+from cogarch.experience import Episode
 
 __all__ = ["predict", "to_csv", "to_json"]
 
@@ -33,11 +34,11 @@ def predict(run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str]) -
     run, root = Path(run_dir), Path(data_dir)
     if not (run / "model").is_dir():
         raise ModelFileError(f"{run}: not a run directory (no model/ in it)")
-    model = bridge.load_model(run / "model")
-    config = bridge.model_config(model)
-    dims = bridge.modality_dims(model)
+    model = IntegratedModel.load(run / "model")
+    config = model.config
+    dims = {m: int(v.shape[1]) for m, v in model.episodes_[0].observations.items()}
     present = modality_files(root)
-    observed = [m for m in bridge.sensor_modalities(config) if m in present]
+    observed = [m for m in config.sensor_modalities() if m in present]
     dataset = read_dataset(root, observed)
     for name, values in dataset.observations.items():
         if values.shape[1] != dims[name]:
@@ -49,15 +50,15 @@ def predict(run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str]) -
     if dataset.utterances is not None:
         where = str(root / UTTERANCES)
         utterances = known_words(
-            tokenized(dataset.utterances, where), bridge.model_words(model), where
+            tokenized(dataset.utterances, where), model.vocabulary.words, where
         )
-    posterior = bridge.categorize(model, dataset.observations, utterances)
-    predicted = bridge.predict_modalities(model, dataset.observations, utterances)
-    names = bridge.category_names(model)
-    values = bridge.value_names(config)
-    words = bridge.word_modality(config)
-    if words is not None:
-        values[words] = bridge.model_words(model)
+    episode = Episode(dict(dataset.observations), [] if utterances is None else list(utterances))
+    posterior = model.categorize(episode)
+    predicted = model.predict_modalities(episode)
+    names = model.category_names_
+    values = dict(config.labels)
+    if config.word_modality is not None:
+        values[config.word_modality] = model.vocabulary.words
     rows = []
     for i in range(dataset.n_rows):
         category = {c: int(np.argmax(p[i])) for c, p in posterior.items()}
