@@ -31,7 +31,7 @@ from cogarch.names import MOTIONS
 
 if TYPE_CHECKING:
     from cogarch.agent import AgentConfig, IntegratedModel
-    from cogarch.experiment.protocol import ExperimentConfig
+    from cogarch.experiment.protocol import Experiment, ExperimentConfig
 
 app = typer.Typer(
     add_completion=False,
@@ -136,14 +136,14 @@ def _agent_config(path: Path | None) -> AgentConfig:
         ) from None
 
 
-def _check_out(out: Path, resume: bool, checkpoint_dir: Path) -> None:
+def _check_out(out: Path, resume: bool, run: Experiment) -> None:
     """Refuse an ``--out`` that cannot become a directory, before the world is built; note a
     ``--resume`` that finds no checkpoint (the run then starts from scratch)."""
     existing = next(p for p in (out, *out.parents) if p.exists())
     if not existing.is_dir():
         where = "is a file" if existing == out else f"is below the file {existing}"
         raise InputError(f"--out {out} {where}; give a directory")
-    if resume and not any(p.is_dir() for p in checkpoint_dir.glob("episode_*")):
+    if resume and not run.checkpoints():
         _note(f"no checkpoint in {out} to resume from; starting from scratch")
 
 
@@ -177,7 +177,7 @@ def experiment(
 
     config = ExperimentConfig(seed=seed, episodes=episodes, steps=steps, agent=agent_config)
     run = Experiment(out, config)
-    _check_out(out, resume, run.checkpoint_dir)
+    _check_out(out, resume, run)
     with RichProgress(episodes, steps) as progress:
         results = run.run(resume=resume, progress=progress)
     acc = results["concept_accuracy"]

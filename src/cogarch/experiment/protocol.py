@@ -170,10 +170,14 @@ class Experiment:
         path = self.checkpoint_dir / f"episode_{len(logs):03d}"
         save_directory(path, _CHECKPOINT, meta, arrays, {"model": model.save})
 
-    def _latest_checkpoint(self) -> tuple[IntegratedModel, list[EpisodeLog], list] | None:
+    def checkpoints(self) -> list[Path]:
+        """The per-episode checkpoints written so far, oldest first."""
         if not self.checkpoint_dir.is_dir():
-            return None
-        done = sorted(p for p in self.checkpoint_dir.glob("episode_*") if p.is_dir())
+            return []
+        return sorted(p for p in self.checkpoint_dir.glob("episode_*") if p.is_dir())
+
+    def _latest_checkpoint(self) -> tuple[IntegratedModel, list[EpisodeLog], list] | None:
+        done = self.checkpoints()
         if not done:
             return None
         meta, arrays = load_directory(done[-1], _CHECKPOINT)
