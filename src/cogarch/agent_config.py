@@ -244,10 +244,15 @@ class AgentConfig:
         return from_mapping(cls, data)
 
     @classmethod
-    def load(cls, path: str | Path) -> AgentConfig:
-        """Load a ``.toml`` or ``.json`` file; errors name the file and the key."""
+    def load(cls, path: str | Path, base: AgentConfig | None = None) -> AgentConfig:
+        """Load a ``.toml`` or ``.json`` file; errors name the file and the key.
+
+        With ``base``, the file holds overrides of it (:meth:`with_changes`) instead of a whole
+        configuration.
+        """
         try:
-            return cls.from_dict(load_mapping(path))
+            data = load_mapping(path)
+            return cls.from_dict(data) if base is None else base.with_changes(data)
         except ConfigError as exc:
             message = str(exc)
             raise ConfigError(

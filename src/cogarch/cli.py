@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Annotated, TextIO
 import typer
 from typer.exceptions import TyperException
 
-from cogarch.errors import CogarchError, CogarchWarning, ConfigError, InputError, ModelFileError
+from cogarch.errors import CogarchError, CogarchWarning, InputError, ModelFileError
 from cogarch.names import MOTIONS
 
 if TYPE_CHECKING:
@@ -123,17 +123,8 @@ def _agent_config(path: Path | None) -> AgentConfig:
     """The ``--agent`` file (TOML or JSON): overrides of the default
     :class:`~cogarch.agent_config.AgentConfig`, nested tables merged key by key."""
     from cogarch.agent import AgentConfig
-    from cogarch.config import load_mapping
 
-    if path is None:
-        return AgentConfig()
-    try:
-        return AgentConfig().with_changes(load_mapping(path))
-    except ConfigError as exc:
-        message = str(exc)
-        raise ConfigError(
-            message if message.startswith(str(path)) else f"{path}: {message}"
-        ) from None
+    return AgentConfig() if path is None else AgentConfig.load(path, base=AgentConfig())
 
 
 def _check_out(out: Path, resume: bool, run: Experiment) -> None:
