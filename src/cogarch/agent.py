@@ -249,13 +249,17 @@ class IntegratedModel:
         self._check_fitted()
         return self.concepts_.posteriors()
 
-    def predict_modalities(self, episode: Episode) -> dict[str, np.ndarray]:
+    def predict_modalities(
+        self, episode: Episode, posterior: Mapping[str, np.ndarray] | None = None
+    ) -> dict[str, np.ndarray]:
         """``P(w^m | observed)`` of every modality of the concepts, for each step of ``episode``.
 
-        A modality read by several concepts (the words) is predicted by the mean of their
-        predictions.
+        ``posterior`` is :meth:`categorize`'s result for ``episode`` when the caller has it
+        already (recognition is not repeated, and the predictions agree with it). A modality
+        read by several concepts (the words) is predicted by the mean of their predictions.
         """
-        posterior = self.categorize(episode)
+        if posterior is None:
+            posterior = self.categorize(episode)
         sums: dict[str, list[np.ndarray]] = {}
         for concept, spec in self.concepts_.concept_specs_.items():
             for modality in spec.modalities:

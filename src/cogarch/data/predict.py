@@ -54,7 +54,7 @@ def predict(run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str]) -
         )
     episode = Episode(dict(dataset.observations), [] if utterances is None else list(utterances))
     posterior = model.categorize(episode)
-    predicted = model.predict_modalities(episode)
+    predicted = model.predict_modalities(episode, posterior)
     names = model.category_names_
     values = dict(config.labels)
     if config.word_modality is not None:
