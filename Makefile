@@ -10,7 +10,7 @@ OUT ?= runs/default
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[ja,test]'
+	$(BIN)/python -m pip install --quiet -e '.[ja,test,sweep]'
 	rm -f $(VENV)/.installed-*
 	touch $@
 
@@ -23,12 +23,13 @@ experiment: $(STAMP)
 	$(BIN)/cogarch experiment --out $(OUT)
 
 bench: $(STAMP)
-	$(BIN)/python -m pip install --quiet -e '.[ja,test,bench]'
+	$(BIN)/python -m pip install --quiet -e '.[ja,test,sweep,bench]'
 	$(BIN)/python benchmarks/mlda_throughput.py
 	$(BIN)/python benchmarks/world_step.py
 	$(BIN)/python benchmarks/language_accuracy.py
 	$(BIN)/python benchmarks/experiment.py
 	$(BIN)/python benchmarks/long_run.py
+	$(BIN)/python benchmarks/sweep.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from cogarch.config import bounded, check, from_mapping, load_mapping, to_mapping
+from cogarch.config import bounded, check, from_mapping, load_mapping, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
 from cogarch.names import MOTIONS, REWARD_SIGNS, TOP
 
@@ -264,14 +264,4 @@ class AgentConfig:
         ``{"concepts": {"object": {"modalities": {"touch": 50.0}}}}`` adds a modality to the
         object concept and keeps everything else (a whole configuration file, as ``cogarch
         learn`` reads, declares the concepts instead)."""
-        return AgentConfig.from_dict(_merge(self.to_dict(), overrides))
-
-
-def _merge(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
-    out = dict(base)
-    for key, value in overrides.items():
-        if isinstance(value, dict) and isinstance(out.get(key), dict):
-            out[key] = _merge(out[key], value)
-        else:
-            out[key] = value
-    return out
+        return AgentConfig.from_dict(merge_mapping(self.to_dict(), overrides))

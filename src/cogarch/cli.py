@@ -3,6 +3,9 @@
 - ``cogarch experiment --out DIR [--seed N] [--episodes 10] [--steps 50] [--resume]``
 - ``cogarch understand DIR "sentence"`` → one JSON object on stdout
 - ``cogarch describe DIR --object ID --motion NAME`` → the robot's sentence
+- ``cogarch sweep --out DIR --seeds 100-109 [--grid FILE] [--agent FILE] [--address ADDR]
+  [--workers N] [--resume]`` → ``DIR/runs/<condition>/<seed>/``, ``sweep.json``, ``sweep.html``
+- ``cogarch sweep-report DIR`` rebuilds ``sweep.json`` and ``sweep.html`` from the runs
 - ``cogarch --version``; ``python -m cogarch`` is the same command.
 
 Errors a user can cause (a :class:`~cogarch.errors.CogarchError`, or a usage error of the
@@ -263,6 +266,82 @@ def predict(
         raise InputError(f"--format must be csv or json, got {output_format!r}")
     rows = predict_rows(run_dir, data)
     (to_csv if output_format == "csv" else to_json)(rows, sys.stdout)
+
+
+@app.command()
+def sweep(
+    out: Annotated[Path, typer.Option(help="sweep directory (runs, sweep.json, sweep.html)")],
+    seeds: Annotated[str, typer.Option(help="seeds, e.g. 100-109 or 0,2,5-7")],
+    grid: Annotated[
+        Path | None,
+        typer.Option(
+            exists=True, dir_okay=False, help="TOML or JSON [conditions.NAME] tables of overrides"
+        ),
+    ] = None,
+    agent: Annotated[
+        Path | None,
+        typer.Option(exists=True, dir_okay=False, help="AgentConfig overrides for every run"),
+    ] = None,
+    episodes: Annotated[int, typer.Option(min=1, help="training episodes of every run")] = 10,
+    steps: Annotated[int, typer.Option(min=2, help="steps per episode of every run")] = 50,
+    address: Annotated[
+        str | None, typer.Option(help="join this Ray cluster instead of starting a local Ray")
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option(min=1, help="runs at once (default: the CPUs Ray has)")
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option(help="skip finished runs and continue killed ones")
+    ] = False,
+) -> None:
+    """Run the experiment for every condition × seed on Ray, and summarise them."""
+    _import_world()
+    from cogarch.experiment.protocol import ExperimentConfig
+    from cogarch.sweep.plan import SweepPlan, load_grid, parse_seeds
+
+    base = ExperimentConfig(episodes=episodes, steps=steps, agent=_agent_config(agent))
+    conditions = None if grid is None else load_grid(grid)
+    plan = SweepPlan.make(parse_seeds(seeds), base, conditions, source=str(grid))
+    from cogarch.sweep.aggregate import write_summary
+    from cogarch.sweep.progress import SweepProgress
+    from cogarch.sweep.report import write_html
+    from cogarch.sweep.runner import Sweep
+
+    directory = Sweep(out)
+    directory.start(plan, resume)
+    outcomes = []
+    with SweepProgress(len(plan.runs())) as progress:
+        for outcome in directory.execute(
+            plan, address=address, workers=workers, on_start=progress.started
+        ):
+            progress.outcome(outcome)
+            outcomes.append(outcome)
+    summary = write_summary(directory)
+    write_html(directory, summary)
+    failed = [o for o in outcomes if o.status == "failed"]
+    typer.echo(
+        f"{len(outcomes) - len(failed)} of {len(outcomes)} runs finished"
+        + (f", {len(failed)} failed" if failed else "")
+        + f"; summary: {out / 'sweep.json'}, {out / 'sweep.html'}"
+    )
+    if failed:
+        raise typer.Exit(1)
+
+
+@app.command("sweep-report")
+def sweep_report(
+    out: Annotated[Path, typer.Argument(help="a sweep directory")],
+) -> None:
+    """Rebuild sweep.json and sweep.html from a sweep's run directories."""
+    _import_world()
+    from cogarch.sweep.aggregate import write_summary
+    from cogarch.sweep.report import write_html
+    from cogarch.sweep.runner import Sweep
+
+    directory = Sweep(out)
+    summary = write_summary(directory)
+    write_html(directory, summary)
+    typer.echo(f"summary: {out / 'sweep.json'}, {out / 'sweep.html'}")
 
 
 def _run_config(run_dir: Path) -> ExperimentConfig:

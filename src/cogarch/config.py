@@ -23,7 +23,7 @@ from typing import Any, TypeVar
 
 from cogarch.errors import ConfigError
 
-__all__ = ["bounded", "check", "from_mapping", "load_mapping", "to_mapping"]
+__all__ = ["bounded", "check", "from_mapping", "load_mapping", "merge_mapping", "to_mapping"]
 
 T = TypeVar("T")
 
@@ -170,6 +170,18 @@ def to_mapping(config: Any) -> dict[str, Any]:
         return value
 
     return plain(config)
+
+
+def merge_mapping(base: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """``base`` with ``overrides`` merged in: nested tables merge key by key, any other value
+    of ``overrides`` replaces the one of ``base``."""
+    out = dict(base)
+    for key, value in overrides.items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merge_mapping(out[key], value)
+        else:
+            out[key] = value
+    return out
 
 
 def load_mapping(path: str | Path) -> dict[str, Any]:

@@ -1,36 +1,26 @@
-"""Progress bars for the experiment (rich): episodes, steps and the learning phases."""
+"""Progress bars on stderr (rich): the experiment's episodes, steps and learning phases."""
 
 from __future__ import annotations
 
 from types import TracebackType
-from typing import Any
+from typing import Any, Self
 
 from rich.console import Console
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import BarColumn, Progress, ProgressColumn, TextColumn, TimeElapsedColumn
 
 
-class RichProgress:
-    """A :data:`~cogarch.experiment.protocol.Progress` callback drawing two bars on stderr.
+class StderrBars:
+    """Rich bars on stderr as a context manager, for a command's progress.
 
-    On stderr, so that stdout carries only the command's results. If the run fails, the bars
-    are removed (transient) and not printed once more at the end, so that the error is the only
-    thing left on stderr (``cogarch``'s one-line errors).
+    On stderr, so that stdout carries only the command's results. If the command fails, the
+    bars are removed (transient) and not printed once more at the end, so that the error is the
+    only thing left on stderr (``cogarch``'s one-line errors).
     """
 
-    def __init__(self, episodes: int, steps: int) -> None:
-        self._bars = Progress(
-            TextColumn("{task.description:<28}"),
-            BarColumn(),
-            TextColumn("{task.completed}/{task.total}"),
-            TimeElapsedColumn(),
-            console=Console(stderr=True),
-            transient=False,
-        )
-        self._episodes = self._bars.add_task("episodes", total=episodes + 1)
-        self._steps = self._bars.add_task("steps", total=steps)
-        self._phase = self._bars.add_task("starting", total=None)
+    def __init__(self, *columns: ProgressColumn | str) -> None:
+        self._bars = Progress(*columns, console=Console(stderr=True), transient=False)
 
-    def __enter__(self) -> RichProgress:
+    def __enter__(self) -> Self:
         self._bars.start()
         return self
 
@@ -46,6 +36,22 @@ class RichProgress:
             else:
                 self._bars.console.quiet = True
         self._bars.stop()
+
+
+class RichProgress(StderrBars):
+    """A :data:`~cogarch.experiment.protocol.Progress` callback drawing the experiment's bars:
+    episodes, steps and the learning phases."""
+
+    def __init__(self, episodes: int, steps: int) -> None:
+        super().__init__(
+            TextColumn("{task.description:<28}"),
+            BarColumn(),
+            TextColumn("{task.completed}/{task.total}"),
+            TimeElapsedColumn(),
+        )
+        self._episodes = self._bars.add_task("episodes", total=episodes + 1)
+        self._steps = self._bars.add_task("steps", total=steps)
+        self._phase = self._bars.add_task("starting", total=None)
 
     def __call__(self, event: str, **details: Any) -> None:
         if event == "step":
