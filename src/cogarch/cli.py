@@ -16,12 +16,10 @@ exception is a bug and keeps its traceback (status 1). Warnings derived from
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import sys
 import warnings
-from collections.abc import Iterator
 from importlib.metadata import version as installed_version
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, TextIO
@@ -31,6 +29,7 @@ from typer.exceptions import TyperException
 
 from cogarch.errors import CogarchError, CogarchWarning, InputError, ModelFileError
 from cogarch.names import MOTIONS
+from cogarch.stderr import quiet_stderr
 
 if TYPE_CHECKING:
     from cogarch.agent import AgentConfig, IntegratedModel
@@ -70,24 +69,10 @@ def _show_warning(
         _python_showwarning(message, category, filename, lineno, file, line)
 
 
-@contextlib.contextmanager
-def _quiet_stderr() -> Iterator[None]:
-    """Silence file descriptor 2 (C code's prints too) for the duration of the block."""
-    sys.stderr.flush()
-    saved = os.dup(2)
-    try:
-        with open(os.devnull, "w") as devnull:
-            os.dup2(devnull.fileno(), 2)
-            yield
-    finally:
-        os.dup2(saved, 2)
-        os.close(saved)
-
-
 def _import_world() -> None:
     """Import pybullet without its build-time banner, which it prints on stderr at import:
     stderr is for the one-line errors (the simulated world is only imported on demand)."""
-    with _quiet_stderr():
+    with quiet_stderr():
         import pybullet  # noqa: F401
 
 

@@ -25,6 +25,7 @@ from typing import Any, Final, Literal
 
 from cogarch.errors import InputError
 from cogarch.persistence import write_atomically
+from cogarch.stderr import quiet_stderr
 from cogarch.sweep.plan import SweepPlan
 
 __all__ = ["PLAN_FILE", "RunOutcome", "Sweep", "execute_run"]
@@ -173,7 +174,6 @@ def _start_ray(address: str | None, workers: int | None) -> Any:
     """Start a local Ray with ``workers`` CPUs (the machine's cores by default), quietly, or
     join the cluster at ``address``; the ``ray`` module."""
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report sent
-    os.environ.setdefault("RAY_BACKEND_LOG_LEVEL", "error")  # its C++ core's notes off stderr
     import logging
 
     import ray
@@ -190,7 +190,8 @@ def _start_ray(address: str | None, workers: int | None) -> Any:
         del options["include_dashboard"]
         options["address"] = address
     try:
-        ray.init(**options)
+        with quiet_stderr():  # its C++ core's notes (a new authentication token, say)
+            ray.init(**options)
     except (ConnectionError, ValueError, RuntimeError) as exc:
         where = "start a local Ray" if address is None else f"join the Ray cluster at {address}"
         raise InputError(f"cannot {where}: {exc}") from None
