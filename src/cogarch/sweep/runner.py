@@ -174,6 +174,9 @@ def _start_ray(address: str | None, workers: int | None) -> Any:
     """Start a local Ray with ``workers`` CPUs (the machine's cores by default), quietly, or
     join the cluster at ``address``; the ``ray`` module."""
     os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")  # no usage report sent
+    # Ray lowers its workers' priority by default: a run in a sweep gets the priority of the
+    # same run alone (``cogarch experiment``).
+    os.environ.setdefault("RAY_worker_niceness", "0")
     import logging
 
     import ray
