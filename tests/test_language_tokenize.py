@@ -7,7 +7,9 @@ import sys
 
 import pytest
 
-from cogarch.language import MissingExtraError, romanize, tokenize
+from cogarch.language import MissingExtraError, UnknownWordsWarning, Vocabulary, romanize, tokenize
+from cogarch.language.tokenize import romaji_to_kana
+from cogarch.world.lexicon import LEXICON
 
 # the module, not the function of the same name that the package exports
 tokenize_module = importlib.import_module("cogarch.language.tokenize")
@@ -75,3 +77,97 @@ def test_missing_ja_extra_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> No
 def test_non_string_is_rejected() -> None:
     with pytest.raises(TypeError, match="str"):
         tokenize(["boru"])  # type: ignore[arg-type]
+
+
+# --- the spellings people use, all mapped to the lexicon's -----------------------------------
+
+LEXICON_WORDS = frozenset(LEXICON.words)
+
+
+def test_every_lexicon_word_is_its_own_spelling() -> None:
+    for word in LEXICON.words:
+        assert tokenize(word) == [word]
+        assert tokenize(word.upper(), LEXICON_WORDS) == [word]
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        # Hepburn particles as pronounced, fu / shi / chi / tsu / ji
+        ("boru o futta", "boru wo hutta"),
+        ("sore wa ii ne", "sore ha ii ne"),
+        ("nuigurumi o fure", "nuigurumi wo hure"),
+        ("shi chi tsu ji", "shi chi tsu ji"),
+        # Kunrei / Nihon-shiki: hu, si, ti, tu, zi, sya, tya, zya, du
+        ("tukame", "tsukame"),
+        ("tumetai supure kan", "tsumetai supure kan"),
+        ("si ti tu zi hu", "shi chi tsu ji hu"),
+        ("sya tya zya jya", "sha cha ja ja"),
+        ("katadukeru", "katazukeru"),
+        # long vowels: macron, circumflex, doubled, ou
+        ("bōru", "boru"),
+        ("bôru", "boru"),
+        ("booru", "boru"),
+        ("bouru", "boru"),
+        ("supuree kan", "supure kan"),
+        ("kawaī", "kawaii"),
+        # capitals, punctuation (also as a separator), full width
+        ("BORU WO NIGITTA!", "boru wo nigitta"),
+        ("boru,wo,hutta.", "boru wo hutta"),
+        ("supure-kan", "supure kan"),
+        ("「boru」wo… tsukame？", "boru wo tsukame"),
+        ("ｂｏｒｕ　ｗｏ　ｎｉｇｉｔｔａ", "boru wo nigitta"),
+        # n, doubled consonants
+        ("tsukanda", "tsukanda"),
+        ("nn konnichiha kann kin'en shimbun", "n konnichiha kan kinen shinbun"),
+        ("matchi", "matchi"),
+    ],
+)
+def test_romanizations_map_to_the_lexicon_spelling(text: str, words: str) -> None:
+    assert tokenize(text, LEXICON_WORDS) == words.split()
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("ボールを振った", "boru wo hutta"),  # 振っ|た joined
+        ("マラカスを握ったよ", "marakasu wo nigitta yo"),
+        ("ぬいぐるみを掴んだね", "nuigurumi wo tsukanda ne"),  # 掴ん|だ
+        ("スプレー缶を片付けた", "supure kan wo katazuketa"),
+        ("ボールを握って", "boru wo nigitte"),  # te-form 握っ|て
+        ("ボールを振ったのはいいね", "boru wo hutta no ha ii ne"),
+        ("ボールだよ", "boru da yo"),  # the copula だ is a word of its own
+        ("ボール o nigitta", "boru wo nigitta"),  # romaji inside Japanese script
+    ],
+)
+def test_japanese_past_and_te_forms_are_one_word(text: str, words: str) -> None:
+    assert tokenize(text) == words.split()
+
+
+def test_doubled_vowels_find_a_known_word_only() -> None:
+    assert tokenize("booru") == ["booru"]  # no vocabulary: nothing to find
+    assert tokenize("booru", LEXICON_WORDS) == ["boru"]
+    assert tokenize("ii", LEXICON_WORDS) == ["ii"]  # a known word is never shortened
+    assert tokenize("bouru", {"boru", "booru"}) == ["bouru"]  # two candidates: left unknown
+
+
+def test_unknown_words_are_kept_for_the_vocabulary_to_report() -> None:
+    assert tokenize("robot wo nigitta x1", LEXICON_WORDS) == ["robot", "wo", "nigitta", "x1"]
+    vocabulary = Vocabulary(LEXICON.words)
+    with pytest.warns(UnknownWordsWarning, match="robot"):
+        encoded = vocabulary.encode("Robot o nigitta")
+    assert encoded.unknown == ("robot",)
+    assert vocabulary.decode(encoded.ids) == ["wo", "nigitta"]
+    assert vocabulary.decode(vocabulary.encode("Bōru o futta!").ids) == ["boru", "wo", "hutta"]
+
+
+@pytest.mark.parametrize("word", ["kya", "shu", "tsu", "hu", "n", "ja", "matchi", "ryokan"])
+def test_romaji_reads_back_to_the_same_word(word: str) -> None:
+    kana = romaji_to_kana(word)
+    assert kana is not None
+    assert romanize(kana) == word
+
+
+def test_non_romaji_is_not_read() -> None:
+    assert romaji_to_kana("robot") is None
+    assert romaji_to_kana("x") is None

@@ -10,7 +10,7 @@ only an utterance with no known word at all is an error, because it carries no i
 from __future__ import annotations
 
 import warnings
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,9 +37,9 @@ class Encoded:
     unknown: tuple[str, ...]
 
 
-def _words(sentence: Sentence) -> list[str]:
+def _words(sentence: Sentence, known: Collection[str] | None = None) -> list[str]:
     if isinstance(sentence, str):
-        return tokenize(sentence)
+        return tokenize(sentence, known)
     words = list(sentence)
     for word in words:
         if not isinstance(word, str) or not word or word != word.strip() or " " in word:
@@ -110,10 +110,12 @@ class Vocabulary:
     def encode(self, sentence: Sentence) -> Encoded:
         """Word ids of the known words of ``sentence`` (in order) and its unknown words.
 
-        Unknown words are left out with an :class:`UnknownWordsWarning`. Raises
-        :class:`~cogarch.errors.InputError` if the sentence is empty or has no known word.
+        Text is tokenized with this vocabulary's words as the known spellings (a long vowel
+        written double finds its word: "booru" is "boru"). Unknown words are left out with an
+        :class:`UnknownWordsWarning`. Raises :class:`~cogarch.errors.InputError` if the
+        sentence is empty or has no known word.
         """
-        words = _words(sentence)
+        words = _words(sentence, self._ids)
         if not words:
             raise InputError(f"empty utterance {sentence!r}")
         ids = [self._ids[w] for w in words if w in self._ids]
