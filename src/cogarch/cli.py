@@ -6,6 +6,8 @@
 - ``cogarch sweep --out DIR --seeds 100-109 [--grid FILE] [--agent FILE] [--address ADDR]
   [--workers N] [--resume]`` → ``DIR/runs/<condition>/<seed>/``, ``sweep.json``, ``sweep.html``
 - ``cogarch sweep-report DIR`` rebuilds ``sweep.json`` and ``sweep.html`` from the runs
+- ``cogarch teach --out RUN [--web | --terminal] [--resume] [--voice]``; ``cogarch teach
+  --export RUN DIR``
 - ``cogarch --version``; ``python -m cogarch`` is the same command.
 
 Errors a user can cause (a :class:`~cogarch.errors.CogarchError`, or a usage error of the
@@ -327,6 +329,101 @@ def sweep_report(
     summary = write_summary(directory)
     write_html(directory, summary)
     typer.echo(f"summary: {out / 'sweep.json'}, {out / 'sweep.html'}")
+
+
+@app.command()
+def teach(
+    out: Annotated[
+        Path | None, typer.Option(help="run directory of the session (teach.sqlite, model/)")
+    ] = None,
+    web: Annotated[
+        bool, typer.Option("--web/--terminal", help="answer on a web page or in this terminal")
+    ] = True,
+    host: Annotated[str, typer.Option(help="address the web page listens on")] = "127.0.0.1",
+    port: Annotated[int, typer.Option(min=0, max=65535, help="its port (0: any free)")] = 8765,
+    steps_per_episode: Annotated[
+        int | None, typer.Option(min=2, help="steps before the robot learns [default: 10]")
+    ] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="seed of world and robot [0]")] = None,
+    ask_entropy: Annotated[
+        float | None,
+        typer.Option(
+            min=0.0,
+            help="the robot asks when its object concept's entropy (nats) is above this [1.0]",
+        ),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option(help="continue the session in --out from its last answered step")
+    ] = False,
+    voice: Annotated[
+        bool, typer.Option(help="speak the robot's sentences with espeak-ng (a WAV without sound)")
+    ] = False,
+    agent: Annotated[
+        Path | None,
+        typer.Option(
+            exists=True, dir_okay=False, help="TOML or JSON file of AgentConfig overrides"
+        ),
+    ] = None,
+    export: Annotated[
+        tuple[Path, Path] | None,
+        typer.Option(metavar="RUN DIR", help="write the session RUN as the dataset DIR and stop"),
+    ] = None,
+) -> None:
+    """Teach the robot yourself: it acts, you reward it and talk, it learns after each episode."""
+    if export is not None:
+        from cogarch.teach.export import AGENT_FILE, export_session
+
+        run, data = export
+        dataset = export_session(run, data)
+        typer.echo(
+            f"dataset {data}: {dataset.n_rows} steps; learn it with: cogarch learn --data {data} "
+            f"--config {data / AGENT_FILE} --out RUN"
+        )
+        return
+    if out is None:
+        raise InputError("give --out RUN (the session's run directory) or --export RUN DIR")
+    from cogarch.teach.store import DATABASE
+
+    if resume and not (out / DATABASE).is_file():
+        _note(f"no teaching session in {out} to resume; starting a new one")
+        resume = False
+    sock = None
+    if web:
+        try:
+            from cogarch.teach.web import listen
+        except ImportError as exc:
+            raise InputError(
+                "the web page needs the 'teach' extra: pip install 'cogarch[teach]'; "
+                f"or use --terminal ({exc})"
+            ) from None
+        sock = listen(host, port)
+    _import_world()
+    from cogarch.teach.session import Session
+
+    settings = {
+        "seed": seed,
+        "steps_per_episode": steps_per_episode,
+        "ask_entropy": ask_entropy,
+        "agent": None if agent is None else _agent_config(agent),
+    }
+    session = Session.start(
+        out,
+        {k: v for k, v in settings.items() if v is not None},
+        resume=resume,
+        voice=voice,
+        progress=_note,
+    )
+    try:
+        if sock is not None:
+            from cogarch.teach.web import serve
+
+            serve(session, sock, ready=lambda url: typer.echo(f"teach the robot at {url}"))
+        else:
+            from cogarch.teach.terminal import run_terminal
+
+            run_terminal(session)
+    finally:
+        session.close()
 
 
 def _run_config(run_dir: Path) -> ExperimentConfig:

@@ -89,12 +89,33 @@ class EpisodeLog:
         return cls(episode, actions, truth, list(meta["decision_ms"]))
 
 
-def make_world(seed: int, config: AgentConfig | None = None) -> TabletopEnv:
+def make_world(
+    seed: int, config: AgentConfig | None = None, render_mode: str | None = None
+) -> TabletopEnv:
     """The simulated world of the experiment, its feature codebook learnt with ``seed``, with a
     sensor for every modality the agent's concepts read (but the words, which come from
-    speech)."""
+    speech); ``render_mode="rgb_array"`` keeps the head camera's image (for a person)."""
     config = AgentConfig() if config is None else config
-    return TabletopEnv(random_state=seed, sensors=tuple(config.sensor_modalities()))
+    return TabletopEnv(
+        random_state=seed, sensors=tuple(config.sensor_modalities()), render_mode=render_mode
+    )
+
+
+def decide(model: IntegratedModel, z_bar: np.ndarray, obs: dict[str, Any]) -> tuple[int, int]:
+    """Fig. 5B on the world's observation: the object on the desk or the motion to do next."""
+    holding = bool(obs["holding"])
+    candidates = obs["candidates"][obs["mask"] == 1]
+    return model.act(z_bar, None if holding else candidates, holding)
+
+
+def predict_next(
+    model: IntegratedModel, observations: dict[str, np.ndarray], utterances: tuple[str, ...]
+) -> np.ndarray:
+    """``z̄_{t+1}``: infer ``ẑ_t`` from the step's observations and speech (Eq. 3), then the
+    policy's prediction (Eq. 4); uniform while nothing is learnt."""
+    if not model.is_fitted:
+        return model.next_concept(None)
+    return model.next_concept(model.state(observations, utterances))
 
 
 def run_episode(
@@ -113,9 +134,7 @@ def run_episode(
     z_bar = model.next_concept(None)
     for _ in range(steps):
         start = time.perf_counter()
-        holding = bool(obs["holding"])
-        candidates = obs["candidates"][obs["mask"] == 1]
-        action = model.act(z_bar, None if holding else candidates, holding)
+        action = decide(model, z_bar, obs)
         decision_ms.append((time.perf_counter() - start) * 1e3)
         obs, reward, _, _, info = env.step(np.asarray(action, dtype=np.int64))
         for modality, row in info["observations"].items():
@@ -126,9 +145,7 @@ def run_episode(
             truth.setdefault(concept, []).append(label)
         actions.append((int(action[0]), int(action[1])))
         start = time.perf_counter()
-        if model.is_fitted:
-            z_hat = model.state(info["observations"], info["utterances"])
-            z_bar = model.next_concept(z_hat)
+        z_bar = predict_next(model, info["observations"], info["utterances"])
         decision_ms[-1] += (time.perf_counter() - start) * 1e3
         progress("step")
     episode = Episode({m: np.stack(r) for m, r in rows.items()}, utterances, rewards)

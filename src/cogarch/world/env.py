@@ -241,6 +241,12 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         """The group currently on the desk."""
         return self._group
 
+    @property
+    def candidate_boxes(self) -> tuple[tuple[int, int, int, int], ...]:
+        """The image box (row0, col0, row1, col1, exclusive) of every candidate on the desk, in
+        the order of the observation's ``candidates`` rows (to show a person what was chosen)."""
+        return tuple(c.bbox for c in self._candidates)
+
     def sense(self, facts: StepFacts) -> dict[str, np.ndarray]:
         """Every sensor's row for a step (``info["observations"]``)."""
         return {name: sensor.read(facts) for name, sensor in self.sensors.items()}

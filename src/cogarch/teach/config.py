@@ -1,0 +1,38 @@
+"""The settings of a teaching session (a person as the partner of the paper's §4.1 protocol)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from cogarch.agent_config import AgentConfig
+from cogarch.config import bounded, check, from_mapping, to_mapping
+
+__all__ = ["TeachConfig"]
+
+
+@dataclass(frozen=True)
+class TeachConfig:
+    """A teaching session: the seed, the episode length, when the robot asks, the agent.
+
+    ``steps_per_episode``: steps before the robot learns online (the paper's episodes have 50;
+    a person tires sooner). ``ask_entropy``: the robot asks "kore ha nani?" when the entropy
+    (nats) of its object concept for the toy it just picked up is above this; ``ln 4 ≈ 1.39``
+    is the most a 4-category concept can have, so a larger value never asks.
+    """
+
+    seed: int = bounded(0, low=0)
+    steps_per_episode: int = bounded(10, low=2)
+    ask_entropy: float = bounded(1.0, low=0.0)
+    agent: AgentConfig = field(default_factory=AgentConfig)
+
+    def __post_init__(self) -> None:
+        check(self)
+
+    def to_dict(self) -> dict[str, Any]:
+        return to_mapping(self)
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TeachConfig:
+        """Build from a mapping (``agent`` a mapping too); a bad key is a ConfigError."""
+        return from_mapping(cls, data)
