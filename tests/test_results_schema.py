@@ -148,7 +148,7 @@ BAD = {
     ),
     "other kind": (
         _set("kind", value="report"),
-        "results.json: kind: expected one of 'experiment', 'learn', got 'report'",
+        "results.json: kind: expected one of 'experiment', 'learn', 'teach', got 'report'",
     ),
     "other version": (
         _set("version", value=2),
