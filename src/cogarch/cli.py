@@ -417,7 +417,11 @@ def teach(
         if sock is not None:
             from cogarch.teach.web import serve
 
-            serve(session, sock, ready=lambda url: typer.echo(f"teach the robot at {url}"))
+            try:
+                serve(session, sock, ready=lambda url: typer.echo(f"teach the robot at {url}"))
+            except KeyboardInterrupt:  # Ctrl-C (uvicorn stops first, then passes it on)
+                _note(f"stopped; every answered step is saved in {out}; go on with --resume")
+                raise typer.Exit(130) from None
         else:
             from cogarch.teach.terminal import run_terminal
 
