@@ -25,6 +25,8 @@ from browser import chromium_page
 from cogarch.teach.client import Reply, TeachClient, TeachServer
 from cogarch.teach.store import DATABASE
 from cogarch.teach.web import MAX_BODY, TOKEN_HEADER
+from cogarch.world.lexicon import LEXICON
+from cogarch.world.objects import toy
 
 STEPS = 4
 
@@ -143,10 +145,19 @@ def test_other_hosts_and_methods_are_refused(served: Served) -> None:
     assert refused.value.code == 405
 
 
+def says(state: dict[str, Any]) -> list[str]:
+    """The test's person: names the toy when asked, and says what the robot did."""
+    category = toy(state["object_id"]).category
+    noun, verb = LEXICON.objects[category], LEXICON.verbs[state["motion"]]
+    said = [f"{noun} da yo"] if state["question"] else []
+    return [*said, f"{noun} wo {verb.get('past', verb.get('dictionary'))} ne"]
+
+
 def test_a_whole_episode_is_taught_in_the_browser(served: Served, tmp_path: Path) -> None:
     start = served.client.state()
     episode = start["episode"]
     assert start["step"] == 1
+    shot = tmp_path / "teach_page.png"
     with chromium_page(tmp_path / "profile") as page:
         problems: list[str] = []
         page.on("pageerror", lambda error: problems.append(str(error)))
@@ -164,11 +175,15 @@ def test_a_whole_episode_is_taught_in_the_browser(served: Served, tmp_path: Path
         page.click("#utterances li button")  # remove it
         assert served.client.state() == start
         for step in range(1, STEPS + 1):
-            if page.is_visible("#question"):
+            state = served.client.state()
+            if state["question"]:
                 assert page.text_content("#question") == "The robot asks: kore ha nani?"
-                page.fill("#utterance", "booru da yo")
+            for utterance in says(state):
+                page.fill("#utterance", utterance)
                 page.press("#utterance", "Enter")
-            page.fill("#utterance", "ii ne robot")
+            page.fill("#utterance", "ii ne robot")  # not added yet: the reward takes it along
+            if step == STEPS:
+                page.screenshot(path=str(shot), full_page=True)
             if step % 2:
                 page.click("button[data-reward='1']")
             else:  # the keyboard: leave the box, then the reward's key
@@ -181,8 +196,6 @@ def test_a_whole_episode_is_taught_in_the_browser(served: Served, tmp_path: Path
         assert page.locator("#plot rect").count() == episode
         assert page.locator("#desk tr").count() >= 1
         assert page.text_content("#sentence") != ""
-        shot = tmp_path / "teach_page.png"
-        page.screenshot(path=str(shot), full_page=True)
         assert not problems, problems
     target = os.environ.get("COGARCH_TEACH_SCREENSHOT")
     if target:

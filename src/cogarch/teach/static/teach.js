@@ -63,7 +63,7 @@ function addUtterance() {
 function plot(rewards, questions) {
   const svg = $("plot");
   svg.replaceChildren();
-  const width = 320, height = 140, base = 70, left = 24;
+  const width = 320, height = 120, base = 58, left = 24;
   const top = Math.max(1, ...rewards.map(Math.abs));
   const step = Math.min(40, (width - left - 4) / Math.max(rewards.length, 1));
   const axis = document.createElementNS(SVG, "line");
@@ -128,7 +128,8 @@ function show(state) {
   text("episode-reward", `reward so far ${state.episode_reward}`);
   if (state.image) $("camera").src = state.image;
   const verb = MOTIONS[state.motion] ?? state.motion;
-  text("did", state.holding ? `It ${verb} the toy it holds (${state.object_id}).`
+  text("did", state.holding
+    ? `It ${verb} the toy it holds: ${state.object_id}, outlined where it picked it up.`
     : `It ${verb} ${state.object_id} from the desk (outlined).`);
   $("question").hidden = !state.question;
   text("question", state.question ? `The robot asks: ${state.question}` : "");
