@@ -16,7 +16,8 @@ def test_an_answer_is_taken_in_the_lexicon_spelling() -> None:
     feedback = parse_feedback(1, ["  Booru o futta!  ", "ii ne robot"], VOCABULARY)
     assert feedback.reward == 1
     first, second = feedback.utterances
-    assert (first.text, first.words, first.unknown) == ("Booru o futta!", ("boru", "wo", "hutta"), ())
+    assert (first.text, first.words) == ("Booru o futta!", ("boru", "wo", "hutta"))
+    assert first.unknown == ()
     assert second.words == ("ii", "ne", "robot") and second.unknown == ("robot",)
     assert feedback.heard == ("boru wo hutta", "ii ne")  # what the robot hears: known words
     assert feedback.unknown == ("robot",)

@@ -20,8 +20,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from browser import chromium_page
 
+from browser import chromium_page
 from cogarch.teach.client import Reply, TeachClient, TeachServer
 from cogarch.teach.store import DATABASE
 from cogarch.teach.web import MAX_BODY, TOKEN_HEADER
