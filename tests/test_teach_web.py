@@ -99,6 +99,7 @@ BAD_REQUESTS = {
     "reward as text": (b'{"reward": "1"}', None, 422, "got '1'"),
     "no reward": (b'{"utterances": ["ii ne"]}', None, 422, "the reward is missing"),
     "other key": (b'{"reward": 1, "admin": true}', None, 422, "send {"),
+    "step as text": (b'{"reward": 1, "step": "1"}', None, 422, "step counts from 1, got '1'"),
     "long utterance": (
         json.dumps({"reward": 1, "utterances": ["ii " * 67]}).encode(),
         None,
@@ -119,6 +120,7 @@ BAD_REQUESTS = {
         "knows none of the words",
     ),
     "huge body": (_too_long(), None, 413, "over"),
+    "stale step": (b'{"reward": 1, "episode": 1, "step": 1}', None, 409, "the robot is at"),
 }
 
 

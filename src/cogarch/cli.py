@@ -387,6 +387,7 @@ def teach(
     if resume and not (out / DATABASE).is_file():
         _note(f"no teaching session in {out} to resume; starting a new one")
         resume = False
+    _import_world()  # before the session's modules, which import the world
     sock = None
     if web:
         try:
@@ -397,7 +398,6 @@ def teach(
                 f"or use --terminal ({exc})"
             ) from None
         sock = listen(host, port)
-    _import_world()
     from cogarch.teach.session import Session
 
     settings = {

@@ -76,9 +76,16 @@ class TeachClient:
         sent = {k: v for k, v in sent.items() if v}
         return self._send(urllib.request.Request(self.url + path, body, sent, method="POST"))
 
-    def answer(self, reward: int, utterances: list[str] | tuple[str, ...] = ()) -> Reply:
-        """``POST /api/answer`` with the token."""
-        body = {"reward": reward, "utterances": list(utterances)}
+    def answer(
+        self,
+        reward: int,
+        utterances: list[str] | tuple[str, ...] = (),
+        step: tuple[int, int] | None = None,
+    ) -> Reply:
+        """``POST /api/answer`` with the token; ``step`` (episode, step from 1): the step meant."""
+        body: dict[str, Any] = {"reward": reward, "utterances": list(utterances)}
+        if step is not None:
+            body["episode"], body["step"] = step
         return self.post(json.dumps(body).encode())
 
 

@@ -200,6 +200,7 @@ class Session:
         if records:
             progress(f"replaying {len(records)} recorded steps")
         session._replay(records)
+        session._announce()
         return session
 
     def _replay(self, records: list[StepRecord]) -> None:
@@ -215,9 +216,9 @@ class Session:
             self._act(record.action)
         self.episode = learnt
         self.reports = [EpisodeReport.from_dict(r) for _, r in self.store.episodes()[:learnt]]
-        self._replaying = True
+        self._begin_step()
+        self._replaying = True  # what the robot says while replaying was said before
         try:
-            self._begin_step()
             for record in records[learnt * n :]:
                 p = self.pending
                 if (p.action, p.object_id) != (record.action, record.object_id):
@@ -272,8 +273,6 @@ class Session:
             asked,
             time.time(),
         )
-        if asked and self.voice is not None and not self._replaying:
-            self.voice.say(QUESTION, f"e{self.episode + 1:03d}_s{step + 1:03d}_question")
 
     def answer(self, reward: object, utterances: object) -> Answered:
         """The person's answer to the pending step (checked: a FeedbackError says what is
@@ -298,7 +297,15 @@ class Session:
             time.time(),
         )
         self.store.record_step(record)
-        return self._take(record, feedback)
+        outcome = self._take(record, feedback)
+        self._announce()
+        return outcome
+
+    def _announce(self) -> None:
+        """Speak the pending step's question, if the robot asks one (with a voice)."""
+        p = self.pending
+        if p.asked and self.voice is not None:
+            self.voice.say(QUESTION, f"e{p.episode + 1:03d}_s{p.step + 1:03d}_question")
 
     def _take(self, record: StepRecord, feedback: Feedback) -> Answered:
         """Everything after the record: the robot hears, infers, learns at the episode's end."""

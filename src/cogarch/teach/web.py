@@ -5,9 +5,12 @@ One page (``GET /``) shows what the robot saw and did and what it says; it updat
 
 - ``GET /api/state``: the pending step (camera image with the chosen toy outlined, motion,
   sentence, confidence, question), the episode's progress and the rewards per episode so far.
-- ``POST /api/answer`` with ``{"reward": -1 | 0 | 1, "utterances": ["...", ...]}``: the person's
-  answer; the reply holds the next state, the words the robot did not know and, at an
-  episode's end, what it says it knows.
+- ``POST /api/answer`` with ``{"reward": -1 | 0 | 1, "utterances": ["...", ...], "episode": e,
+  "step": s}``: the person's answer to the step shown (episode and step, counted from 1, are
+  optional; an answer meant for another step than the pending one is refused with 409, so a
+  second click or a stale page never answers a step the person has not seen); the reply holds
+  the next state, the words the robot did not know and, at an episode's end, what it says it
+  knows.
 
 Every state-changing request carries the token issued with the page (header
 ``X-Teach-Token``); the server checks everything it is sent (:mod:`cogarch.teach.feedback`) and
@@ -24,7 +27,6 @@ import secrets
 import socket
 import threading
 from collections.abc import Callable
-from dataclasses import asdict
 from typing import Any
 
 from starlette.applications import Starlette
@@ -46,6 +48,7 @@ __all__ = ["MAX_BODY", "TOKEN_HEADER", "create_app", "listen", "serve"]
 
 TOKEN_HEADER = "X-Teach-Token"
 _ANY = ("0.0.0.0", "::")
+_ANSWER_KEYS = {"reward", "utterances", "episode", "step"}
 MAX_BODY = 16_384  # bytes: ten utterances of 200 characters fit many times over
 _SECURITY_HEADERS = {
     "Content-Security-Policy": (
@@ -108,7 +111,7 @@ class _Page:
             "recorded": {"episode": record.episode + 1, "step": record.step + 1},
             "heard": [u.heard for u in record.utterances],
             "unknown": list(outcome.unknown),
-            "report": None if outcome.report is None else asdict(outcome.report),
+            "report": None if outcome.report is None else outcome.report.to_dict(),
             "state": self.state(),
         }
 
@@ -142,13 +145,29 @@ def create_app(session: Session, hosts: tuple[str, ...] = ("127.0.0.1", "localho
             data = json.loads(body)
         except (ValueError, UnicodeDecodeError):
             return _error(400, "the answer is not valid JSON")
-        if not isinstance(data, dict) or set(data) - {"reward", "utterances"}:
-            return _error(422, 'send {"reward": -1 | 0 | 1, "utterances": [text, ...]}')
+        if not isinstance(data, dict) or set(data) - _ANSWER_KEYS:
+            return _error(
+                422,
+                'send {"reward": -1 | 0 | 1, "utterances": [text, ...], "episode": n, "step": n}',
+            )
         if "reward" not in data:
             return _error(422, "the reward is missing: send -1, 0 or 1")
+        for key in ("episode", "step"):
+            value = data.get(key, 1)
+            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+                return _error(422, f"{key} counts from 1, got {value!r}")
 
         def take() -> Response:
             with page.lock:
+                p = session.pending
+                shown = (p.episode + 1, p.step + 1)
+                meant = (data.get("episode", shown[0]), data.get("step", shown[1]))
+                if meant != shown:  # a second click, or a page left open elsewhere
+                    return _error(
+                        409,
+                        f"this answer is for episode {meant[0]} step {meant[1]}, but the robot "
+                        f"is at episode {shown[0]} step {shown[1]}; the page shows it now",
+                    )
                 try:
                     outcome = session.answer(data["reward"], data.get("utterances", []))
                 except FeedbackError as exc:

@@ -13,6 +13,7 @@ const SVG = "http://www.w3.org/2000/svg";
 let said = [];
 let busy = false;
 let lastStep = false;
+let shown = null; // the step on the page: {episode, step}
 
 const $ = (id) => document.getElementById(id);
 
@@ -137,6 +138,7 @@ function show(state) {
   $("confidence").value = state.confidence ?? 0;
   text("confidence-value", state.confidence == null ? "" : state.confidence.toFixed(2));
   lastStep = state.step === state.steps_per_episode;
+  shown = { episode: state.episode, step: state.step };
   plot(state.episode_rewards, state.questions);
   report(state.report);
   if (state.question) $("utterance").focus();
@@ -155,11 +157,12 @@ async function send(reward) {
     const response = await fetch("/api/answer", {
       method: "POST",
       headers: { "Content-Type": "application/json", "X-Teach-Token": token },
-      body: JSON.stringify({ reward, utterances: said }),
+      body: JSON.stringify({ reward, utterances: said, ...shown }),
     });
     const body = await response.json();
     if (!response.ok) {
       message(body.error ?? `the server answered ${response.status}`, true);
+      if (response.status === 409) refresh();
       return;
     }
     said = [];
@@ -194,7 +197,11 @@ document.addEventListener("keydown", (event) => {
   }
 });
 
-fetch("/api/state")
-  .then((response) => response.json())
-  .then(show)
-  .catch((error) => message(`could not reach the robot: ${error}`, true));
+function refresh() {
+  fetch("/api/state")
+    .then((response) => response.json())
+    .then(show)
+    .catch((error) => message(`could not reach the robot: ${error}`, true));
+}
+
+refresh();
