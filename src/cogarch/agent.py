@@ -318,8 +318,16 @@ class IntegratedModel:
         self._check_fitted()
         return sentence_posteriors(self.concepts_, self.language_, list(sentences))[0]
 
-    def describe(self, observation: Mapping[str, np.ndarray]) -> Description:
-        """Fig. 5D: the robot's sentence about one observation (a row per sensor modality)."""
+    def describe(
+        self,
+        observation: Mapping[str, np.ndarray],
+        posterior: Mapping[str, np.ndarray] | None = None,
+    ) -> Description:
+        """Fig. 5D: the robot's sentence about one observation (a row per sensor modality).
+
+        ``posterior`` is :meth:`categorize`'s result for that observation when the caller has
+        it already (recognition is not repeated, and the sentence speaks of those categories).
+        """
         self._check_fitted()
         rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
         g = self.config.generation
@@ -332,6 +340,7 @@ class IntegratedModel:
             n_draws=g.n_draws,
             max_length=g.max_length,
             random_state=self._rng,
+            posterior=posterior,
         )[0]
 
     def name_categories(self, concept: str, names: Sequence[str]) -> None:

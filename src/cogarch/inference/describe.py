@@ -128,12 +128,14 @@ def describe(
     n_draws: int = 1,
     max_length: int = 20,
     random_state: int | np.random.Generator | None = None,
+    posterior: Mapping[str, np.ndarray] | None = None,
 ) -> list[Description]:
     """One sentence per observation (Fig. 5D), by the steps of the module docstring.
 
     ``observations`` maps the mMLDA's sensor modalities (``vision``, ``motion``, ``reward`` in
     the paper's set-up) to ``(n, dim)`` arrays; words must not be given. ``language`` is a learnt
-    model-1 module.
+    model-1 module. ``posterior``: the concepts' posteriors of the observations (step 1), when
+    the caller has recognised them already.
     """
     bhmm = language.bhmm
     if bhmm is None or not hasattr(bhmm, "state_concepts_"):
@@ -143,7 +145,8 @@ def describe(
     if min(n_best, n_samples, n_draws, max_length) < 1:
         raise InputError("n_best, n_samples, n_draws and max_length must be >= 1")
     rng = as_generator(random_state)
-    posterior = model.transform(dict(observations))
+    if posterior is None:
+        posterior = model.transform(dict(observations))
     bigram = word_bigram(language.sequences_, len(language.vocabulary))
     descriptions = []
     for j in range(len(posterior["top"])):

@@ -2,8 +2,9 @@
 
 - :func:`read_step`: before the person answers, the robot's sentence about what it did (Fig. 5D,
   from the sensed object and motion; the reward it expects is part of it), the confidence
-  ``Π_C max_k P(z^C = k | obs)`` of the categories it speaks of (Fig. 5A), and the entropy of
-  its object concept, which decides whether it asks what the toy is.
+  ``Π_C max_k P(z^C = k | obs)`` of the categories it speaks of (Fig. 5A; one recognition
+  serves both), and the entropy of its object concept, which decides whether it asks what the
+  toy is.
 - :func:`desk_categories`: the object category of every toy on the desk (Fig. 5A on each
   candidate's features), with the word the robot links most to that category
   (:func:`category_words`).
@@ -59,7 +60,7 @@ def read_step(model: IntegratedModel, observations: Mapping[str, np.ndarray]) ->
     posterior = model.categorize(Episode(rows))
     confidence = float(np.prod([p[0].max() for c, p in posterior.items() if c != TOP]))
     try:
-        sentence: str | None = model.describe(observations).sentence
+        sentence: str | None = model.describe(observations, posterior).sentence
     except InputError:  # no sentence heard yet: no grammar to speak with
         sentence = None
     return StepReading(sentence, confidence, _entropy(posterior[concept][0]))
