@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import tempfile
 import time
@@ -35,6 +36,15 @@ def says(state: dict) -> tuple[int, list[str]]:
     return reward, [*said, f"{noun} wo {forms.get('past', forms.get('dictionary'))} ne"]
 
 
+def cpu_ms(pid: int) -> float | None:
+    """User + system CPU time of process ``pid`` so far (Linux /proc), or None elsewhere."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return None
+    return 1000.0 * (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=3)
@@ -47,13 +57,16 @@ def main() -> None:
         try:
             client = server.client()
             state = client.state()
-            click_ms, end_ms, learn_s = [], [], []
+            click_ms, end_ms, learn_s, click_cpu = [], [], [], []
+            pid = server.process.pid
             for _ in range(args.episodes * args.steps):
                 reward, utterances = says(state)
                 last = state["step"] == state["steps_per_episode"]
-                start = time.perf_counter()
+                cpu, start = cpu_ms(pid), time.perf_counter()
                 reply = client.answer(reward, utterances)
                 elapsed = 1000.0 * (time.perf_counter() - start)
+                if cpu is not None and not last:
+                    click_cpu.append(cpu_ms(pid) - cpu)
                 if reply.status != 200:
                     raise RuntimeError(f"the server refused an answer: {reply.body}")
                 (end_ms if last else click_ms).append(elapsed)
@@ -71,6 +84,7 @@ def main() -> None:
             "p90": round(deciles[-1], 1),
             "n": len(click_ms),
         },
+        "click_cpu_ms": round(statistics.median(click_cpu), 1) if click_cpu else None,
         "learn_s": [round(s, 3) for s in learn_s],
         "episode_end_ms": [round(ms, 1) for ms in end_ms],
     }
@@ -82,6 +96,7 @@ def main() -> None:
         f"click to next step: median {click['median']} ms, p90 {click['p90']} ms over "
         f"{click['n']} steps (target <= 200 ms median)"
     )
+    print(f"server CPU per click: median {figures['click_cpu_ms']} ms")
     print(f"learning after each {args.steps}-step episode: {figures['learn_s']} s (target <= 2 s)")
     print(f"the whole answer that ends an episode: {figures['episode_end_ms']} ms")
 

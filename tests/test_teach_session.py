@@ -171,3 +171,28 @@ def test_export_writes_a_dataset_that_learn_reads(taught: Taught, tmp_path: Path
     results = load_results(run)
     assert results["kind"] == "learn" and results["data"]["n_episodes"] == 2
     assert set(results["concept_accuracy"]) == {"object", "motion", "reward"}
+
+
+def cogarch(*args: str | Path) -> subprocess.CompletedProcess[str]:
+    command = [str(COGARCH), "teach", *map(str, args)]
+    return subprocess.run(command, capture_output=True, text=True, timeout=300)
+
+
+def test_the_command_line(taught: Taught, tmp_path: Path) -> None:
+    result = cogarch("--terminal")
+    assert result.returncode == 2 and result.stderr.splitlines() == [
+        "error: give --out RUN (the session's run directory) or --export RUN DIR"
+    ]
+    result = cogarch("--out", taught.out, "--terminal", "--resume", "--steps-per-episode", "5")
+    assert result.returncode == 2, result.stderr
+    (line,) = result.stderr.splitlines()  # the one-line error, nothing else
+    assert line.startswith(f"error: {taught.out} was taught with steps_per_episode = 4, not 5")
+    result = cogarch("--out", taught.out, "--terminal")  # no --resume: not a new session
+    assert result.returncode == 2 and "use --resume" in result.stderr
+    data = tmp_path / "data"
+    result = cogarch("--export", taught.out, data)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == (
+        f"dataset {data}: {STEPS + 2} steps; learn it with: cogarch learn --data {data} "
+        f"--config {data / AGENT_FILE} --out RUN\n"
+    )
