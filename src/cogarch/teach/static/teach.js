@@ -107,7 +107,8 @@ function report(last) {
     last.confidence == null ? "" : `confidence ${last.confidence.toFixed(2)}`);
   const unknown = last.unknown_words.length ? `; words it did not know: ${last.unknown_words.join(", ")}` : "";
   text("report-counts",
-    `episode ${last.episode}: reward ${last.reward}, ${last.questions} questions asked, ` +
+    `episode ${last.episode}: reward ${last.reward}, ` +
+    `${last.questions} question${last.questions === 1 ? "" : "s"} asked, ` +
     `learnt in ${last.learn_s.toFixed(2)} s${unknown}`);
   const rows = last.desk.map((toy) => {
     const row = document.createElement("tr");
