@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from cogarch.config import bounded, check, from_mapping, load_mapping, merge_mapping, to_mapping
+from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
 from cogarch.names import MOTIONS, REWARD_SIGNS, TOP
 
@@ -250,14 +250,7 @@ class AgentConfig:
         With ``base``, the file holds overrides of it (:meth:`with_changes`) instead of a whole
         configuration.
         """
-        try:
-            data = load_mapping(path)
-            return cls.from_dict(data) if base is None else base.with_changes(data)
-        except ConfigError as exc:
-            message = str(exc)
-            raise ConfigError(
-                message if message.startswith(str(path)) else f"{path}: {message}"
-            ) from None
+        return load_config(cls, path, base)
 
     def with_changes(self, overrides: dict[str, Any]) -> AgentConfig:
         """A copy with ``overrides`` merged in: nested tables merge key by key, so

@@ -23,7 +23,15 @@ from typing import Any, TypeVar
 
 from cogarch.errors import ConfigError
 
-__all__ = ["bounded", "check", "from_mapping", "load_mapping", "merge_mapping", "to_mapping"]
+__all__ = [
+    "bounded",
+    "check",
+    "from_mapping",
+    "load_config",
+    "load_mapping",
+    "merge_mapping",
+    "to_mapping",
+]
 
 T = TypeVar("T")
 
@@ -203,3 +211,17 @@ def load_mapping(path: str | Path) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: must hold a table of settings")
     return data
+
+
+def load_config(cls: type[T], path: str | Path, base: T | None = None) -> T:
+    """The configuration ``cls`` from a ``.toml`` or ``.json`` file; errors name the file and
+    the key. With ``base``, the file holds overrides of it (:func:`merge_mapping`) instead of a
+    whole configuration."""
+    try:
+        data = load_mapping(path)
+        return from_mapping(cls, data if base is None else merge_mapping(to_mapping(base), data))
+    except ConfigError as exc:
+        message = str(exc)
+        raise ConfigError(
+            message if message.startswith(str(path)) else f"{path}: {message}"
+        ) from None
