@@ -10,7 +10,8 @@ data by Algorithm 1; then
   noun, verb, evaluation, attribute, and each function word its own class);
 - understanding (Fig. 12): object / motion / reward accuracy on the 24 sentences of Table 2;
 - generation (Fig. 10): for a fresh session's observations, the share of grammatical sentences
-  and the object / motion / reward counts correct / wrong / missing (judge: lexicon.parse).
+  and the object / motion / reward counts correct / wrong / missing (the experiment's judge,
+  ``cogarch.experiment.evaluate.judge``).
 
     python benchmarks/language_accuracy.py [--seeds 5] [--steps 300] [--json]
 """
@@ -26,14 +27,17 @@ from collections import Counter
 import numpy as np
 
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
+from cogarch.experiment.evaluate import judge
 from cogarch.inference import category_names, describe, understand
 from cogarch.language import BHMM, Language, UnknownWordsWarning, Vocabulary
-from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.world.lexicon import LEXICON, parse, table2_sentences
 from cogarch.world.partner import Partner
+from cogarch.world.recognizer import VOCABULARY
 
 SENSOR_WEIGHT, WORD_WEIGHT = 50.0, 20.0
 LABELS = {"motion": MOTIONS, "reward": REWARD_SIGNS}
+MARKS = ("correct", "wrong", "missing")
 
 
 def session(n_steps: int, seed: int) -> list[tuple[str, str, str, list[str]]]:
@@ -72,16 +76,21 @@ def observations(steps: list, seed: int) -> dict[str, np.ndarray]:
 
 
 def word_classes() -> dict[str, str]:
-    classes = {w: "object" for noun in LEXICON.objects.values() for w in noun.split()}
-    classes |= {w: "verb" for forms in LEXICON.verbs.values() for w in forms.values()}
-    classes |= {w: "evaluation" for w in LEXICON.evaluations.values()}
+    """Every word the robot can hear → its class (recognition errors: "misheard")."""
+    classes = {w: "misheard" for w in VOCABULARY}
+    classes |= {w: w for w in LEXICON.function_words}
+    attributes = (*LEXICON.colours.values(), *LEXICON.sizes.values())
+    classes |= {w: "attribute" for phrase in attributes for w in phrase.split()}
     classes |= {w: "attribute" for adjectives in LEXICON.attributes.values() for w in adjectives}
-    return classes | {w: w for w in LEXICON.function_words}
+    classes |= {w: "object" for nouns in LEXICON.objects.values() for n in nouns for w in n.split()}
+    verbs = (forms for lexemes in LEXICON.verbs.values() for forms in lexemes)
+    classes |= {w: "verb" for forms in verbs for w in forms.values()}
+    return classes | {w: "evaluation" for heads in LEXICON.evaluations.values() for w in heads}
 
 
 def run(seed: int, n_steps: int) -> dict:
     steps = session(n_steps, seed)
-    vocabulary = Vocabulary(LEXICON.words)
+    vocabulary = Vocabulary(VOCABULARY)
     concepts = {
         "object": ConceptSpec(4, ("vision", "words"), (SENSOR_WEIGHT, WORD_WEIGHT)),
         "motion": ConceptSpec(4, ("motion", "words"), (SENSOR_WEIGHT, WORD_WEIGHT)),
@@ -113,19 +122,14 @@ def run(seed: int, n_steps: int) -> dict:
         out[name]["pos_many_to_one"] = hits / gold.size
         test = [step for step in session(60, seed + 1000) if step[3]]  # steps the partner spoke
         descriptions = describe(model, language, observations(test, seed + 2000), random_state=0)
-        judged = [parse(d.sentence) for d in descriptions]
+        judged = [
+            judge(d.sentence, dict(zip(CONCEPTS, step[:3], strict=True)), parse)
+            for d, step in zip(descriptions, test, strict=True)
+        ]
         out[name]["generation"] = {
             "n": len(test),
-            "grammatical": sum(p.grammatical for p in judged),
-        }
-        for i, concept in enumerate(("object", "motion", "reward")):
-            said = [getattr(p, concept) for p in judged]
-            true = [step[i] for step in test]
-            out[name]["generation"][concept] = {
-                "correct": sum(s == t for s, t in zip(said, true, strict=True)),
-                "wrong": sum(s is not None and s != t for s, t in zip(said, true, strict=True)),
-                "missing": sum(s is None for s in said),
-            }
+            "grammatical": sum(j["grammatical"] for j in judged),
+        } | {c: {k: sum(j[c] == k for j in judged) for k in MARKS} for c in CONCEPTS}
     return out
 
 

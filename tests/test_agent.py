@@ -4,8 +4,11 @@ Episodes are built directly, without the 3-D world: every object category has a 
 prototype (its own block of features), the motions follow the desk protocol (pick up from the
 desk, then motions on the held object until it is cleaned up) and the simulated partner
 (:class:`cogarch.world.partner.Partner`) gives the rewards and the utterances, from the same
-grammar as the experiment's. The model is small (few sweeps, 8 top concepts) so that the whole
-module runs in seconds; the tests check the architecture's contracts, not its accuracy.
+grammar as the experiment's, heard without recognition errors (on these two short episodes the
+default 15 % word errors merge two of the planted categories, which the Eq. 2 test needs apart;
+the experiment measures the architecture with the errors). The model is small (few sweeps, 8
+top concepts) so that the whole module runs in seconds; the tests check the architecture's
+contracts, not its accuracy.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ from cogarch.experience import Episode
 from cogarch.inference import choose_object, motion_distribution
 from cogarch.matching import hungarian_accuracy
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
-from cogarch.world.partner import LEXICON, Partner
+from cogarch.world.partner import Partner, PartnerConfig
+from cogarch.world.recognizer import VOCABULARY
 
 DIM = 40
 BLOCK = DIM // len(CATEGORIES)
@@ -63,7 +67,7 @@ def make_episode(n_steps: int, seed: int) -> tuple[Episode, list[str]]:
     Returns the episode and the true category of every step.
     """
     rng = np.random.default_rng(seed)
-    partner = Partner(random_state=seed)
+    partner = Partner(random_state=seed, config=PartnerConfig(word_error_rate=0.0))
     vision, motion, reward, utterances, truth = [], [], [], [], []
     held: int | None = None
     done: list[str] = []
@@ -100,7 +104,7 @@ def step(episode: Episode, t: int) -> dict[str, np.ndarray]:
 
 def new_model(seed: int = 0, changes: dict | None = None) -> IntegratedModel:
     config = CONFIG.with_changes(changes or {})
-    return IntegratedModel(LEXICON.words, config, random_state=seed)
+    return IntegratedModel(VOCABULARY, config, random_state=seed)
 
 
 @pytest.fixture(scope="module")
@@ -316,7 +320,7 @@ def test_understand_with_object_names(episodes):
 
 def test_describe_returns_a_sentence(learnt, episodes):
     episode, _ = episodes[0]
-    vocabulary = set(LEXICON.words)
+    vocabulary = set(VOCABULARY)
     for t in (0, 1, 2):
         d = learnt.describe(step(episode, t))
         assert d.sentence.strip() and d.words

@@ -27,10 +27,11 @@ Observation (a ``Dict`` space; ``D = feature_dim``, ``N = max_candidates``):
 - ``holding`` int: 1 while an object is held.
 
 ``info`` carries ``observations`` (the row of every sensor modality, :mod:`cogarch.world.sensors`),
-``reward_sign`` (canonical), ``utterances`` (tuple of str), and, for evaluation
-only, the ground truth: ``object_id``, ``category`` and ``motion`` of the step, ``truth`` (the
-true category of each of the paper's concepts: object, motion, reward), the ``group`` on
-the desk and ``candidate_ids`` (the toy under every candidate). The episode never terminates;
+``reward_sign`` (canonical), ``utterances`` (tuple of str: what the robot's speech recogniser
+heard), and, for evaluation only, the ground truth: ``spoken`` (what the partner said),
+``object_id``, ``category`` and ``motion`` of the step, ``truth`` (the true category of each of
+the paper's concepts: object, motion, reward), the ``group`` on the desk and ``candidate_ids``
+(the toy under every candidate). The episode never terminates;
 wrap it in ``gymnasium.wrappers.TimeLimit`` for the paper's 50-step episodes.
 """
 
@@ -47,8 +48,10 @@ from cogarch.names import GROUPS, MOTIONS, reward_sign
 from cogarch.world.camera import CameraConfig, Frame
 from cogarch.world.dataset import render_crops
 from cogarch.world.features import BovwColourExtractor, FeatureExtractor
+from cogarch.world.lexicon import toy_attributes
 from cogarch.world.objects import toy
 from cogarch.world.partner import Feedback, Partner
+from cogarch.world.partner_config import PartnerConfig
 from cogarch.world.perception import Candidate, SegmenterConfig, TabletopSegmenter
 from cogarch.world.scene import Scene
 from cogarch.world.sensors import DEFAULT_SENSORS, StepFacts, make_sensor
@@ -86,7 +89,8 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         camera: head camera configuration.
         segmenter: segmentation parameters.
         max_candidates: rows of the candidate observation (the desk holds 8 toys).
-        max_utterances: at most this many partner sentences per step.
+        partner: how the partner speaks and the robot hears
+            (:class:`~cogarch.world.partner_config.PartnerConfig`; the realistic default).
         render_mode: ``None`` or ``"rgb_array"`` (the head camera's last image).
         sensors: the modalities the robot records each step (:mod:`cogarch.world.sensors`);
             their rows are ``info["observations"]``.
@@ -101,7 +105,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         camera: CameraConfig | None = None,
         segmenter: SegmenterConfig | None = None,
         max_candidates: int = 8,
-        max_utterances: int = 2,
+        partner: PartnerConfig | None = None,
         render_mode: str | None = None,
         sensors: tuple[str, ...] = DEFAULT_SENSORS,
     ) -> None:
@@ -113,7 +117,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             raise InputError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
         self.max_candidates = max_candidates
-        self.max_utterances = max_utterances
+        self.partner_config = PartnerConfig() if partner is None else partner
         self.scene = Scene(camera)
         self.segmenter = TabletopSegmenter(self.scene.camera, segmenter)
         self.extractor: FeatureExtractor = (
@@ -151,7 +155,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         group = (options or {}).get("group", "data1")
         if group not in GROUPS:
             raise InputError(f"unknown group {group!r} in reset options; expected one of {GROUPS}")
-        self._partner = Partner(random_state=self.np_random, max_utterances=self.max_utterances)
+        self._partner = Partner(random_state=self.np_random, config=self.partner_config)
         if self.scene.held is not None:
             self.scene.clean_up()
         self._held_features = np.zeros(self.feature_dim, dtype=np.int64)
@@ -202,6 +206,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         info = {
             "reward_sign": reward_sign(feedback.reward),
             "utterances": feedback.utterances,
+            "spoken": feedback.spoken,
             "object_id": object_id,
             "category": toy(object_id).category,
             "motion": motion,
@@ -276,8 +281,10 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
 
     def _react(self, object_id: str, motion: str, was_holding: bool) -> Feedback:
         assert self._partner is not None
-        category = toy(object_id).category
-        return self._partner.react(category, motion, was_holding, tuple(self._motions_done))
+        held = toy(object_id)
+        return self._partner.react(
+            held.category, motion, was_holding, tuple(self._motions_done), toy_attributes(held)
+        )
 
     def _lay_out(self, group: str) -> None:
         self.scene.lay_out(group, self.np_random)

@@ -1,9 +1,12 @@
 """The simulated human partner: reward table and utterances (paper §4.1, Figs. 6D, 7B).
 
 After every robot step the partner types a reward and speaks one or two sentences about the
-object and the motion (paper §4.1, Fig. 7B). :func:`reward_for` is the reward table;
-:class:`Partner` adds the utterances, drawn from the grammar of :mod:`.lexicon`, which is also
-the judge (:func:`parse`, :func:`table2_sentences`, re-exported here).
+object and the motion (paper §4.1, Fig. 7B), which the robot's speech recogniser turns into
+words. :func:`reward_for` is the reward table; :class:`Partner` adds the utterances, drawn from
+the grammar of :mod:`.lexicon`, which is also the judge (:func:`parse`,
+:func:`table2_sentences`, re-exported here), and hears them through
+:class:`~cogarch.world.recognizer.SpeechRecognizer`. How the partner speaks is a
+:class:`~cogarch.world.partner_config.PartnerConfig`.
 
 Reward table. The paper gives the rewards only as a figure (Fig. 6D); this table follows what its
 text says: the robot learns to pick an object up, do the appropriate motion and clean it up
@@ -29,13 +32,25 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Final
+from typing import Final, TypeVar
 
 import numpy as np
 
 from cogarch.errors import InputError
 from cogarch.names import CATEGORIES, MOTIONS, reward_sign
-from cogarch.world.lexicon import LEXICON, Parse, expansions, parse, table2_sentences
+from cogarch.world.lexicon import (
+    FORMS,
+    LEXICON,
+    SLOTS,
+    TEMPLATES,
+    Parse,
+    category_attributes,
+    parse,
+    table2_sentences,
+    template_slots,
+)
+from cogarch.world.partner_config import PartnerConfig
+from cogarch.world.recognizer import SpeechRecognizer
 
 __all__ = [
     "LEXICON",
@@ -43,17 +58,20 @@ __all__ = [
     "Feedback",
     "Parse",
     "Partner",
+    "PartnerConfig",
     "parse",
     "reward_for",
     "table2_sentences",
 ]
+
+T = TypeVar("T")
 
 RIGHT_MOTION: Final[Mapping[str, str]] = MappingProxyType(
     {"stuffed_toy": "grasp", "ball": "grasp", "maraca": "shake", "spray_can": "shake"}
 )
 """Category → the motion that is rewarded +1 on it (paper Fig. 6D; see the module docstring)."""
 
-_REWARD: Final = MappingProxyType(
+_REWARD: Final[Mapping[str, int]] = MappingProxyType(
     {
         "desk_pick_up": 0,
         "idle": 0,
@@ -64,35 +82,30 @@ _REWARD: Final = MappingProxyType(
         "unearned_clean_up": 0,
     }
 )
-"""Kind of step → reward (the table in the module docstring)."""
+"""Kind of step → reward (the table in the module docstring); the kinds of step are also the
+keys of the partner's speech (:data:`~cogarch.world.partner_config.SPEECH_ACTS`)."""
 
-_EVALUATED: Final = MappingProxyType(
-    {
-        "evaluation": 4,
-        "verb_evaluation": 2,
-        "sore_evaluation": 2,
-        "bare_evaluation": 1,
-        "report": 1,
-        "description": 1,
-    }
-)
-_SPEECH: Final[Mapping[str, Mapping[str, int]]] = MappingProxyType(
-    {
-        "desk_pick_up": MappingProxyType({"imperative": 4, "report": 2, "description": 2}),
-        "idle": MappingProxyType({}),
-        "right": _EVALUATED,
-        "wrong": _EVALUATED,
-        "repeat": MappingProxyType({"repeat": 3, "verb_repeat": 1, "report": 1, "description": 1}),
-        "earned_clean_up": _EVALUATED,
-        "unearned_clean_up": MappingProxyType({"report": 3, "description": 1}),
-    }
-)
-"""Kind of step → template → relative weight of the partner choosing it (paper §4.1, Table 2).
 
-Evaluations ("... no ha ii ne", "sore ha ii ne", "dame da yo") are only spoken when the reward is
-non-zero, since they carry its sign; zero-reward steps get the "tsukame" imperative, reports
-("boru wo nigitta ne"), "mata" (again) for repeats, and descriptions ("yawarakai boru da ne").
-"""
+@dataclass(frozen=True)
+class _Step:
+    """What the partner speaks about: the toy's category and attributes, motion, reward sign."""
+
+    category: str
+    motion: str
+    reward: str
+    attributes: tuple[str, ...]
+
+
+def _check_attributes(category: str, attributes: Sequence[str] | None) -> tuple[str, ...]:
+    """The toy's attributes (its category's by default), each checked to fit the category."""
+    if attributes is None:
+        return LEXICON.attributes[category]
+    if not attributes:
+        raise InputError("attributes: a toy has at least its category's attributes")
+    for attribute in attributes:
+        if attribute not in category_attributes(category):
+            raise InputError(f"attribute {attribute!r} is not true of any {category}")
+    return tuple(attributes)
 
 
 def _check_name(value: str, allowed: Sequence[str], what: str) -> None:
@@ -101,7 +114,8 @@ def _check_name(value: str, allowed: Sequence[str], what: str) -> None:
 
 
 def _step_kind(category: str, motion: str, was_holding: bool, motions_done: Sequence[str]) -> str:
-    """Classify a step into a key of ``_REWARD`` / ``_SPEECH``, validating the input."""
+    """Classify a step into a key of ``_REWARD`` (and of the partner's ``speech``), validating
+    the input."""
     _check_name(category, CATEGORIES, "category")
     _check_name(motion, MOTIONS, "motion")
     for done in motions_done:
@@ -143,45 +157,103 @@ def reward_for(category: str, motion: str, was_holding: bool, motions_done: Sequ
 
 @dataclass(frozen=True)
 class Feedback:
-    """The partner's reaction to one step: typed reward and spoken sentences."""
+    """The partner's reaction to one step: typed reward, spoken and recognised sentences."""
 
     reward: int
-    utterances: tuple[str, ...]
+    spoken: tuple[str, ...]
+    """What the partner said (ground truth, for evaluation)."""
+    heard: tuple[str, ...]
+    """What the recogniser made of each spoken sentence, in order ("" when no word was heard)."""
+
+    @property
+    def utterances(self) -> tuple[str, ...]:
+        """The robot's words of the step: the recognised sentences that are not empty."""
+        return tuple(h for h in self.heard if h)
 
 
 class Partner:
     """Simulated human partner: reward table plus utterances (paper §4.1, Figs. 6D, 7B).
 
+    After a step the partner is silent with probability ``config.silence_probability`` (and
+    always after a pick-up while holding, paper §6); otherwise it says 1 … ``max_utterances``
+    sentences, each from a different template of the step's kind (weights ``config.speech``),
+    every slot filled with words true of the step: a noun of the category, a form of a verb of
+    the motion, an evaluation of the reward's sign, attributes of the toy. Synonyms replace the
+    word of Table 2 with probability ``config.synonym_probability``. The robot hears the
+    sentences through a :class:`~cogarch.world.recognizer.SpeechRecognizer`.
+
     Args:
         random_state: seed or ``numpy.random.Generator`` (a Generator is used, not copied, so
             one generator can be threaded through a whole run); same seed, same utterances.
-        max_utterances: at most this many sentences per step; the number is drawn uniformly
-            from 1..max_utterances (capped by the number of templates that fit the step), each
-            from a different template.
+        config: how the partner speaks; the realistic default when None.
     """
 
     def __init__(
-        self, random_state: int | np.random.Generator | None = None, max_utterances: int = 2
+        self,
+        random_state: int | np.random.Generator | None = None,
+        config: PartnerConfig | None = None,
     ) -> None:
-        if max_utterances < 1:
-            raise InputError(f"max_utterances must be at least 1, got {max_utterances}")
         self.random_state = random_state
-        self.max_utterances = max_utterances
+        self.config = PartnerConfig() if config is None else config
         self._rng = np.random.default_rng(random_state)
+        self._recognizer = SpeechRecognizer(self.config, self._rng)
 
     def react(
-        self, category: str, motion: str, was_holding: bool, motions_done: Sequence[str]
+        self,
+        category: str,
+        motion: str,
+        was_holding: bool,
+        motions_done: Sequence[str],
+        attributes: Sequence[str] | None = None,
     ) -> Feedback:
-        """Reward and utterances for one step; arguments as in :func:`reward_for`."""
+        """Reward and utterances for one step; arguments as in :func:`reward_for`.
+
+        ``attributes`` are the attribute phrases true of the toy
+        (:func:`~cogarch.world.lexicon.toy_attributes`); by default those of its category.
+        """
         kind = _step_kind(category, motion, was_holding, motions_done)
+        attributes = _check_attributes(category, attributes)
         reward = _REWARD[kind]
-        weights = _SPEECH[kind]
-        if not weights:
-            return Feedback(reward, ())
+        weights = {t: w for t, w in self.config.speech.get(kind, {}).items() if w > 0}
+        if not weights or self._rng.random() < self.config.silence_probability:
+            return Feedback(reward, (), ())
         templates = tuple(weights)
-        p = np.array([weights[t] for t in templates], dtype=float)
-        n = min(int(self._rng.integers(1, self.max_utterances + 1)), len(templates))
+        p = np.array([weights[t] for t in templates])
+        n = min(int(self._rng.integers(1, self.config.max_utterances + 1)), len(templates))
         chosen = self._rng.choice(len(templates), size=n, replace=False, p=p / p.sum())
-        step = (category, motion, reward_sign(reward))
-        options = [expansions(templates[i], *step) for i in chosen]
-        return Feedback(reward, tuple(o[self._rng.integers(len(o))] for o in options))
+        step = _Step(category, motion, reward_sign(reward), attributes)
+        spoken = tuple(self._say(templates[i], step) for i in chosen)
+        return Feedback(reward, spoken, tuple(self._recognizer.recognize(s) for s in spoken))
+
+    def _pick(self, options: Sequence[str]) -> str:
+        return options[int(self._rng.integers(len(options)))]
+
+    def _synonym(self, options: Sequence[T]) -> T:
+        """The first option (Table 2's word), or another with ``synonym_probability``."""
+        if len(options) > 1 and self._rng.random() < self.config.synonym_probability:
+            return options[1 + int(self._rng.integers(len(options) - 1))]
+        return options[0]
+
+    def _fill(self, slot: str, step: _Step) -> str:
+        """A phrase for ``slot`` that is true of ``step``."""
+        if slot == "NOUN":
+            return self._synonym(LEXICON.objects[step.category])
+        if slot == "OBJ":
+            noun = self._fill("NOUN", step)
+            if self._rng.random() < self.config.attribute_probability:
+                return f"{self._pick(step.attributes)} {noun}"
+            return noun
+        if slot == "ATTR":
+            return self._pick(step.attributes)
+        if slot in FORMS:
+            return self._synonym(LEXICON.verbs[step.motion])[FORMS[slot]]
+        if slot == "EVAL":
+            heads = LEXICON.evaluations[step.reward]
+            head = self._synonym(tuple(heads))
+            return f"{head} {self._pick(heads[head])}"
+        return self._pick(SLOTS[slot])
+
+    def _say(self, template: str, step: _Step) -> str:
+        """One sentence of ``template`` about ``step``."""
+        words = {slot: self._fill(slot, step) for slot in template_slots(template)}
+        return TEMPLATES[template].format(**words)
