@@ -21,7 +21,7 @@ import pytest
 
 from cogarch.agent import IntegratedModel
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
-from cogarch.world.lexicon import LEXICON
+from cogarch.world.recognizer import VOCABULARY
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
 
@@ -108,7 +108,7 @@ def test_describe_prints_a_sentence(small_run):
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
     assert len(lines) == 1 and lines[0].strip()
-    assert set(lines[0].split()) <= set(LEXICON.words)
+    assert set(lines[0].split()) <= set(VOCABULARY)
     assert result.stderr == ""
 
 
@@ -202,9 +202,11 @@ def test_experiment_writes_a_run(tmp_path):
     out = tmp_path / "run"
     overrides = tmp_path / "agent.toml"
     overrides.write_text("[sampler]\nn_init = 1\nn_iter = 20\n")
+    partner = tmp_path / "partner.toml"
+    partner.write_text("word_error_rate = 0.3\n[speech.desk_pick_up]\nnaming = 0\n")
     # --resume with nothing to resume: one note, then a fresh run
     result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
-                     "--agent", overrides, "--resume")  # fmt: skip
+                     "--agent", overrides, "--partner", partner, "--resume")  # fmt: skip
     assert result.returncode == 0, result.stderr
     assert notes(result) == [f"note: no checkpoint in {out} to resume from; starting from scratch"]
     lines = result.stdout.splitlines()
@@ -216,12 +218,15 @@ def test_experiment_writes_a_run(tmp_path):
     assert results["config"]["episodes"] == 1 and results["config"]["steps"] == 2
     sampler = results["config"]["agent"]["sampler"]
     assert sampler["n_init"] == 1 and sampler["n_iter"] == 20
+    speech = results["config"]["partner"]["speech"]
+    assert results["config"]["partner"]["word_error_rate"] == 0.3
+    assert speech["desk_pick_up"]["naming"] == 0 and speech["desk_pick_up"]["imperative"] > 0
     assert len(results["episode_rewards"]) == 1 and results["generation"]["n"] == 2
     for name in ("report.html", "model", "checkpoints/episode_001"):
         assert (out / name).exists(), name
     # a finished run resumes to the same results (but for timings)
     again = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
-                    "--agent", overrides, "--resume")  # fmt: skip
+                    "--agent", overrides, "--partner", partner, "--resume")  # fmt: skip
     assert again.returncode == 0, again.stderr
     assert notes(again) == [] and "Traceback" not in again.stderr
     resumed = json.loads((out / "results.json").read_text())
@@ -244,6 +249,22 @@ def test_experiment_agent_overrides_are_checked(tmp_path, content, match):
     bad.write_text(content)
     out = tmp_path / "run"
     assert_one_line_error(cogarch("experiment", "--out", out, "--agent", bad), match)
+    assert not out.exists()  # nothing was started
+
+
+@pytest.mark.parametrize(
+    ("content", "match"),
+    [
+        ("word_error_rate = 2", "partner.toml: word_error_rate: must be <= 1.0"),
+        ("[speech.idle]\nreport = 1", "partner.toml: speech.idle: unknown kind of step"),
+        ("[speech.wrong]\nimperative = 1", "partner.toml: speech.wrong.imperative: not a templ"),
+    ],
+)
+def test_experiment_partner_overrides_are_checked(tmp_path, content, match):
+    bad = tmp_path / "partner.toml"
+    bad.write_text(content)
+    out = tmp_path / "run"
+    assert_one_line_error(cogarch("experiment", "--out", out, "--partner", bad), match)
     assert not out.exists()  # nothing was started
 
 

@@ -45,6 +45,13 @@ def _results(run) -> dict[str, Any]:
     return run.results
 
 
+def _training_episodes(run) -> list:
+    """The training episodes of a run, as its last checkpoint recorded them."""
+    last = sorted((run.out / "checkpoints").iterdir())[-1]
+    meta, arrays = load_directory(last, "Checkpoint")
+    return [EpisodeLog.from_state(m, arrays, f"e{i}_").episode for i, m in enumerate(meta["logs"])]
+
+
 def _fraction(value: Any) -> bool:
     return isinstance(value, float | int) and 0.0 <= value <= 1.0
 
@@ -89,6 +96,16 @@ def test_results_json_has_every_key_of_the_contract(small_run):
         for concept in CONCEPTS:
             hits = sum(s["predicted"][concept] == s["truth"][concept] for s in u["sentences"])
             assert u[concept] == pytest.approx(hits / u["n"])
+        # the sentences heard verbatim in training and the others, counted apart
+        heard = {x for e in _training_episodes(small_run) for step in e.utterances for x in step}
+        assert [s["heard"] for s in u["sentences"]] == [s in heard for s, *_ in table2_sentences()]
+        assert u["heard"]["n"] + u["unheard"]["n"] == u["n"]
+        for split, flag in (("heard", True), ("unheard", False)):
+            rows = [s for s in u["sentences"] if s["heard"] is flag]
+            assert u[split]["n"] == len(rows)
+            for concept in CONCEPTS:
+                hits = sum(s["predicted"][concept] == s["truth"][concept] for s in rows)
+                assert u[split][concept] == hits
 
     # Fig. 10
     g = r["generation"]
@@ -417,6 +434,28 @@ def test_judge_on_the_partners_sentences():
     assert judged["motion"] == "wrong"
 
 
+@pytest.mark.parametrize(
+    ("sentence", "marks"),
+    [
+        # any noun of the category names it, any verb of the motion, any evaluation head
+        ("tama wo momu no ha yoi ne", ("correct", "correct", "correct")),
+        ("aoi boru wo nigiru no ha ii ne", ("correct", "correct", "correct")),
+        # two objects, two motions or two signs at once: wrong, not missing
+        ("boru marakasu wo nigiru no ha ii ne", ("wrong", "correct", "correct")),
+        ("boru wo nigiru no ha ii ne huru", ("correct", "wrong", "correct")),
+        ("boru wo nigiru no ha ii ne dame", ("correct", "correct", "wrong")),
+        # an attribute not true of its noun makes the object wrong
+        ("katai boru wo nigiru no ha ii ne", ("wrong", "correct", "correct")),
+        ("kawaii tama da ne", ("wrong", "missing", "missing")),
+        ("kore ha midori no tama desu", ("correct", "missing", "missing")),
+    ],
+)
+def test_the_judge_is_strict(sentence, marks):
+    truth = {"object": "ball", "motion": "grasp", "reward": "positive"}
+    judged = evaluate.judge(sentence, truth, parse)
+    assert tuple(judged[c] for c in CONCEPTS) == marks
+
+
 def test_pca3_shapes():
     rng = np.random.default_rng(1)
     points = rng.dirichlet(np.ones(24), size=24)
@@ -438,9 +477,11 @@ def test_prediction_by_label_sums_categories_of_the_same_name():
 def test_evaluations_on_the_learnt_model(small_run):
     model = IntegratedModel.load(small_run.out / "model")
     sentences = table2_sentences()[:6]
-    u = evaluate.understanding(model, sentences)
+    u = evaluate.understanding(model, sentences, heard={sentences[2][0], "boru wo tsukame"})
     assert u["n"] == 6 and len(u["sentences"]) == 6
     assert all(_fraction(u[c]) for c in CONCEPTS)
+    assert [s["heard"] for s in u["sentences"]] == [False, False, True, False, False, False]
+    assert u["heard"]["n"] == 1 and u["unheard"]["n"] == 5
 
     meta, arrays = load_directory(small_run.out / "checkpoints" / "episode_001", "Checkpoint")
     log = EpisodeLog.from_state(meta["logs"][0], arrays, "e0_")

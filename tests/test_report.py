@@ -41,7 +41,7 @@ def _probabilities(rng: np.random.Generator, concept: str, peak: str) -> dict[st
 
 def _understanding(rng: np.random.Generator, error: float) -> dict[str, Any]:
     sentences = []
-    for sentence, category, motion, sign in table2_sentences():
+    for index, (sentence, category, motion, sign) in enumerate(table2_sentences()):
         truth = {"object": category, "motion": motion, "reward": sign}
         predicted = {
             c: str(rng.choice(VALUES[c])) if rng.random() < error else truth[c] for c in CONCEPTS
@@ -49,6 +49,7 @@ def _understanding(rng: np.random.Generator, error: float) -> dict[str, Any]:
         sentences.append(
             {
                 "sentence": sentence,
+                "heard": index % 3 == 0,
                 "truth": truth,
                 "predicted": predicted,
                 "probabilities": {c: _probabilities(rng, c, predicted[c]) for c in CONCEPTS},
@@ -59,7 +60,15 @@ def _understanding(rng: np.random.Generator, error: float) -> dict[str, Any]:
         c: sum(s["predicted"][c] == s["truth"][c] for s in sentences) / len(sentences)
         for c in CONCEPTS
     }
-    return {**accuracy, "n": len(sentences), "sentences": sentences}
+    splits = {
+        key: {"n": len(rows)}
+        | {c: sum(s["predicted"][c] == s["truth"][c] for s in rows) for c in CONCEPTS}
+        for key, rows in (
+            ("heard", [s for s in sentences if s["heard"]]),
+            ("unheard", [s for s in sentences if not s["heard"]]),
+        )
+    }
+    return {**accuracy, "n": len(sentences), **splits, "sentences": sentences}
 
 
 def _generation(rng: np.random.Generator) -> dict[str, Any]:
@@ -231,6 +240,38 @@ def test_report_has_every_table_with_the_papers_numbers(
     example = results["generation"]["examples"][1]
     assert example["sentence"] in page
     assert "cogarch experiment --out DIR --seed 3" in page
+
+
+def test_table2_marks_the_sentences_heard_in_training(
+    rendered: Path, results: dict[str, Any]
+) -> None:
+    page = rendered.read_text(encoding="utf-8")
+    table2 = page.split('<section id="table2">')[1].split("</section>")[0]
+    assert "<th>heard in training</th>" in table2
+    assert table2.count("<td>yes</td>") == 8 and table2.count("<td>never</td>") == 16
+    for key, label in (("heard", "heard verbatim"), ("unheard", "never heard")):
+        row = table2.split(f"{label} in training ({results['understanding']['model1'][key]['n']})")
+        assert len(row) == 2, key
+        cells = re.findall(r">(\d+/\d+)<", row[1].split("</tr>")[0])
+        expected = [
+            f"{results['understanding'][m][key][c]}/{results['understanding'][m][key]['n']}"
+            for m in ("model1", "model2")
+            for c in CONCEPTS
+        ]
+        assert cells == expected, key
+
+
+def test_results_without_the_heard_marks_still_render(
+    results: dict[str, Any], tmp_path: Path
+) -> None:
+    older = copy.deepcopy(results)
+    for model in older["understanding"].values():
+        del model["heard"], model["unheard"]
+        for sentence in model["sentences"]:
+            del sentence["heard"]
+    page = write_report(older, tmp_path).read_text(encoding="utf-8")
+    table2 = page.split('<section id="table2">')[1].split("</section>")[0]
+    assert "never heard in training (" not in table2 and "<td>never</td>" not in table2
 
 
 ESCAPED_EVIL = "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; wo tsukame"

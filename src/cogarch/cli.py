@@ -1,6 +1,7 @@
 """The ``cogarch`` command line.
 
-- ``cogarch experiment --out DIR [--seed N] [--episodes 10] [--steps 50] [--resume]``
+- ``cogarch experiment --out DIR [--seed N] [--episodes 10] [--steps 50] [--resume]
+  [--agent FILE] [--partner FILE]``
 - ``cogarch understand DIR "sentence"`` → one JSON object on stdout
 - ``cogarch describe DIR --object ID --motion NAME`` → the robot's sentence
 - ``cogarch sweep --out DIR --seeds 100-109 [--grid FILE] [--agent FILE] [--address ADDR]
@@ -147,14 +148,28 @@ def experiment(
             help="TOML or JSON file of AgentConfig overrides, e.g. [sampler] n_init = 1",
         ),
     ] = None,
+    partner: Annotated[
+        Path | None,
+        typer.Option(
+            exists=True,
+            dir_okay=False,
+            help="TOML or JSON file of PartnerConfig overrides, e.g. word_error_rate = 0",
+        ),
+    ] = None,
 ) -> None:
     """Run the paper's experiment on the simulated world and write the report."""
     _import_world()
     agent_config = _agent_config(agent)
     from cogarch.experiment.progress import RichProgress
     from cogarch.experiment.protocol import Experiment, ExperimentConfig
+    from cogarch.world.partner_config import PartnerConfig
 
-    config = ExperimentConfig(seed=seed, episodes=episodes, steps=steps, agent=agent_config)
+    partner_config = (
+        PartnerConfig() if partner is None else PartnerConfig.load(partner, PartnerConfig())
+    )
+    config = ExperimentConfig(
+        seed=seed, episodes=episodes, steps=steps, agent=agent_config, partner=partner_config
+    )
     run = Experiment(out, config)
     _check_out(out, resume, run)
     with RichProgress(episodes, steps) as progress:

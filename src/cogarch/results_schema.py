@@ -95,12 +95,29 @@ class UnderstoodSentence:
 
     sentence: str
     """The sentence, as the partner says it (romanised Japanese)."""
+    heard: bool
+    """Whether the robot heard this very sentence (as recognised) in the training episodes; a
+    sentence never heard tests generalisation (paper §6)."""
     truth: Labels
     """The object, motion and reward the sentence speaks of (paper Table 2)."""
     predicted: Labels
     """The most probable label of each concept, predicted from the words (paper Fig. 5C)."""
     probabilities: LabelProbabilities
     """The predicted distributions behind ``predicted``."""
+
+
+@dataclass(frozen=True)
+class UnderstandingCounts:
+    """Correct predictions among some of the sentences of paper Table 2."""
+
+    n: int
+    """Number of these sentences."""
+    object: int
+    """How many of them have their object predicted right."""
+    motion: int
+    """How many of them have their motion predicted right."""
+    reward: int
+    """How many of them have their reward sign predicted right."""
 
 
 @dataclass(frozen=True)
@@ -115,6 +132,11 @@ class Understanding:
     """Fig. 12: share of the sentences whose reward sign is predicted right."""
     n: int
     """Number of sentences (the 24 of paper Table 2)."""
+    heard: UnderstandingCounts
+    """The sentences heard verbatim in training (``sentences[].heard``) and how many of them
+    are understood right."""
+    unheard: UnderstandingCounts
+    """The sentences never heard in training and how many of them are understood right."""
     sentences: list[UnderstoodSentence]
     """Each sentence with its truth and prediction, in the order of Table 2."""
 
@@ -138,7 +160,8 @@ class JudgementCounts:
     correct: int
     """Sentences that name the observed label (○ in paper Fig. 10A)."""
     wrong: int
-    """Sentences that name another label (× in Fig. 10A)."""
+    """Sentences that name another label, or several labels at once, or (for the object) an
+    attribute not true of the noun (× in Fig. 10A)."""
     missing: int
     """Sentences that say nothing of this concept (Δ in Fig. 10A)."""
 

@@ -9,7 +9,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Collection, Sequence
 from typing import Any
 
 import numpy as np
@@ -81,38 +81,70 @@ def name_unlabelled(model: IntegratedModel, names: dict[str, list[str]]) -> None
 
 
 def understanding(
-    model: IntegratedModel, sentences: Sequence[tuple[str, str, str, str]]
+    model: IntegratedModel,
+    sentences: Sequence[tuple[str, str, str, str]],
+    heard: Collection[str] = (),
 ) -> dict[str, Any]:
-    """Table 2 / Fig. 12: each sentence → predicted object, motion and reward, and accuracy."""
+    """Table 2 / Fig. 12: each sentence → predicted object, motion and reward, and accuracy.
+
+    ``heard`` holds the utterances the robot heard in training: each sentence is marked as
+    heard verbatim or not, and the correct predictions are also counted for the heard and the
+    never-heard sentences apart (``heard`` / ``unheard``: ``n`` sentences and, per concept, how
+    many were predicted right), since a sentence the robot never heard tests generalisation
+    (the paper: some Table 2 sentences "never occurred" in training, §6).
+    """
     results = model.understand([s for s, *_ in sentences])
     concepts = [c for c in CONCEPTS if c in model.config.concepts]
-    rows, hits = [], {c: 0 for c in concepts}
+    rows = []
     for (sentence, *labels), u in zip(sentences, results, strict=True):
         truth = {c: label for c, label in zip(CONCEPTS, labels, strict=True) if c in concepts}
-        predicted = {c: u[c].label for c in concepts}
-        for c in concepts:
-            hits[c] += predicted[c] == truth[c]
         rows.append(
             {
                 "sentence": sentence,
+                "heard": sentence in heard,
                 "truth": truth,
-                "predicted": predicted,
+                "predicted": {c: u[c].label for c in concepts},
                 "probabilities": {c: u[c].by_label() for c in concepts},
             }
         )
+
+    def correct(subset: list[dict[str, Any]]) -> dict[str, int]:
+        hits = {c: sum(r["predicted"][c] == r["truth"][c] for r in subset) for c in concepts}
+        return {**hits, "n": len(subset)}
+
     n = len(sentences)
-    return {**{c: hits[c] / n for c in concepts}, "n": n, "sentences": rows}
+    return {
+        **{c: hits / n for c, hits in correct(rows).items() if c != "n"},
+        "n": n,
+        "heard": correct([r for r in rows if r["heard"]]),
+        "unheard": correct([r for r in rows if not r["heard"]]),
+        "sentences": rows,
+    }
+
+
+def _judgement(said: frozenset[str], truth: str, disagreeing: bool = False) -> str:
+    """Fig. 10A's mark for one concept of a sentence: ``missing`` (Δ) when no word names it,
+    ``correct`` (○) when its words name exactly the true value (and, for the object, no
+    attribute contradicts the noun), else ``wrong`` (×): naming another value, or two values at
+    once, is a wrong description, not a missing one."""
+    if not said:
+        return "missing"
+    return "correct" if said == {truth} and not disagreeing else "wrong"
 
 
 def judge(sentence: str, truth: dict[str, str], parse: Parse) -> dict[str, Any]:
-    """Fig. 10's judgement of one sentence: grammatical, and each concept correct/wrong/missing."""
+    """Fig. 10's judgement of one sentence: grammatical, and each concept correct/wrong/missing.
+
+    ``parse`` reads what the sentence says (:func:`cogarch.world.lexicon.parse`): ``said``,
+    the values its words name per concept (any synonym of a category names it), and
+    ``disagreeing``, the attributes not true of the noun they qualify ("katai nuigurumi"),
+    which make the object wrong (:func:`_judgement`).
+    """
     parsed = parse(sentence)
     out: dict[str, Any] = {"sentence": sentence, "grammatical": bool(parsed.grammatical)}
     for concept in CONCEPTS:
-        said = getattr(parsed, concept)
-        out[concept] = (
-            "missing" if said is None else ("correct" if said == truth[concept] else "wrong")
-        )
+        disagreeing = concept == "object" and bool(parsed.disagreeing)
+        out[concept] = _judgement(parsed.said[concept], truth[concept], disagreeing)
     return out
 
 

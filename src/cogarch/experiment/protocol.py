@@ -31,8 +31,9 @@ from cogarch.experiment.report import write_report
 from cogarch.persistence import load_directory, save_directory, write_atomically
 from cogarch.results_schema import RESULTS_VERSION, validate_results
 from cogarch.world import TabletopEnv
-from cogarch.world.lexicon import LEXICON
 from cogarch.world.partner import parse, table2_sentences
+from cogarch.world.partner_config import PartnerConfig
+from cogarch.world.recognizer import VOCABULARY
 
 _CHECKPOINT = "Checkpoint"
 _EPISODE_LOG = "EpisodeLog"
@@ -47,12 +48,14 @@ def _silent(event: str, **details: Any) -> None:
 
 @dataclass(frozen=True)
 class ExperimentConfig:
-    """The protocol's settings (§4.1: 10 episodes of 50 steps); ``agent`` holds the model's."""
+    """The protocol's settings (§4.1: 10 episodes of 50 steps); ``agent`` holds the model's,
+    ``partner`` the simulated partner's (how it speaks, how the robot hears it)."""
 
     seed: int = bounded(0, low=0)
     episodes: int = bounded(10, low=1)
     steps: int = bounded(50, low=2)
     agent: AgentConfig = field(default_factory=AgentConfig)
+    partner: PartnerConfig = field(default_factory=PartnerConfig)
 
     def __post_init__(self) -> None:
         check(self)
@@ -62,7 +65,8 @@ class ExperimentConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> ExperimentConfig:
-        """Build from a mapping (``agent`` a mapping too); a bad key is a ConfigError."""
+        """Build from a mapping (``agent`` and ``partner`` mappings too); a bad key is a
+        ConfigError."""
         return from_mapping(cls, data)
 
 
@@ -89,12 +93,15 @@ class EpisodeLog:
         return cls(episode, actions, truth, list(meta["decision_ms"]))
 
 
-def make_world(seed: int, config: AgentConfig | None = None) -> TabletopEnv:
+def make_world(
+    seed: int, config: AgentConfig | None = None, partner: PartnerConfig | None = None
+) -> TabletopEnv:
     """The simulated world of the experiment, its feature codebook learnt with ``seed``, with a
     sensor for every modality the agent's concepts read (but the words, which come from
-    speech)."""
+    speech) and the partner ``partner``."""
     config = AgentConfig() if config is None else config
-    return TabletopEnv(random_state=seed, sensors=tuple(config.sensor_modalities()))
+    sensors = tuple(config.sensor_modalities())
+    return TabletopEnv(random_state=seed, sensors=sensors, partner=partner)
 
 
 def run_episode(
@@ -190,7 +197,7 @@ class Experiment:
         if config != self.config:
             raise InputError(
                 f"{done[-1]} was written with another configuration; resume with the same "
-                "--seed/--episodes/--steps or use a new --out"
+                "--seed/--episodes/--steps/--agent/--partner or use a new --out"
             )
         return IntegratedModel.load(done[-1] / "model"), logs, learn_s
 
@@ -204,10 +211,10 @@ class Experiment:
         # configuration must fail at once.
         state = self._latest_checkpoint() if resume else None
         progress("phase", name="world")
-        env = make_world(cfg.seed, cfg.agent)
+        env = make_world(cfg.seed, cfg.agent, cfg.partner)
         obs, _ = env.reset(seed=cfg.seed)
         if state is None:
-            model = IntegratedModel(LEXICON.words, cfg.agent, random_state=cfg.seed)
+            model = IntegratedModel(VOCABULARY, cfg.agent, random_state=cfg.seed)
             logs: list[EpisodeLog] = []
             learn_s: list[float] = []
         else:
@@ -254,11 +261,12 @@ class Experiment:
         )
         evaluate.name_unlabelled(model, names)
         sentences = table2_sentences()
+        heard = {u for log in logs for step in log.episode.utterances for u in step}
         offline = {}
         for key, language in (("model1", True), ("model2", False)):
             progress("phase", name=f"offline {key}")
             agent = cfg.agent.with_changes({"language": {"enabled": language}})
-            m = IntegratedModel(LEXICON.words, agent, random_state=cfg.seed + 1)
+            m = IntegratedModel(VOCABULARY, agent, random_state=cfg.seed + 1)
             m.fit([log.episode for log in logs])
             posts = m.learnt_posteriors()
             evaluate.name_unlabelled(m, evaluate.concept_names(m, posts, train_truth))
@@ -273,8 +281,10 @@ class Experiment:
             "concept_accuracy": table1,
             "episode_rewards": [float(log.episode.reward.sum()) for log in logs],
             "test_episode_reward": float(test_log.episode.reward.sum()),
-            "understanding": {k: evaluate.understanding(m, sentences) for k, m in offline.items()}
-            | {"online": evaluate.understanding(model, sentences)},
+            "understanding": {
+                k: evaluate.understanding(m, sentences, heard)
+                for k, m in {**offline, "online": model}.items()
+            },
             "generation": evaluate.generation(model1, test_log.episode, test_log.truth, parse),
             "log_likelihood": {k: m.log_likelihood_ for k, m in offline.items()},
             "concept_space": {k: evaluate.concept_space(m, sentences) for k, m in offline.items()},

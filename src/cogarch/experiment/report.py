@@ -155,12 +155,21 @@ def _models(section: Mapping[str, Any]) -> list[str]:
     return [m for m in MODELS if m in section]
 
 
+_TABLE2_LEAD: Final = ("#", "sentence", "heard in training", "denotes (object / motion / reward)")
+"""Table 2's columns before the models' predictions."""
+_SPLITS: Final = {"heard": "heard verbatim in training", "unheard": "never heard in training"}
+"""The sentence groups Table 2 counts apart: key of the understanding results → row label."""
+
+
 def _sentence_rows(understanding: Mapping[str, Any], models: Sequence[str]) -> list[dict]:
-    """One record per Table 2 sentence: its text, what it denotes, and each model's entry."""
+    """One record per Table 2 sentence: its text, what it denotes, whether the robot heard it
+    in training, and each model's entry."""
     records: dict[str, dict[str, Any]] = {}
     for model in models:
         for entry in understanding[model].get("sentences", []):
-            record = records.setdefault(entry["sentence"], {"truth": entry["truth"]})
+            record = records.setdefault(
+                entry["sentence"], {"truth": entry["truth"], "heard": entry.get("heard")}
+            )
             record[model] = entry
     return [{"sentence": s, **r} for s, r in records.items()]
 
@@ -178,9 +187,19 @@ def _prediction_cell(
     return Cell(f"{predicted} {'✓' if ok else '✗'}", "ok" if ok else "bad", tip)
 
 
+def _heard_cell(heard: bool | None) -> Cell:
+    """Whether the robot heard the sentence verbatim in training ("—" for older results)."""
+    return Cell("—" if heard is None else ("yes" if heard else "never"))
+
+
+def _lead(label: str) -> list[Cell]:
+    """A summary row's first cells: its label, then blanks up to the models' columns."""
+    return [Cell(label)] + [Cell("")] * (len(_TABLE2_LEAD) - 1)
+
+
 def _accuracy_row(understanding: Mapping[str, Any], models: Sequence[str]) -> list[Cell]:
     """The accuracy row of Table 2: accuracy and correct / n per model and concept."""
-    row = [Cell("accuracy"), Cell(""), Cell("")]
+    row = _lead("accuracy")
     for model in models:
         result = understanding[model]
         n = int(result.get("n", 0))
@@ -190,9 +209,25 @@ def _accuracy_row(understanding: Mapping[str, Any], models: Sequence[str]) -> li
     return row
 
 
+def _split_rows(understanding: Mapping[str, Any], models: Sequence[str]) -> list[list[Cell]]:
+    """Correct / n per model and concept among the sentences heard verbatim in training and
+    among those never heard (absent from older results)."""
+    rows = []
+    for key, label in _SPLITS.items():
+        if not all(key in understanding[m] for m in models):
+            continue
+        n = understanding[models[0]][key]["n"]
+        row = _lead(f"{label} ({n})")
+        for model in models:
+            counts = understanding[model][key]
+            row += [Cell(f"{counts[c]}/{counts['n']}", "num") for c in CONCEPTS]
+        rows.append(row)
+    return rows
+
+
 def _paper_row(models: Sequence[str]) -> list[Cell]:
     """The paper's row of Table 2 / Fig. 12 (model 1: 24 / 24; model 2: direction only)."""
-    row = [Cell("paper"), Cell(""), Cell("")]
+    row = _lead("paper")
     paper = {"model1": TABLE2_MODEL1, "model2": TABLE2_MODEL2}
     for model in models:
         for concept in CONCEPTS:
@@ -206,22 +241,30 @@ def _paper_row(models: Sequence[str]) -> list[Cell]:
 
 
 def _table2(results: Results) -> Table | None:
-    """Table 2: the 24 sentences → predicted object, motion, reward for model 1 and model 2."""
+    """Table 2: the 24 sentences → predicted object, motion, reward for model 1 and model 2,
+    with the correct counts of the sentences heard in training and of the others apart."""
     understanding = results.get("understanding", {})
     models = _models(understanding)
     if not models:
         return None
-    header = ["#", "sentence", "denotes (object / motion / reward)"] + [
-        f"{MODEL_LABELS[m]}: {c}" for m in models for c in CONCEPTS
-    ]
+    header = [*_TABLE2_LEAD] + [f"{MODEL_LABELS[m]}: {c}" for m in models for c in CONCEPTS]
     rows = []
     for index, record in enumerate(_sentence_rows(understanding, models), start=1):
         truth = record["truth"]
         meaning = " / ".join(str(truth[c]) for c in CONCEPTS)
-        row = [Cell(str(index), "num"), Cell(record["sentence"]), Cell(meaning)]
+        row = [
+            Cell(str(index), "num"),
+            Cell(record["sentence"]),
+            _heard_cell(record["heard"]),
+            Cell(meaning),
+        ]
         row += [_prediction_cell(record.get(m), truth, c) for m in models for c in CONCEPTS]
         rows.append(row)
-    summary = [_accuracy_row(understanding, models), _paper_row(models)]
+    summary = [
+        _accuracy_row(understanding, models),
+        *_split_rows(understanding, models),
+        _paper_row(models),
+    ]
     return Table(header, rows, summary=summary)
 
 
