@@ -236,35 +236,23 @@ def test_experiment_writes_a_run(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("content", "match"),
+    ("file", "content", "match"),
     [
-        ('{"sampler": {"n_init": 0}}', "agent.json: sampler.n_init: must be >= 1"),
-        ('{"no_such_field": 1}', "agent.json: no_such_field: unknown key"),
-        ("[1, 2]", "must hold a table"),
-        ("{not json", "agent.json: not valid JSON"),
+        ("agent.json", '{"sampler": {"n_init": 0}}', "agent.json: sampler.n_init: must be >= 1"),
+        ("agent.json", '{"no_such_field": 1}', "agent.json: no_such_field: unknown key"),
+        ("agent.json", "[1, 2]", "must hold a table"),
+        ("agent.json", "{not json", "agent.json: not valid JSON"),
+        ("partner.toml", "word_error_rate = 2", "partner.toml: word_error_rate: must be <= 1.0"),
+        ("partner.toml", "[speech.idle]\nreport = 1", "partner.toml: speech.idle: unknown kind"),
+        ("partner.toml", "[speech.wrong]\nimperative = 1", "speech.wrong.imperative: not a"),
     ],
 )
-def test_experiment_agent_overrides_are_checked(tmp_path, content, match):
-    bad = tmp_path / "agent.json"
+def test_experiment_overrides_are_checked(tmp_path, file, content, match):
+    bad = tmp_path / file
     bad.write_text(content)
     out = tmp_path / "run"
-    assert_one_line_error(cogarch("experiment", "--out", out, "--agent", bad), match)
-    assert not out.exists()  # nothing was started
-
-
-@pytest.mark.parametrize(
-    ("content", "match"),
-    [
-        ("word_error_rate = 2", "partner.toml: word_error_rate: must be <= 1.0"),
-        ("[speech.idle]\nreport = 1", "partner.toml: speech.idle: unknown kind of step"),
-        ("[speech.wrong]\nimperative = 1", "partner.toml: speech.wrong.imperative: not a templ"),
-    ],
-)
-def test_experiment_partner_overrides_are_checked(tmp_path, content, match):
-    bad = tmp_path / "partner.toml"
-    bad.write_text(content)
-    out = tmp_path / "run"
-    assert_one_line_error(cogarch("experiment", "--out", out, "--partner", bad), match)
+    option = "--" + bad.stem  # --agent or --partner
+    assert_one_line_error(cogarch("experiment", "--out", out, option, bad), match)
     assert not out.exists()  # nothing was started
 
 

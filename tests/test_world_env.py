@@ -9,15 +9,19 @@ from gymnasium.utils.env_checker import check_env
 from cogarch import world
 from cogarch.names import MOTIONS, REWARD_SIGNS
 from cogarch.world.env import TabletopEnv
+from cogarch.world.lexicon import SLOTS, toy_attributes
 from cogarch.world.objects import toy
 from cogarch.world.partner import RIGHT_MOTION
+from cogarch.world.partner_config import PartnerConfig
 
 PICK, GRASP, SHAKE, CLEAN = (MOTIONS.index(m) for m in ("pick_up", "grasp", "shake", "clean_up"))
 
 
 @pytest.fixture(scope="module")
 def env() -> Iterator[TabletopEnv]:
-    e = TabletopEnv(random_state=0, render_mode="rgb_array")
+    e = TabletopEnv(
+        random_state=0, render_mode="rgb_array", partner=PartnerConfig(silence_probability=0.0)
+    )
     yield e
     e.close()
 
@@ -29,6 +33,7 @@ def act(index: int, motion: int) -> np.ndarray:
 def test_exports() -> None:
     assert world.TabletopEnv is TabletopEnv
     assert callable(world.Partner) and callable(world.parse) and callable(world.table2_sentences)
+    assert world.PartnerConfig is PartnerConfig
 
 
 def test_passes_the_gymnasium_checker(env: TabletopEnv) -> None:
@@ -67,7 +72,9 @@ def test_a_cycle_rewards_the_right_motion(env: TabletopEnv) -> None:
     # Not holding: the motion index is ignored, the robot picks the candidate up.
     obs, reward, terminated, truncated, info = env.step(act(index, SHAKE))
     assert (info["motion"], info["object_id"], info["category"]) == ("pick_up", target, category)
-    assert reward == 0.0 and info["reward_sign"] == "zero" and info["utterances"]
+    assert reward == 0.0 and info["reward_sign"] == "zero" and info["spoken"]
+    said = {a for s in info["spoken"] for a in SLOTS["ATTR"] if f" {a} " in f" {s} "}
+    assert said <= set(toy_attributes(toy(target)))  # the partner speaks of the held toy
     assert obs["holding"] == 1 and obs["mask"].sum() == 7
     held = obs["held"]
     assert held.sum() > 0 and not terminated and not truncated

@@ -29,10 +29,12 @@ if TYPE_CHECKING:  # explicit re-exports for type checkers; loaded lazily at run
     from cogarch.world.partner import parse as parse
     from cogarch.world.partner import reward_for as reward_for
     from cogarch.world.partner import table2_sentences as table2_sentences
+    from cogarch.world.partner_config import PartnerConfig as PartnerConfig
     from cogarch.world.perception import Candidate as Candidate
     from cogarch.world.perception import Crop as Crop
     from cogarch.world.perception import SegmenterConfig as SegmenterConfig
     from cogarch.world.perception import TabletopSegmenter as TabletopSegmenter
+    from cogarch.world.recognizer import SpeechRecognizer as SpeechRecognizer
     from cogarch.world.scene import Scene as Scene
 
 _EXPORTS = {
@@ -52,10 +54,12 @@ _EXPORTS = {
     "parse": "partner",
     "reward_for": "partner",
     "table2_sentences": "partner",
+    "PartnerConfig": "partner_config",
     "Candidate": "perception",
     "Crop": "perception",
     "SegmenterConfig": "perception",
     "TabletopSegmenter": "perception",
+    "SpeechRecognizer": "recognizer",
     "Scene": "scene",
 }
 

@@ -261,17 +261,13 @@ def toy_attributes(toy: Toy) -> tuple[str, ...]:
     """The attribute phrases true of ``toy``: its category's adjectives, its colour (if the
     lexicon names it) and its size against the median of its category ("ookii" above,
     "chiisai" below)."""
-    sizes = [t.size for t in CATALOGUE if t.category == toy.category]
-    size = (
-        LEXICON.sizes["large"]
-        if toy.size > median(sizes)
-        else LEXICON.sizes["small"]
-        if toy.size < median(sizes)
-        else None
-    )
-    colour = LEXICON.colours.get(toy.colour)
-    extra = tuple(a for a in (colour, size) if a is not None)
-    return (*LEXICON.attributes[toy.category], *extra)
+    middle = median(t.size for t in CATALOGUE if t.category == toy.category)
+    words = list(LEXICON.attributes[toy.category])
+    if toy.colour in LEXICON.colours:
+        words.append(LEXICON.colours[toy.colour])
+    if toy.size != middle:
+        words.append(LEXICON.sizes["large" if toy.size > middle else "small"])
+    return tuple(words)
 
 
 @cache
