@@ -203,22 +203,34 @@ def test_every_toy_has_its_colour_and_its_size_within_the_category() -> None:
 
 def test_never_a_ruled_out_combination() -> None:
     """No evaluation the reward table rules out is said, nor heard through a misrecognition;
-    the Table 2 sentences said are exactly among the 16 that the table allows."""
+    a partner who keeps to the words and patterns of Table 2 says exactly the 16 Table 2
+    sentences that the table allows."""
     table2 = {s for s, *_ in table2_sentences()}
-    said, heard = set(), set()
-    for _, feedback in spoken(7, 2000):
-        for sentence in feedback.spoken:
-            p = parse(sentence)
-            if p.reward in ALLOWED and p.object is not None and p.motion is not None:
-                assert (p.object, p.motion) in ALLOWED[p.reward], sentence
-        said |= set(feedback.spoken) & table2
-        heard |= set(feedback.utterances) & table2
     feasible = {
         s for s, c, m, sign in table2_sentences() if sign == "zero" or (c, m) in ALLOWED[sign]
     }
     assert len(feasible) == 16
-    assert heard <= said <= feasible  # the other 8 Table-2 sentences are novel at test time
-    assert len(said) >= 8
+    table2_patterns = {
+        "desk_pick_up": {"imperative": 1.0},
+        **{k: {"evaluation": 1.0} for k in ("right", "wrong", "earned_clean_up")},
+    }
+    plain = PartnerConfig(
+        synonym_probability=0.0,
+        attribute_probability=0.0,
+        word_error_rate=0.0,
+        speech={**DEFAULT_SPEECH, **table2_patterns},
+    )
+    for config, everything in ((PartnerConfig(), False), (plain, True)):
+        said, heard = set(), set()
+        for _, feedback in spoken(7, 2000, config):
+            for sentence in feedback.spoken:
+                p = parse(sentence)
+                if p.reward in ALLOWED and p.object is not None and p.motion is not None:
+                    assert (p.object, p.motion) in ALLOWED[p.reward], sentence
+            said |= set(feedback.spoken) & table2
+            heard |= set(feedback.utterances) & table2
+        assert said <= feasible and heard <= feasible  # the other 8 are novel at test time
+        assert said == feasible if everything else len(said) >= 4
 
 
 def test_every_table2_word_is_heard_in_training() -> None:

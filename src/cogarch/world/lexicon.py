@@ -98,7 +98,10 @@ class Lexicon:
         return tuple(dict.fromkeys(itertools.chain.from_iterable(groups)))
 
 
-_POSITIVE_TAILS: Final = ("ne", "yo", "yo ne", "desu", "desu ne", "desu yo")
+_I_TAILS: Final = ("ne", "yo", "yo ne", "desu", "desu ne", "desu yo", "desu yo ne")
+"""What may follow an i-adjective (ii, yoi, yokunai): a particle or desu, never da."""
+_NA_TAILS: Final = ("da", "da ne", "da yo", "da yo ne", "desu", "desu ne", "desu yo", "desu yo ne")
+"""What may follow the na-adjective dame: the copula da or desu, then particles."""
 
 LEXICON: Final = Lexicon(
     objects=MappingProxyType(
@@ -131,13 +134,8 @@ LEXICON: Final = Lexicon(
     ),
     evaluations=MappingProxyType(
         {
-            "positive": MappingProxyType({"ii": _POSITIVE_TAILS, "yoi": ("ne", "desu", "desu ne")}),
-            "negative": MappingProxyType(
-                {
-                    "dame": ("desu", "da", "da yo", "da ne", "desu yo", "desu ne"),
-                    "yokunai": ("ne", "yo", "desu", "desu yo"),
-                }
-            ),
+            "positive": MappingProxyType({"ii": _I_TAILS, "yoi": _I_TAILS}),
+            "negative": MappingProxyType({"dame": _NA_TAILS, "yokunai": _I_TAILS}),
         }
     ),
     implied_rewards=MappingProxyType({"tsukame": "zero", "tore": "zero"}),
@@ -175,6 +173,7 @@ TEMPLATES: Final[Mapping[str, str]] = MappingProxyType(
         "topic_evaluation": "{OBJ} ha {V_DICT} no ga {EVAL}",
         "verb_evaluation": "{V_DICT} no ha {EVAL}",
         "past_evaluation": "{V_PAST} no ha {EVAL}",
+        "object_past_evaluation": "{OBJ} wo {V_PAST} no ha {EVAL}",
         "sore_evaluation": "sore ha {EVAL}",
         "bare_evaluation": "{EVAL}",
         "report": "{OBJ} wo {V_PAST} {FIN}",
@@ -222,7 +221,7 @@ SLOTS: Final[Mapping[str, tuple[str, ...]]] = MappingProxyType(
             for tail in tails
         ),
         "FIN": ("ne", "yo", "yo ne"),
-        "COP": ("da ne", "da yo", "desu", "desu ne", "desu yo"),
+        "COP": ("da ne", "da yo", "da yo ne", "desu", "desu ne", "desu yo", "desu yo ne"),
     }
 )
 """Slot → every phrase that may fill it (the grammar). ``OBJ`` is a noun with or without one

@@ -38,6 +38,7 @@ _EVALUATIONS: Final = (
     "topic_evaluation",
     "verb_evaluation",
     "past_evaluation",
+    "object_past_evaluation",
     "sore_evaluation",
     "bare_evaluation",
 )
@@ -64,6 +65,7 @@ _EVALUATED: Final = {
     "topic_evaluation": 1.0,
     "verb_evaluation": 2.0,
     "past_evaluation": 1.0,
+    "object_past_evaluation": 1.0,
     "sore_evaluation": 2.0,
     "bare_evaluation": 1.0,
     "report": 1.0,
