@@ -171,3 +171,10 @@ def test_romaji_reads_back_to_the_same_word(word: str) -> None:
 def test_non_romaji_is_not_read() -> None:
     assert romaji_to_kana("robot") is None
     assert romaji_to_kana("x") is None
+
+
+def test_a_known_word_is_kept_as_typed():
+    """The recogniser's filler "e" is a word of the robot's vocabulary: kept, not read as the
+    particle "he" spelt as pronounced (which it still is for a vocabulary without it)."""
+    assert tokenize("boru wo tsukanda yo e", known={"boru", "wo", "tsukanda", "yo", "e"})[-1] == "e"
+    assert tokenize("boru e", known={"boru", "he"}) == ["boru", "he"]

@@ -246,10 +246,11 @@ def _known_spelling(words: list[str], known: Collection[str] | None) -> list[str
     return out
 
 
-def _romanized_words(text: str) -> list[str]:
-    """Romanized text: split at whitespace and punctuation, each word in the lexicon's spelling."""
+def _romanized_words(text: str, known: Collection[str] | None = None) -> list[str]:
+    """Romanized text: split at whitespace and punctuation, each word in the lexicon's spelling
+    (a word of ``known`` as it is: the filler "e" stays "e", not the particle "he")."""
     words = (w.strip("'") for w in text.lower().translate(_SEPARATORS).split())
-    return [_spell(word) for word in words if word]
+    return [word if known and word in known else _spell(word) for word in words if word]
 
 
 # MeCab splits a conjugated verb or adjective from its past or te-form ending; the lexicon
@@ -294,5 +295,5 @@ def tokenize(text: str, known: Collection[str] | None = None) -> list[str]:
     if not isinstance(text, str):
         raise TypeError(f"an utterance must be a str, got {type(text).__name__}")
     text = unicodedata.normalize("NFKC", text)
-    words = _japanese_words(text) if _is_japanese(text) else _romanized_words(text)
+    words = _japanese_words(text) if _is_japanese(text) else _romanized_words(text, known)
     return _known_spelling(words, known)
