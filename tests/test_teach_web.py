@@ -148,9 +148,10 @@ def test_other_hosts_and_methods_are_refused(served: Served) -> None:
 
 
 def says(state: dict[str, Any]) -> list[str]:
-    """The test's person: names the toy when asked, and says what the robot did."""
+    """The test's person: names the toy when asked, and says what the robot did (with the
+    first of each synonym set, the word of Table 2)."""
     category = toy(state["object_id"]).category
-    noun, verb = LEXICON.objects[category], LEXICON.verbs[state["motion"]]
+    noun, verb = LEXICON.objects[category][0], LEXICON.verbs[state["motion"]][0]
     said = [f"{noun} da yo"] if state["question"] else []
     return [*said, f"{noun} wo {verb.get('past', verb.get('dictionary'))} ne"]
 
