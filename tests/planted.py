@@ -141,7 +141,7 @@ def check_counts(model: MLDA, token_mass: np.ndarray | None = None) -> None:
     n_dk, n_wk, n_mk = model._n_dk, model._n_wk, model._n_mk
     assert n_dk.min() >= 0 and n_wk.min() >= 0 and n_mk.min() >= 0
     tokens, z = model.assignments_()
-    assert z.max(initial=-1) < model.n_categories
+    assert z.max(initial=-1) < model.n_slots
     on = z >= 0
     recount_dk = np.zeros_like(n_dk)
     recount_wk = np.zeros_like(n_wk)

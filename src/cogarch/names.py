@@ -11,6 +11,8 @@ MOTIONS: Final = ("pick_up", "grasp", "shake", "clean_up")
 REWARD_SIGNS: Final = ("negative", "zero", "positive")
 CONCEPTS: Final = ("object", "motion", "reward")
 TOP: Final = "top"
+#: ``n_categories = AUTO``: the concept's model finds how many categories the data need.
+AUTO: Final = "auto"
 GROUPS: Final = ("data1", "data2", "test")
 
 

@@ -52,23 +52,35 @@ def gibbs_sweeps(
     n_mk: np.ndarray,
     dim: np.ndarray,
     beta: np.ndarray,
-    alpha: float,
+    alpha: np.ndarray,
     prior: np.ndarray,
     prior_offset: int,
     n_sweeps: int,
     update_global: bool,
+    sparse: bool,
     rng_state: np.ndarray,
     burn_in: int,
     acc: np.ndarray,
 ) -> None:
     """Run ``n_sweeps`` sweeps of Eq. A-1 (with the Eq. 10 prior) over tokens ``start:stop``.
 
-    ``P(z_i = k) ∝ (N_jk + α) (N_mkw + β_m) / (N_mk + W_m β_m) · prior[j - prior_offset, k]``,
-    every count without token i. Tokens with ``z < 0`` are unassigned: they are added on their
-    first visit (sequential initialisation). With ``update_global=False`` the topic–feature counts
-    are frozen (recognition, Appendix B) and only ``n_dk`` changes. After every sweep from
-    ``burn_in`` on, the rows ``prior_offset:`` of ``n_dk`` are added to ``acc`` (for a posterior
-    mean of θ); pass ``burn_in = n_sweeps`` to skip that.
+    ``P(z_i = k) ∝ (N_jk + α_k) (N_mkw + β_m) / (N_mk + W_m β_m) · prior[j - prior_offset, k]``,
+    every count without token i; ``α_k`` is the same for every k under the symmetric Dirichlet
+    of a fixed K, ``α₀ β_k`` under the weak-limit prior of ``n_categories = "auto"``
+    (:mod:`cogarch.concepts.weights`). Tokens with ``z < 0`` are unassigned: they are added on
+    their first visit (sequential initialisation). With ``update_global=False`` the
+    topic–feature counts are frozen (recognition, Appendix B) and only ``n_dk`` changes. After
+    every sweep from ``burn_in`` on, the rows ``prior_offset:`` of ``n_dk`` are added to ``acc``
+    (for a posterior mean of θ); pass ``burn_in = n_sweeps`` to skip that.
+
+    ``sparse`` lumps the empty categories (no token in any modality) together: for one of them
+    ``N_mkw = N_mk = 0``, so its term is ``q_k β_m`` with ``q_k`` the token-independent factor
+    of the current (document, modality) run, and their sum is one number kept up to date as
+    categories empty and fill. The loop over categories then runs over the categories in use
+    only, and an empty one is picked (by walking the empty ones) only when the draw falls in
+    the lump, which is how a new category is opened: the truncation level K_max costs little
+    while few categories are in use. Without ``sparse`` (a fixed K) every category is visited
+    in index order, as in the dense sampler.
     """
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
@@ -76,19 +88,39 @@ def gibbs_sweeps(
     for m in range(n_mod):
         for k in range(n_k):
             inv_den[m, k] = 1.0 / (n_mk[m, k] + dim[m] * beta[m])
+    # live[:n_live] are the categories visited by the loop; slot[k] is k's place there, or -1
+    # for an empty category (sparse only), whose q[k] is then part of ``lump``.
+    used = np.zeros(n_k, dtype=np.int64)
+    for m in range(n_mod):
+        for k in range(n_k):
+            used[k] += n_mk[m, k]
+    live = np.empty(n_k, dtype=np.int64)
+    slot = np.full(n_k, -1, dtype=np.int64)
+    n_live = 0
+    for k in range(n_k):
+        if not sparse or used[k] > 0:
+            live[n_live] = k
+            slot[k] = n_live
+            n_live += 1
     q = np.empty(n_k)
     cum = np.empty(n_k)
     for sweep in range(n_sweeps):
         cur_doc = -1
         cur_mod = -1
+        lump = 0.0
+        row_d = 0
         for i in range(start, stop):
             d = doc[i]
             m = mod[i]
             if d != cur_doc or m != cur_mod:
                 cur_doc = d
                 cur_mod = m
+                row_d = d - prior_offset
+                lump = 0.0
                 for k in range(n_k):
-                    q[k] = (n_dk[d, k] + alpha) * prior[d - prior_offset, k] * inv_den[m, k]
+                    q[k] = (n_dk[d, k] + alpha[k]) * prior[row_d, k] * inv_den[m, k]
+                    if slot[k] < 0:
+                        lump += q[k]
             w = feat[i]
             b = beta[m]
             old = z[i]
@@ -101,29 +133,62 @@ def gibbs_sweeps(
                 if update_global:
                     n_wk[w, old] -= 1
                     n_mk[m, old] -= 1
+                    used[old] -= 1
                     inv_den[m, old] = 1.0 / (n_mk[m, old] + dim[m] * b)
-                q[old] = (n_dk[d, old] + alpha) * prior[d - prior_offset, old] * inv_den[m, old]
+                q[old] = (n_dk[d, old] + alpha[old]) * prior[row_d, old] * inv_den[m, old]
+                if slot[old] < 0:  # recognition: an empty category's factor changed
+                    lump += q[old] - q_kept
+                elif sparse and update_global and used[old] == 0:  # the category empties
+                    n_live -= 1
+                    moved = live[n_live]
+                    live[slot[old]] = moved
+                    slot[moved] = slot[old]
+                    slot[old] = -1
+                    lump += q[old]
             total = 0.0
             row = n_wk[w]
-            for k in range(n_k):
+            for j in range(n_live):
+                k = live[j]
                 total += q[k] * (row[k] + b)
-                cum[k] = total
-            u = _uniform(rng_state) * total
-            new = 0
-            while new < n_k - 1 and cum[new] <= u:
-                new += 1
+                cum[j] = total
+            empty_mass = max(lump, 0.0) * b if n_live < n_k else 0.0
+            u = _uniform(rng_state) * (total + empty_mass)
+            if u < total or empty_mass == 0.0:
+                j = 0
+                while j < n_live - 1 and cum[j] <= u:
+                    j += 1
+                new = live[j]
+            else:  # a draw among the empty categories, each by its q[k] β_m
+                u = (u - total) / b
+                new = -1
+                for k in range(n_k):
+                    if slot[k] < 0:
+                        new = k
+                        u -= q[k]
+                        if u < 0.0:
+                            break
             z[i] = new
+            q_before = q[new]
             n_dk[d, new] += 1
             if update_global:
                 n_wk[w, new] += 1
                 n_mk[m, new] += 1
+                used[new] += 1
             if new == old:  # the usual case once mixed: the counts are back, so are the terms
                 inv_den[m, new] = inv_kept
                 q[new] = q_kept
-                continue
-            if update_global:
-                inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
-            q[new] = (n_dk[d, new] + alpha) * prior[d - prior_offset, new] * inv_den[m, new]
+            else:
+                if update_global:
+                    inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
+                q[new] = (n_dk[d, new] + alpha[new]) * prior[row_d, new] * inv_den[m, new]
+            if slot[new] < 0:
+                if update_global:  # a category opens
+                    lump -= q_before
+                    live[n_live] = new
+                    slot[new] = n_live
+                    n_live += 1
+                else:
+                    lump += q[new] - q_before
         if sweep >= burn_in:
             for d in range(prior_offset, n_dk.shape[0]):
                 for k in range(n_k):
@@ -152,20 +217,25 @@ def accumulate_counts(
 
 @njit(cache=True)
 def accumulate_doc_terms(
-    n_dk: np.ndarray, alpha: float, start: int, stop: int, total: float
+    n_dk: np.ndarray, alpha: np.ndarray, alpha_sum: float, start: int, stop: int, total: float
 ) -> float:
-    """``total`` plus the document terms ``lnΓ(Kα) − lnΓ(N_j + Kα) + Σ_k (lnΓ(N_jk + α) −
-    lnΓ(α))`` of documents ``start ≤ j < stop``, added one document after the other."""
+    """``total`` plus the document terms ``lnΓ(Σ_k α_k) − lnΓ(N_j + Σ_k α_k) + Σ_k (lnΓ(N_jk +
+    α_k) − lnΓ(α_k))`` of documents ``start ≤ j < stop``, added one document after the other.
+
+    ``alpha_sum`` is ``Σ_k α_k``, passed rather than summed (``Kα`` for a fixed K)."""
     n_k = n_dk.shape[1]
-    lg_a = math.lgamma(alpha)
+    lg_a = np.empty(n_k)
+    for k in range(n_k):
+        lg_a[k] = math.lgamma(alpha[k])
+    lg_sum = math.lgamma(alpha_sum)
     for d in range(start, stop):
         n_d = 0
         for k in range(n_k):
             c = n_dk[d, k]
             if c > 0:
-                total += math.lgamma(c + alpha) - lg_a
+                total += math.lgamma(c + alpha[k]) - lg_a[k]
                 n_d += c
-        total += math.lgamma(n_k * alpha) - math.lgamma(n_d + n_k * alpha)
+        total += lg_sum - math.lgamma(n_d + alpha_sum)
     return total
 
 
@@ -175,19 +245,21 @@ def log_joint(
     n_wk: np.ndarray,
     offsets: np.ndarray,
     beta: np.ndarray,
-    alpha: float,
+    alpha: np.ndarray,
+    alpha_sum: float,
     first_doc: int,
     frozen: float,
 ) -> float:
     """Collapsed log joint ``log p(W, Z | α, β)`` (Dirichlet–multinomial, Griffiths & Steyvers).
 
     ``Σ_m Σ_k [lnΓ(W_m β_m) − lnΓ(N_mk + W_m β_m) + Σ_w (lnΓ(N_mkw + β_m) − lnΓ(β_m))]
-    + Σ_j [lnΓ(Kα) − lnΓ(N_j + Kα) + Σ_k (lnΓ(N_jk + α) − lnΓ(α))]``
+    + Σ_j [lnΓ(Σ_k α_k) − lnΓ(N_j + Σ_k α_k) + Σ_k (lnΓ(N_jk + α_k) − lnΓ(α_k))]``
 
     The documents before ``first_doc`` are frozen while an online call samples the others, so
-    their terms are computed once per call and passed as ``frozen``
-    (:func:`accumulate_doc_terms`); the cost of a sweep's log joint then does not grow with the
-    documents learnt before.
+    their terms are computed by the caller and passed as ``frozen`` (once per call for a fixed
+    K, :func:`accumulate_doc_terms`; from their count histogram under the weak-limit prior,
+    whose ``α_k`` change every sweep); the cost of a sweep's log joint then does not grow with
+    the documents learnt before.
     """
     n_k = n_dk.shape[1]
     total = 0.0
@@ -203,4 +275,133 @@ def log_joint(
                     total += math.lgamma(c + b) - lg_b
                     n_mk += c
             total += math.lgamma(width * b) - math.lgamma(n_mk + width * b)
-    return accumulate_doc_terms(n_dk, alpha, first_doc, n_dk.shape[0], total) + frozen
+    return accumulate_doc_terms(n_dk, alpha, alpha_sum, first_doc, n_dk.shape[0], total) + frozen
+
+
+@njit(cache=True)
+def table_counts(
+    n_dk: np.ndarray, alpha: np.ndarray, start: int, stop: int, rng_state: np.ndarray
+) -> np.ndarray:
+    """``m_k = Σ_j m_jk`` over documents ``start ≤ j < stop``: the auxiliary table counts of the
+    HDP's direct-assignment sampler (Teh et al. 2006, §5.3).
+
+    Given ``N_jk`` tokens in category k and the document prior ``α_k = α₀ β_k``, the number of
+    tables is distributed as the number of occupied tables of a Chinese restaurant with
+    concentration ``α_k`` after ``N_jk`` customers (Antoniak 1974): ``m_jk = Σ_{i<N_jk}
+    Bernoulli(α_k / (α_k + i))``. One uniform draw per token.
+    """
+    n_k = n_dk.shape[1]
+    out = np.zeros(n_k, dtype=np.int64)
+    for d in range(start, stop):
+        for k in range(n_k):
+            c = n_dk[d, k]
+            if c > 0:
+                a = alpha[k]
+                tables = 1
+                for i in range(1, c):
+                    if _uniform(rng_state) * (a + i) < a:
+                        tables += 1
+                out[k] += tables
+    return out
+
+
+@njit(cache=True)
+def seat_documents(
+    runs: np.ndarray,
+    doc: np.ndarray,
+    feat: np.ndarray,
+    mod: np.ndarray,
+    z: np.ndarray,
+    n_dk: np.ndarray,
+    n_wk: np.ndarray,
+    n_mk: np.ndarray,
+    dim: np.ndarray,
+    beta: np.ndarray,
+    alpha: np.ndarray,
+    prior: np.ndarray,
+    prior_offset: int,
+    decides: np.ndarray,
+    rng_state: np.ndarray,
+) -> None:
+    """Assign each document's tokens as one block to a category drawn from its exact conditional
+    among the single-category blocks (the start of a chain under ``n_categories = "auto"``).
+
+    ``runs`` is ``(n, 2)``: the token range of each document to seat, in the order to seat them;
+    their tokens must be unassigned. Document j goes to k with probability ∝ ``p(all of j's
+    tokens in k | the others)`` = ``Γ(N_j + α_k) / Γ(α_k) · prior[j, k]^{N_j} · Π_m DM(j's
+    modality-m bag | N_mk·)``, the Dirichlet–multinomial predictive of its bag under k's counts
+    (for an empty category, under the prior alone). This is the collapsed Gibbs step of a
+    Dirichlet-process mixture of documents (Neal 2000, algorithm 3) taken once, document by
+    document: a new document opens a category when no category in use explains it. A
+    token-by-token sequential start decides a document's category by its first token, which
+    for documents of hundreds of tokens opens a category for almost every document.
+    """
+    n_k = n_dk.shape[1]
+    n_mod = n_mk.shape[0]
+    used = np.zeros(n_k, dtype=np.int64)
+    for m in range(n_mod):
+        for k in range(n_k):
+            used[k] += n_mk[m, k]
+    extra_w = np.zeros(n_wk.shape[0], dtype=np.int64)
+    extra_m = np.zeros(n_mod, dtype=np.int64)
+    score = np.empty(n_k)
+    for r in range(runs.shape[0]):
+        a, b_end = runs[r, 0], runs[r, 1]
+        if b_end <= a:
+            continue
+        d = doc[a]
+        p = d - prior_offset
+        n_j = b_end - a
+        empty = 0.0  # log-likelihood of the bag under an empty category (no counts)
+        for k in range(n_k):
+            score[k] = 0.0
+        for i in range(a, b_end):
+            w, m = feat[i], mod[i]
+            if not decides[m]:
+                continue
+            b = beta[m]
+            den_empty = extra_m[m] + dim[m] * b
+            empty += math.log(extra_w[w] + b) - math.log(den_empty)
+            for k in range(n_k):
+                if used[k] > 0:
+                    score[k] += math.log(n_wk[w, k] + extra_w[w] + b) - math.log(
+                        n_mk[m, k] + extra_m[m] + dim[m] * b
+                    )
+            extra_w[w] += 1
+            extra_m[m] += 1
+        best = -math.inf
+        for k in range(n_k):
+            like = score[k] if used[k] > 0 else empty
+            if prior[p, k] > 0.0:
+                s = (
+                    like
+                    + math.lgamma(n_j + alpha[k])
+                    - math.lgamma(alpha[k])
+                    + n_j * math.log(prior[p, k])
+                )
+            else:
+                s = -math.inf
+            score[k] = s
+            if s > best:
+                best = s
+        total = 0.0
+        for k in range(n_k):
+            score[k] = math.exp(score[k] - best)
+            total += score[k]
+        u = _uniform(rng_state) * total
+        chosen = -1
+        for k in range(n_k):
+            if score[k] > 0.0:
+                chosen = k  # the last possible one, should rounding leave u unspent
+                if u < score[k]:
+                    break
+                u -= score[k]
+        for i in range(a, b_end):
+            w, m = feat[i], mod[i]
+            extra_w[w] = 0
+            extra_m[m] = 0
+            z[i] = chosen
+            n_dk[d, chosen] += 1
+            n_wk[w, chosen] += 1
+            n_mk[m, chosen] += 1
+        used[chosen] += n_j

@@ -7,10 +7,15 @@ after each sweep (Fig. 11) and saves itself as a model directory. :class:`~cogar
 is the paper's model; :func:`register_concept_model` adds another (a Gaussian mixture over a
 continuous sensor, a neural topic model) under a name that a configuration can use
 (``model = "..."`` of a concept), with no edit elsewhere in the package.
+
+A concept's number of categories is a fixed K or :data:`AUTO`: the model then finds how many
+it needs, up to ``max_categories`` (the MLDA by a weak-limit HDP prior,
+:mod:`cogarch.concepts.weights`).
 """
 
 from __future__ import annotations
 
+import inspect
 import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -19,6 +24,7 @@ from typing import Any, Protocol, Self, runtime_checkable
 import numpy as np
 
 from cogarch.errors import ConfigError
+from cogarch.names import AUTO
 
 __all__ = [
     "ConceptFactory",
@@ -44,7 +50,7 @@ class ConceptModel(Protocol):
     message over the categories (Eq. 10), uniform when ``None``.
     """
 
-    n_categories: int
+    n_categories: int | str
     log_likelihood_: list[float]
 
     def partial_fit(self, X: Rows, prior: np.ndarray | None = None) -> Self:
@@ -101,6 +107,8 @@ class SamplerSettings:
     n_iter: int = 100
     n_recognition_iter: int = 20
     n_init: int = 1
+    gamma: float = 1.0
+    """γ of the global category weights of a concept with ``n_categories = "auto"``."""
 
 
 #: Builds the model of one concept: ``factory(name, spec, settings, rng)``.
@@ -111,8 +119,11 @@ ConceptFactory = Callable[[str, "ConceptSpec", SamplerSettings, np.random.Genera
 class ConceptSpec:
     """One concept: its category count, its modalities (in order), their ω, and its model.
 
-    ``word_modality`` names the modality that holds the words (re-weighted by Eq. 11), or
-    ``None`` for a concept without words. ``model`` names a registered concept model.
+    ``n_categories`` is K or :data:`AUTO`, which lets the model find how many categories the
+    data need, at most ``max_categories``; :attr:`n_slots` is the width of the concept's
+    posteriors either way. ``word_modality`` names the modality that holds the words
+    (re-weighted by Eq. 11), or ``None`` for a concept without words. ``model`` names a
+    registered concept model.
 
     ``retain_word_mass`` decides how the Eq. 11 weights ``w^{wC} = w^w · weight`` become tokens.
     The authors' code normalises each weighted row back to ω tokens, so only the relative
@@ -125,12 +136,13 @@ class ConceptSpec:
     better object concept (docs/tuning.md).
     """
 
-    n_categories: int
+    n_categories: int | str
     modalities: tuple[str, ...]
     weights: tuple[float, ...] | None = None
     word_modality: str | None = "words"
     retain_word_mass: bool = False
     model: str = "mlda"
+    max_categories: int = 20
 
     def __post_init__(self) -> None:
         if self.word_modality is not None and self.word_modality not in self.modalities:
@@ -141,6 +153,17 @@ class ConceptSpec:
             raise ConfigError(f"{len(self.weights)} weights for {len(self.modalities)} modalities")
         if self.retain_word_mass and self.word_modality is not None and self.weights is None:
             raise ConfigError("retain_word_mass needs weights (the word modality's ω)")
+
+    @property
+    def auto(self) -> bool:
+        """Whether the model finds the number of categories (``n_categories = "auto"``)."""
+        return self.n_categories == AUTO
+
+    @property
+    def n_slots(self) -> int:
+        """The categories the concept's model holds (the width of its posteriors and
+        messages): K, or ``max_categories`` under ``"auto"``."""
+        return int(self.max_categories if self.auto else self.n_categories)
 
     @property
     def word_index(self) -> int:
@@ -169,7 +192,9 @@ def register_concept_model(name: str) -> Callable[[type], type]:
     """Class decorator: make a concept model available as ``model = name`` in configurations.
 
     The class needs ``from_settings(n_categories, weights, settings, random_state)`` and
-    ``load(path)`` besides the :class:`ConceptModel` methods.
+    ``load(path)`` besides the :class:`ConceptModel` methods; a class that offers
+    ``n_categories = "auto"`` takes ``max_categories`` and ``seat_on`` (the modalities other
+    than the words, :class:`~cogarch.concepts.MLDA`) too, as keywords of ``from_settings``.
     """
 
     def register(cls: type) -> type:
@@ -211,7 +236,20 @@ def registry_factory(
     name: str, spec: ConceptSpec, settings: SamplerSettings, rng: np.random.Generator
 ) -> ConceptModel:
     """The default factory: ``from_settings`` of the class registered as ``spec.model``."""
-    del name
-    return concept_model_class(spec.model).from_settings(
-        spec.n_categories, spec.model_weights, settings, rng
+    cls = concept_model_class(spec.model)
+    if not spec.auto:
+        return cls.from_settings(spec.n_categories, spec.model_weights, settings, rng)
+    if "max_categories" not in inspect.signature(cls.from_settings).parameters:
+        raise ConfigError(
+            f"concept {name!r}: the concept model {spec.model!r} does not offer "
+            f"n_categories = {AUTO!r}"
+        )
+    sensors = [i for i, m in enumerate(spec.modalities) if m != spec.word_modality]
+    return cls.from_settings(
+        AUTO,
+        spec.model_weights,
+        settings,
+        rng,
+        max_categories=spec.max_categories,
+        seat_on=sensors or None,
     )

@@ -8,6 +8,11 @@ The paper's extensions are here too: a document-level prior message ``P(z | uppe
 into every token's conditional (Eq. 10), online learning in which earlier documents keep their
 assignments (the paper's online rule, §3.3), and recognition with frozen topic–feature counts
 (Appendix B) that also predicts missing modalities.
+
+``n_categories = "auto"`` replaces the fixed K by a weak-limit hierarchical Dirichlet process
+truncated at ``max_categories`` (:mod:`cogarch.concepts.weights`; the paper's §6 names the fixed
+K as the limitation that Bayesian non-parametric models overcome): the categories the data do
+not support stay empty, and :attr:`MLDA.n_categories_in_use_` says how many are used.
 """
 
 from __future__ import annotations
@@ -18,15 +23,12 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.concepts._kernels import (
-    accumulate_counts,
-    accumulate_doc_terms,
-    gibbs_sweeps,
-    log_joint,
-)
+from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint, seat_documents
 from cogarch.concepts.base import SamplerSettings, register_concept_model
 from cogarch.concepts.tokens import Tokens, check_histograms, scale_counts, tokenize
+from cogarch.concepts.weights import DocumentPrior, SymmetricPrior, WeakLimitPrior
 from cogarch.errors import InputError, ModelFileError, NotFittedError
+from cogarch.names import AUTO
 from cogarch.persistence import (
     as_generator,
     generator_from_state,
@@ -51,13 +53,16 @@ class MLDA:
     Parameters
     ----------
     n_categories:
-        K, the number of categories.
+        K, the number of categories, or ``"auto"``: a weak-limit HDP prior truncated at
+        ``max_categories`` (:class:`~cogarch.concepts.weights.WeakLimitPrior`), which leaves
+        the categories the data do not need empty.
     weights:
         ω_m per modality: each row of modality m is normalised and scaled to ``ω_m`` tokens
         (largest-remainder rounding). ``None`` uses the counts as they are (integers only).
     alpha, beta:
         Dirichlet hyperparameters (α = β = 1, Serket's choice). ``beta`` may be a list, one
-        per modality.
+        per modality. With ``"auto"``, ``alpha`` is the document concentration α₀ (``Σ_k α_k =
+        α₀``, where a fixed K has ``Kα``).
     n_iter:
         Gibbs sweeps per learning call (100 in the paper).
     n_recognition_iter:
@@ -69,11 +74,22 @@ class MLDA:
         split, far below the right mode in probability, and a few chains find it reliably.
     random_state:
         Seed or generator; the same seed gives identical results.
+    max_categories:
+        K_max, the truncation level under ``"auto"`` (every posterior then has K_max columns,
+        most of them near zero); unused with a fixed K.
+    gamma:
+        γ, the concentration of the global weights under ``"auto"``: larger opens new
+        categories more readily.
+    seat_on:
+        Under ``"auto"``, the modalities (indices) whose likelihood decides the category of a
+        document when it is seated (:meth:`_seat`); ``None``, all. The mMLDA leaves a concept's
+        words out: before Eq. 11 has told which words are the concept's, a sentence's other
+        words would open a category per combination of them.
     """
 
     def __init__(
         self,
-        n_categories: int,
+        n_categories: int | str,
         *,
         weights: Sequence[float | None] | None = None,
         alpha: float = 1.0,
@@ -82,6 +98,9 @@ class MLDA:
         random_state: int | np.random.Generator | None = None,
         n_recognition_iter: int = 20,
         n_init: int = 1,
+        max_categories: int = 20,
+        gamma: float = 1.0,
+        seat_on: Sequence[int] | None = None,
     ) -> None:
         self.n_categories = n_categories
         self.weights = weights
@@ -91,14 +110,19 @@ class MLDA:
         self.random_state = random_state
         self.n_recognition_iter = n_recognition_iter
         self.n_init = n_init
+        self.max_categories = max_categories
+        self.gamma = gamma
+        self.seat_on = seat_on
 
     @classmethod
     def from_settings(
         cls,
-        n_categories: int,
+        n_categories: int | str,
         weights: Sequence[float | None] | None,
         settings: SamplerSettings,
         random_state: int | np.random.Generator | None = None,
+        max_categories: int = 20,
+        seat_on: Sequence[int] | None = None,
     ) -> MLDA:
         """An MLDA with the mMLDA's shared sampler settings (the concept registry's factory)."""
         return cls(
@@ -110,13 +134,38 @@ class MLDA:
             random_state=random_state,
             n_recognition_iter=settings.n_recognition_iter,
             n_init=settings.n_init,
+            max_categories=max_categories,
+            gamma=settings.gamma,
+            seat_on=seat_on,
         )
+
+    @property
+    def auto(self) -> bool:
+        """Whether the number of categories is found (``n_categories = "auto"``)."""
+        return isinstance(self.n_categories, str) and self.n_categories == AUTO
+
+    @property
+    def n_slots(self) -> int:
+        """The categories the model holds, the width of every posterior and message: K, or
+        the truncation level ``max_categories`` under ``"auto"``."""
+        return int(self.max_categories if self.auto else self.n_categories)
 
     # ------------------------------------------------------------------ validation & set-up
     def _check_params(self, n_modalities: int) -> None:
         k = self.n_categories
-        if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 1:
-            raise InputError(f"n_categories must be an integer >= 1, got {k!r}")
+        if not self.auto and (isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 1):
+            raise InputError(f"n_categories must be an integer >= 1 or {AUTO!r}, got {k!r}")
+        k_max = self.max_categories
+        if isinstance(k_max, bool) or not isinstance(k_max, int | np.integer) or k_max < 1:
+            raise InputError(f"max_categories must be an integer >= 1, got {k_max!r}")
+        if not self.gamma > 0:
+            raise InputError(f"gamma must be > 0, got {self.gamma!r}")
+        if self.seat_on is not None and (
+            not len(self.seat_on) or not all(0 <= m < n_modalities for m in self.seat_on)
+        ):
+            raise InputError(
+                f"seat_on must name modalities 0..{n_modalities - 1}, got {self.seat_on!r}"
+            )
         if not self.alpha > 0:
             raise InputError(f"alpha must be > 0, got {self.alpha!r}")
         if np.ndim(self.beta) and np.shape(self.beta) != (n_modalities,):
@@ -143,11 +192,11 @@ class MLDA:
     def _check_prior(self, prior: np.ndarray | None, n_docs: int) -> np.ndarray:
         """The Eq. 10 message as a ``(n_docs, K)`` array (uniform when absent)."""
         if prior is None:
-            return np.ones((n_docs, self.n_categories))
+            return np.ones((n_docs, self.n_slots))
         arr = np.asarray(prior, dtype=np.float64)
-        if arr.shape != (n_docs, self.n_categories):
+        if arr.shape != (n_docs, self.n_slots):
             raise InputError(
-                f"prior message has shape {arr.shape}, expected {(n_docs, self.n_categories)}"
+                f"prior message has shape {arr.shape}, expected {(n_docs, self.n_slots)}"
             )
         if not np.all(np.isfinite(arr)) or np.any(arr < 0):
             raise InputError("prior message must be finite and non-negative")
@@ -157,7 +206,8 @@ class MLDA:
 
     # ------------------------------------------------------------------ learning
     def fit(self, X: Sequence[np.ndarray], prior: np.ndarray | None = None) -> MLDA:
-        """Learn from scratch on ``X`` (list of ``(n_docs, dim_m)`` arrays) from a random start."""
+        """Learn from scratch on ``X`` (list of ``(n_docs, dim_m)`` arrays) from a random start
+        (under ``"auto"``, from documents seated one by one, :meth:`_seat`)."""
         X_checked, n_docs = check_histograms(X, None, allow_missing=False)
         self._check_params(len(X_checked))
         self._set_dims([b.shape[1] for b in X_checked])
@@ -171,7 +221,7 @@ class MLDA:
         self._prior = self._check_prior(prior, n_docs)
         best: tuple[float, dict[str, Any]] | None = None
         for _ in range(self.n_init):
-            self._random_start(n_docs)
+            self._start(n_docs)
             self._sweep(self.n_iter)
             if best is None or self.log_likelihood_[-1] > best[0]:
                 best = (self.log_likelihood_[-1], self._chain())
@@ -186,21 +236,60 @@ class MLDA:
 
     def _recount(self, n_docs: int) -> None:
         """``N_jk``, ``N_mkw``, ``N_mk`` from the tokens' assignments ``_z``."""
-        t, k = self._tokens, self.n_categories
+        t, k = self._tokens, self.n_slots
         self._n_dk = np.zeros((n_docs, k), dtype=np.int32)
         self._n_wk = np.zeros((int(self.offsets_[-1]), k), dtype=np.int32)
         self._n_mk = np.zeros((len(self.dims_), k), dtype=np.int32)
         accumulate_counts(t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, 1)
 
-    def _random_start(self, n_docs: int) -> None:
-        """Uniformly random assignments and their counts (the start of a chain)."""
-        self._z = self._rng.integers(0, self.n_categories, size=self._tokens.size).astype(np.int32)
-        self._recount(n_docs)
+    def _new_document_prior(self) -> DocumentPrior:
+        if self.auto:
+            return WeakLimitPrior(self.n_slots, self.alpha, self.gamma)
+        return SymmetricPrior(self.n_slots, self.alpha)
+
+    def _start(self, n_docs: int) -> None:
+        """The start of a chain: uniformly random assignments and their counts, or under
+        ``"auto"`` every document seated as a block (:meth:`_seat`)."""
+        self._doc_prior = self._new_document_prior()
         self.log_likelihood_: list[float] = []
+        if not self.auto:
+            z = self._rng.integers(0, self.n_slots, size=self._tokens.size)
+            self._z = z.astype(np.int32)
+            self._recount(n_docs)
+            return
+        self._z = np.full(self._tokens.size, -1, dtype=np.int32)
+        self._recount(n_docs)
+        self._seat()
+
+    def _seat(self) -> None:
+        """Seat the active documents, in random order, each as one block in a category drawn
+        from its conditional (:func:`~cogarch.concepts._kernels.seat_documents`).
+
+        A random start spreads every document over all K_max categories, and the sticky
+        token-level sampler would then keep most of them; a token-by-token start opens a
+        category for almost every document (its first token decides).
+        """
+        t, first = self._tokens, self._first_active_doc
+        docs = np.arange(first, self._n_dk.shape[0])
+        bounds = np.stack(
+            [np.searchsorted(t.doc, docs, "left"), np.searchsorted(t.doc, docs, "right")], axis=1
+        )
+        runs = bounds[self._rng.permutation(docs.size)].astype(np.int64)
+        seat_documents(
+            runs, t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, self.dims_,
+            self.beta_, self._doc_prior.alpha, self._prior, first, self._seat_mask(),
+            _kernel_seed(self._rng),
+        )  # fmt: skip
+
+    def _seat_mask(self) -> np.ndarray:
+        """Which modalities' likelihood seats a document (``seat_on``; all by default)."""
+        mask = np.zeros(len(self.dims_), dtype=np.bool_)
+        mask[list(range(len(self.dims_)) if self.seat_on is None else self.seat_on)] = True
+        return mask
 
     def _chain(self) -> dict[str, Any]:
         """The state of the current chain (to keep the best of ``n_init``)."""
-        keys = ("_z", "_n_dk", "_n_wk", "_n_mk", "log_likelihood_")
+        keys = ("_z", "_n_dk", "_n_wk", "_n_mk", "_doc_prior", "log_likelihood_")
         return {key: getattr(self, key) for key in keys}
 
     def partial_fit(self, X_new: Sequence[np.ndarray], prior: np.ndarray | None = None) -> MLDA:
@@ -208,7 +297,9 @@ class MLDA:
 
         The earlier documents keep their assignments (their counts stay in the model); only the
         tokens of ``X_new`` are sampled, starting from a sequential initialisation under the
-        current counts. ``theta_`` then covers every document; its earlier rows do not change.
+        current counts (under ``"auto"``, each new document seated as a block, which opens a
+        category for a document that none in use explains). ``theta_`` then covers every
+        document; its earlier rows do not change.
         """
         if not hasattr(self, "_tokens"):
             return self.fit(X_new, prior)
@@ -223,8 +314,10 @@ class MLDA:
             np.concatenate([self._tokens.mod, new.mod]),
         )
         self._z = np.concatenate([self._z, np.full(new.size, -1, dtype=np.int32)])
-        self._n_dk = np.vstack([self._n_dk, np.zeros((n_new, self.n_categories), np.int32)])
+        self._n_dk = np.vstack([self._n_dk, np.zeros((n_new, self.n_slots), np.int32)])
         self._prior = self._check_prior(prior, n_new)
+        if self.auto:
+            self._seat()
         self._sweep(self.n_iter)
         return self
 
@@ -288,19 +381,29 @@ class MLDA:
         return self
 
     def _sweep(self, n_sweeps: int) -> None:
-        """Run the kernel over the active tokens, recording ``log p(W, Z)`` after each sweep."""
-        t = self._tokens
-        alpha, first = float(self.alpha), int(self._first_active_doc)
-        frozen = accumulate_doc_terms(self._n_dk, alpha, 0, first, 0.0)
+        """Run the kernel over the active tokens, recording the log joint after each sweep.
+
+        That is ``log p(W, Z)``, under ``"auto"`` ``log p(W, Z | β)`` at the global weights β,
+        which are redrawn before each sweep (:class:`WeakLimitPrior`), so that the first sweep
+        after the documents are seated already uses weights that fit them. The density
+        ``p(β)`` is left out: the weights of the empty categories are draws from
+        ``Gamma(γ/K)``, often below 1e-30, and ``ln p(β)`` would rank chains by how small
+        those happened to be.
+        """
+        t, first, prior = self._tokens, int(self._first_active_doc), self._doc_prior
+        prior.start_call(self._n_dk, first)
         for _ in range(n_sweeps):
+            prior.resample(self._n_dk, first, self._rng)
             gibbs_sweeps(
                 t.doc, t.feat, t.mod, self._z, self._first_active_token, t.size,
-                self._n_dk, self._n_wk, self._n_mk, self.dims_, self.beta_, float(self.alpha),
-                self._prior, self._first_active_doc, 1, True, _kernel_seed(self._rng),
-                1, _NO_ACC,
+                self._n_dk, self._n_wk, self._n_mk, self.dims_, self.beta_, prior.alpha,
+                self._prior, first, 1, True, prior.sparse, _kernel_seed(self._rng), 1, _NO_ACC,
             )  # fmt: skip
             self.log_likelihood_.append(
-                log_joint(self._n_dk, self._n_wk, self.offsets_, self.beta_, alpha, first, frozen)
+                log_joint(
+                    self._n_dk, self._n_wk, self.offsets_, self.beta_, prior.alpha,
+                    prior.alpha_sum, first, prior.frozen_terms(),
+                )  # fmt: skip
             )
 
     def _check_fitted(self) -> None:
@@ -320,8 +423,40 @@ class MLDA:
         return self.n_docs_ - self._first_active_doc
 
     @property
+    def n_categories_in_use_(self) -> int:
+        """The categories in use: those that hold the most tokens of at least one document
+        learnt (its category, the argmax of θ_j). A category can hold a few tokens of
+        documents that are another's; :attr:`n_categories_holding_tokens_` counts those too."""
+        self._check_fitted()
+        return int(np.unique(self.theta_.argmax(axis=1)).size)
+
+    @property
+    def n_categories_holding_tokens_(self) -> int:
+        """The categories that hold at least one token (at most ``n_slots``)."""
+        self._check_fitted()
+        return int(np.count_nonzero(self._n_mk.sum(axis=0)))
+
+    @property
+    def global_weights_(self) -> np.ndarray:
+        """β, the weight of each category in the corpus: ``"auto"``'s learnt global weights
+        (:class:`WeakLimitPrior`), ``1/K`` each for a fixed K."""
+        self._check_fitted()
+        return self._doc_prior.alpha / self._doc_prior.alpha_sum
+
+    def summary(self) -> str:
+        """One line: the categories in use out of those held, the modalities, the documents."""
+        self._check_fitted()
+        held = f"of at most {self.n_slots} (auto)" if self.auto else f"of {self.n_slots}"
+        return (
+            f"MLDA: {self.n_categories_in_use_} categories in use {held} "
+            f"({self.n_categories_holding_tokens_} hold tokens), {len(self.dims_)} modalities, "
+            f"{self.n_docs_} documents"
+        )
+
+    @property
     def theta_(self) -> np.ndarray:
-        """``θ_jk = (N_jk + α) / (N_j + Kα)`` for every document seen ."""
+        """``θ_jk = (N_jk + α_k) / (N_j + Σ_k α_k)`` for every document seen (``α_k = α`` for a
+        fixed K, ``α₀ β_k`` under ``"auto"``)."""
         self._check_fitted()
         return self._theta(self._n_dk)
 
@@ -336,7 +471,7 @@ class MLDA:
         return self.active_theta_ if latest else self.theta_
 
     def _theta(self, n_dk: np.ndarray) -> np.ndarray:
-        n = n_dk.astype(np.float64) + self.alpha
+        n = n_dk.astype(np.float64) + self._doc_prior.alpha
         return n / n.sum(axis=1, keepdims=True)
 
     @property
@@ -391,15 +526,16 @@ class MLDA:
             raise InputError(f"n_iter must be >= 1, got {sweeps}")
         t = tokenize(self._counts(X_checked), self.offsets_, 0)
         z = np.full(t.size, -1, dtype=np.int32)
-        n_dk = np.zeros((n, self.n_categories), dtype=np.int32)
+        n_dk = np.zeros((n, self.n_slots), dtype=np.int32)
         keep_from = sweeps // 2
-        acc = np.zeros((n, self.n_categories))
+        acc = np.zeros((n, self.n_slots))
+        alpha = self._doc_prior.alpha
         gibbs_sweeps(
             t.doc, t.feat, t.mod, z, 0, t.size, n_dk, self._n_wk, self._n_mk,
-            self.dims_, self.beta_, float(self.alpha), prior_arr, 0, sweeps, False,
+            self.dims_, self.beta_, alpha, prior_arr, 0, sweeps, False, self._doc_prior.sparse,
             _kernel_seed(self._rng), keep_from, acc,
         )  # fmt: skip
-        theta = acc / (sweeps - keep_from) + self.alpha
+        theta = acc / (sweeps - keep_from) + alpha
         theta /= theta.sum(axis=1, keepdims=True)
         empty = n_dk.sum(axis=1) == 0
         theta[empty] = prior_arr[empty]
@@ -414,9 +550,9 @@ class MLDA:
         if not 0 <= m < len(self.dims_):
             raise InputError(f"modality index {m} out of range for {len(self.dims_)} modalities")
         posterior = np.asarray(posterior, dtype=np.float64)
-        if posterior.shape[-1] != self.n_categories:
+        if posterior.shape[-1] != self.n_slots:
             raise InputError(
-                f"posterior has {posterior.shape[-1]} categories, the model {self.n_categories}"
+                f"posterior has {posterior.shape[-1]} categories, the model {self.n_slots}"
             )
         return posterior @ self.phi_[m]
 
@@ -428,7 +564,10 @@ class MLDA:
             weights = [None if w is None else float(w) for w in weights]
         meta = {
             "params": {
-                "n_categories": int(self.n_categories),
+                "n_categories": AUTO if self.auto else int(self.n_categories),
+                "max_categories": int(self.max_categories),
+                "gamma": float(self.gamma),
+                "seat_on": None if self.seat_on is None else [int(m) for m in self.seat_on],
                 "weights": weights,
                 "alpha": float(self.alpha),
                 "beta": self.beta_.tolist(),
@@ -443,9 +582,11 @@ class MLDA:
             "log_likelihood": [float(v) for v in self.log_likelihood_],
             "rng": generator_state(self._rng),
         }
+        prior_meta, prior_arrays = self._doc_prior.state()
+        meta["document_prior"] = prior_meta
         t = self._tokens
         arrays = {"doc": t.doc, "feat": t.feat, "mod": t.mod, "z": self._z, "prior": self._prior}
-        return meta, arrays
+        return meta, arrays | prior_arrays
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Save as a model directory (``model.json`` + ``arrays.npz``), atomically."""
@@ -474,7 +615,8 @@ class MLDA:
             arrays["mod"].astype(np.int32),
         )
         z = arrays["z"].astype(np.int32)
-        n_docs, k = int(meta["n_docs"]), int(params["n_categories"])
+        model._check_params(len(model.dims_))
+        n_docs, k = int(meta["n_docs"]), model.n_slots
         if z.shape != tokens.doc.shape or tokens.feat.shape != tokens.doc.shape:
             raise InputError("token arrays disagree in length")
         if tokens.size and (
@@ -494,5 +636,7 @@ class MLDA:
         model._first_active_doc = int(meta["first_active_doc"])
         model._first_active_token = int(meta["first_active_token"])
         model._prior = np.asarray(arrays["prior"], dtype=np.float64)
+        model._doc_prior = model._new_document_prior()
+        model._doc_prior.load_state(meta.get("document_prior", {}), arrays)
         model.log_likelihood_ = [float(v) for v in meta["log_likelihood"]]
         return model

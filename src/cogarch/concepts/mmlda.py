@@ -31,7 +31,7 @@ from cogarch.concepts.base import (
 from cogarch.concepts.modules import LowerConceptModule, Observations, TopConceptModule
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.graph import Graph, Module, Phase
-from cogarch.names import TOP
+from cogarch.names import AUTO, TOP
 from cogarch.persistence import as_generator, load_directory, save_directory
 
 _KIND = "MultilayerMLDA"
@@ -71,7 +71,8 @@ class MultilayerMLDA:
         Lower concepts by name (``DEFAULT_CONCEPTS``: object / motion / reward); each spec's
         ``model`` names its registered concept model.
     n_top:
-        Categories of the top-level concept (24 in the paper).
+        Categories of the top-level concept (24 in the paper), or ``"auto"`` (at most
+        ``max_top``; :class:`~cogarch.concepts.ConceptSpec`).
     top_weight:
         ω of each top modality: a lower posterior is scaled to this many tokens. The authors'
         scripts use 100–1000; 100 already resolves a posterior to 1 % and makes the top, which
@@ -84,6 +85,10 @@ class MultilayerMLDA:
         Lower ↔ top alternations in recognition.
     alpha, beta:
         Dirichlet hyperparameters of every MLDA.
+    gamma:
+        γ of the global category weights of every concept with ``n_categories = "auto"``.
+    max_top:
+        The truncation level of the top concept under ``n_top = "auto"``.
     random_state:
         Seed or generator. Each MLDA gets its own child stream spawned from it.
     n_jobs:
@@ -104,7 +109,7 @@ class MultilayerMLDA:
         self,
         concepts: Mapping[str, ConceptSpec] | None = None,
         *,
-        n_top: int = 24,
+        n_top: int | str = 24,
         top_weight: float = 100.0,
         n_rounds: int = 5,
         n_iter: int = 100,
@@ -118,6 +123,8 @@ class MultilayerMLDA:
         top_model: str = "mlda",
         lower_factory: ConceptFactory | None = None,
         top_factory: ConceptFactory | None = None,
+        gamma: float = 1.0,
+        max_top: int = 20,
     ) -> None:
         self.concepts = concepts
         self.n_top = n_top
@@ -134,6 +141,8 @@ class MultilayerMLDA:
         self.top_model = top_model
         self.lower_factory = lower_factory
         self.top_factory = top_factory
+        self.gamma = gamma
+        self.max_top = max_top
 
     # ------------------------------------------------------------------ construction
     @property
@@ -146,14 +155,19 @@ class MultilayerMLDA:
         """The top concept: its modalities are the lower concepts' posteriors (Eq. 8)."""
         names = tuple(self.concept_specs_)
         return ConceptSpec(
-            self.n_top, names, (self.top_weight,) * len(names), None, model=self.top_model
+            self.n_top,
+            names,
+            (self.top_weight,) * len(names),
+            None,
+            model=self.top_model,
+            max_categories=self.max_top,
         )
 
     @property
     def settings_(self) -> SamplerSettings:
         """The sampler settings every concept model is built with."""
         return SamplerSettings(
-            self.alpha, self.beta, self.n_iter, self.n_recognition_iter, self.n_init
+            self.alpha, self.beta, self.n_iter, self.n_recognition_iter, self.n_init, self.gamma
         )
 
     def _build(self) -> None:
@@ -184,7 +198,7 @@ class MultilayerMLDA:
             name: LowerConceptModule(name, spec, self.lower_[name], self.vocabulary_size_)
             for name, spec in specs.items()
         }
-        top = TopConceptModule(self.top_, {n: s.n_categories for n, s in specs.items()})
+        top = TopConceptModule(self.top_, {n: s.n_slots for n, s in specs.items()})
         for module in [*lower.values(), top]:
             graph.add(module)
         for name in specs:
@@ -253,7 +267,7 @@ class MultilayerMLDA:
         update using the top's latest Eq. 9 prediction as its Eq. 10 prior; a lower concept whose
         modalities are all missing therefore returns the top's prediction, which is how words
         alone predict an object, or vision alone predicts words.
-        Returns ``{concept: (n, K_C), "top": (n, n_top)}``.
+        Returns ``{concept: (n, K_C), "top": (n, K)}`` (K_max columns under ``"auto"``).
         """
         self._check_fitted()
         self._check_words(data)
@@ -312,6 +326,31 @@ class MultilayerMLDA:
             raise NotFittedError("this MultilayerMLDA is not fitted yet; call fit first")
 
     @property
+    def n_categories_in_use_(self) -> dict[str, int]:
+        """Per lower concept and for the top, the categories in use: those holding a token
+        (:attr:`MLDA.n_categories_in_use_`), or for a concept model without that notion, those
+        that are the most probable category of a row learnt."""
+        self._check_fitted()
+        models = {**self.lower_, TOP: self.top_}
+        out = {}
+        for name, model in models.items():
+            used = getattr(model, "n_categories_in_use_", None)
+            if used is None:
+                used = np.unique(model.posterior().argmax(axis=1)).size
+            out[name] = int(used)
+        return out
+
+    def summary(self) -> str:
+        """One line per concept and the top: its categories in use out of those it holds."""
+        specs = {**self.concept_specs_, TOP: self.top_spec_}
+        lines = []
+        for name, used in self.n_categories_in_use_.items():
+            spec = specs[name]
+            held = f"at most {spec.n_slots} (auto)" if spec.auto else f"{spec.n_slots}"
+            lines.append(f"{name}: {used} categories in use of {held}")
+        return "\n".join(lines)
+
+    @property
     def log_likelihood_(self) -> dict[str, list[float]]:
         """The log joint of every MLDA after each of its sweeps (Fig. 11)."""
         self._check_fitted()
@@ -332,6 +371,8 @@ class MultilayerMLDA:
             "beta": self.beta,
             "n_init": self.n_init,
             "top_model": self.top_model,
+            "gamma": self.gamma,
+            "max_top": self.max_top,
         }
 
     def save(self, path: str | os.PathLike[str]) -> None:
@@ -358,12 +399,13 @@ class MultilayerMLDA:
         try:
             concepts = {
                 str(c["name"]): ConceptSpec(
-                    int(c["n_categories"]),
+                    c["n_categories"] if c["n_categories"] == AUTO else int(c["n_categories"]),
                     tuple(c["modalities"]),
                     None if c["weights"] is None else tuple(c["weights"]),
                     c["word_modality"],
                     bool(c["retain_word_mass"]),
                     str(c["model"]),
+                    int(c["max_categories"]),
                 )
                 for c in meta["concepts"]
             }

@@ -72,7 +72,7 @@ class LowerConceptModule(Module):
         self.name = name
         self.spec = spec
         self.model = model
-        k = spec.n_categories
+        k = spec.n_slots
         self.inputs = {"prior": Port("prior", "categorical", (None, k), required=False)}
         self.outputs = {"posterior": Port("posterior", "categorical", (None, k))}
         if spec.word_modality is not None and vocabulary_size is not None:
@@ -132,7 +132,7 @@ class LowerConceptModule(Module):
         if staged.task is Task.RECOGNIZE:
             data = self._weighted(staged.data, weights)
             if prior is None and all(block is None for block in data):
-                prior = np.ones((staged.n_docs, self.spec.n_categories))
+                prior = np.ones((staged.n_docs, self.spec.n_slots))
             return {"posterior": self.model.transform(data, prior)}
         if staged.task is Task.LEARN:
             self.model.partial_fit(self._weighted(staged.data, weights), prior)

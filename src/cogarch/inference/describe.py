@@ -80,7 +80,7 @@ def _state_word_scores(
     for c, concept in enumerate(bhmm.concepts):
         spec = model.concept_specs_[concept]
         k = int(np.argmax(posterior[concept]))
-        chosen = np.eye(spec.n_categories)[k]
+        chosen = np.eye(spec.n_slots)[k]
         p_word = model.predict_modality(concept, str(spec.word_modality), chosen)
         linked = np.flatnonzero(bhmm.state_concepts_ == c)
         log_scores[linked] += np.log(posterior[concept][k]) + np.log(p_word)[None, :]

@@ -130,7 +130,7 @@ def understand(
                 )
             predictions[concept] = [_prediction(v, labels[modality]) for v in values]
             continue
-        k = spec.n_categories
+        k = spec.n_slots
         category = list(names.get(concept, [f"category {i}" for i in range(k)]))
         if len(category) != k:
             raise InputError(f"{len(category)} names for the {k} categories of {concept!r}")
