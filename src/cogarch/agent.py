@@ -51,6 +51,7 @@ def concept_specs(config: AgentConfig) -> dict[str, ConceptSpec]:
             c.word_modality,
             keep and c.word_modality is not None,
             c.model,
+            c.max_categories,
         )
         for name, c in config.concepts.items()
     }
@@ -114,10 +115,12 @@ class IntegratedModel:
             top_model=c.top.model,
             lower_factory=self.lower_factory,
             top_factory=self.top_factory,
+            gamma=s.gamma,
+            max_top=c.top.max_categories,
         )
         self.language_ = self._language(bhmm_rng)
         self.policy_ = Reinforce(
-            c.top.n_categories,
+            c.top.n_slots,
             learning_rate=c.policy.learning_rate,
             init_scale=c.policy.init_scale,
             random_state=policy_rng,
@@ -276,7 +279,7 @@ class IntegratedModel:
 
     def next_concept(self, state: np.ndarray | None) -> np.ndarray:
         """``z̄_{t+1} = π(· | ẑ_t)`` (Eq. 4); uniform at an episode's first step (no ``ẑ_0``)."""
-        k = self.config.top.n_categories
+        k = self.config.top.n_slots
         if state is None or not self.is_fitted:
             return np.full(k, 1.0 / k)
         return self.policy_.policy(state)
@@ -347,7 +350,7 @@ class IntegratedModel:
         """Name a concept's categories (for reports; the robot itself never needs names)."""
         if concept not in self.config.concepts:
             raise InputError(f"unknown concept {concept!r}")
-        k = self.config.concepts[concept].n_categories
+        k = self.config.concepts[concept].n_slots
         if len(names) != k:
             raise InputError(f"{len(names)} names for the {k} categories of {concept!r}")
         self.category_names_[concept] = tuple(names)

@@ -7,7 +7,7 @@ an unknown key, a wrong type or an out-of-range value is a :class:`~cogarch.erro
 naming the key. Example (``examples/tabletop_dataset/agent.toml`` has a whole one)::
 
     [concepts.object]
-    n_categories = 4
+    n_categories = 4          # or "auto": found by the model, at most max_categories (20)
     modalities = { vision = 100.0, touch = 100.0, words = 50.0 }
 
     [language]
@@ -18,11 +18,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
-from cogarch.names import MOTIONS, REWARD_SIGNS, TOP
+from cogarch.names import AUTO, MOTIONS, REWARD_SIGNS, TOP
 
 __all__ = [
     "PAPER_CONCEPTS",
@@ -45,12 +45,16 @@ class ConceptConfig:
     ω tokens (Eq. 8's input; docs/tuning.md for the values). ``word_modality`` names the one
     that holds the words (re-weighted by Eq. 11), or is ``None``. ``model`` names a registered
     concept model (:func:`cogarch.concepts.register_concept_model`; ``"mlda"`` by default).
+    ``n_categories = "auto"`` lets the model find how many categories the data need, at most
+    ``max_categories`` (the MLDA by a weak-limit HDP prior, :mod:`cogarch.concepts.weights`;
+    the paper's §6 names the fixed number as a limitation).
     """
 
-    n_categories: int = bounded(4, low=1)
+    n_categories: int | Literal["auto"] = bounded(4, low=1)
     modalities: dict[str, float] = bounded({}, low=0.0, strict=True)
     word_modality: str | None = "words"
     model: str = "mlda"
+    max_categories: int = bounded(20, low=1)
 
     def __post_init__(self) -> None:
         check(self)
@@ -61,6 +65,11 @@ class ConceptConfig:
                 f"word_modality: {self.word_modality!r} is not among the modalities "
                 f"{', '.join(self.modalities)}"
             )
+
+    @property
+    def n_slots(self) -> int:
+        """The width of the concept's posteriors: K, or ``max_categories`` under ``"auto"``."""
+        return self.max_categories if self.n_categories == AUTO else int(self.n_categories)
 
 
 #: Fig. 4's lower concepts: each its sensor plus the words; ω = 100 for sensors, 50 for words.
@@ -73,14 +82,23 @@ PAPER_CONCEPTS: dict[str, ConceptConfig] = {
 
 @dataclass(frozen=True)
 class TopConfig:
-    """The top-level concept (Eq. 8): its categories, the ω of each lower posterior, its model."""
+    """The top-level concept (Eq. 8): its categories, the ω of each lower posterior, its model.
 
-    n_categories: int = bounded(24, low=1)
+    ``n_categories = "auto"`` as for :class:`ConceptConfig`, at most ``max_categories``.
+    """
+
+    n_categories: int | Literal["auto"] = bounded(24, low=1)
     weight: float = bounded(100.0, low=0.0, strict=True)
     model: str = "mlda"
+    max_categories: int = bounded(20, low=1)
 
     def __post_init__(self) -> None:
         check(self)
+
+    @property
+    def n_slots(self) -> int:
+        """The width of the top posterior (the policy's state): K, or ``max_categories``."""
+        return self.max_categories if self.n_categories == AUTO else int(self.n_categories)
 
 
 @dataclass(frozen=True)
@@ -88,7 +106,10 @@ class SamplerConfig:
     """Gibbs settings of every MLDA and of the message passing (Algorithm 1, Appendix B).
 
     ``n_init`` chains from random starts, keeping the most probable, where an MLDA learns from
-    scratch (1 = the paper; docs/tuning.md shows why 4).
+    scratch (1 = the paper; docs/tuning.md shows why 4). ``gamma`` is γ, the concentration of
+    the global category weights of a concept with ``n_categories = "auto"``
+    (:class:`cogarch.concepts.weights.WeakLimitPrior`; there ``alpha`` is the document
+    concentration α₀).
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
@@ -98,6 +119,7 @@ class SamplerConfig:
     n_rounds: int = bounded(5, low=1)
     n_recognition_rounds: int = bounded(2, low=1)
     n_init: int = bounded(4, low=1)
+    gamma: float = bounded(1.0, low=0.0, strict=True)
 
     def __post_init__(self) -> None:
         check(self)

@@ -1,7 +1,9 @@
 """Validated configuration from TOML, JSON or a mapping (dataclasses with declared bounds).
 
 A configuration is a frozen dataclass whose fields are ``bool``, ``int``, ``float``, ``str``, a
-:class:`~enum.StrEnum`, ``X | None``, another configuration dataclass, or ``dict[str, X]`` of one.
+:class:`~enum.StrEnum`, a ``Literal`` of strings, a union of these (``int | Literal["auto"]``; the
+first that fits is taken), ``X | None``, another configuration dataclass, or ``dict[str, X]`` of
+one.
 :func:`from_mapping` builds one from nested mappings and reports the first bad entry as one
 :class:`~cogarch.errors.ConfigError` that names its key path (``concepts.object.n_categories:
 must be an integer >= 1, got 0``): an unknown key, a wrong type, or a value outside the bounds a
@@ -65,6 +67,10 @@ def _describe(tp: Any) -> str:
         return "a string"
     if isinstance(tp, type) and issubclass(tp, enum.Enum):
         return "one of " + ", ".join(repr(m.value) for m in tp)
+    if typing.get_origin(tp) is typing.Literal:
+        return " or ".join(repr(v) for v in typing.get_args(tp))
+    if typing.get_origin(tp) in (types.UnionType, typing.Union):
+        return " or ".join(_describe(o) for o in typing.get_args(tp) if o is not type(None))
     if dataclasses.is_dataclass(tp) or typing.get_origin(tp) in (dict, Mapping):
         return "a table"
     return str(tp)
@@ -77,8 +83,19 @@ def _convert(tp: Any, value: Any, path: str) -> Any:
         options = typing.get_args(tp)
         if value is None and type(None) in options:
             return None
-        (inner,) = [o for o in options if o is not type(None)]
-        return _convert(inner, value, path)
+        inner = [o for o in options if o is not type(None)]
+        if len(inner) == 1:
+            return _convert(inner[0], value, path)
+        for option in inner:
+            try:
+                return _convert(option, value, path)
+            except ConfigError:
+                continue
+        raise ConfigError(f"{path}: must be {_describe(tp)}, got {value!r}")
+    if origin is typing.Literal:
+        if isinstance(value, str) and value in typing.get_args(tp):
+            return value
+        raise ConfigError(f"{path}: must be {_describe(tp)}, got {value!r}")
     if origin in (dict, Mapping):
         key_type, value_type = typing.get_args(tp)
         if not isinstance(value, Mapping):
