@@ -344,6 +344,10 @@ class ExperimentResults:
     """Paper Fig. 9: model 1's BHMM states, their words and transitions."""
     timing: ExperimentTiming
     """Wall-clock times of the run."""
+    n_categories_in_use: dict[str, int] | None = None
+    """Per lower concept and ``top``, the online model's categories in use (the most probable
+    category of at least one step learnt): at most K, or at most ``max_categories`` for a
+    concept with ``n_categories = "auto"``; absent from files written before it was added."""
 
 
 # --- the results of learning from a robot's own data ----------------------------------------
@@ -388,7 +392,8 @@ class LearnResults:
     data: LearnData
     """The data learnt from."""
     n_categories: dict[str, int]
-    """Each concept's number of categories K, by concept name."""
+    """Each concept's number of categories K, by concept name (``max_categories`` for a concept
+    with ``n_categories = "auto"``)."""
     log_likelihood: dict[str, list[float]]
     """Paper Fig. 11 for this data: per concept, ``top`` and ``bhmm``, the log-likelihood per
     Gibbs sweep."""
@@ -400,6 +405,9 @@ class LearnResults:
     category_names: dict[str, list[str]] | None = None
     """Per labelled concept, the label that names each of its categories (Hungarian matching
     on the learnt rows); present only when the data held labels."""
+    n_categories_in_use: dict[str, int] | None = None
+    """Per concept and ``top``, the categories in use (the most probable category of at least
+    one row learnt); absent from files written before it was added."""
 
 
 # --- the results of a teaching session ------------------------------------------------------

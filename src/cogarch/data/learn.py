@@ -95,7 +95,8 @@ def learn(
     Writes the run directory ``out_dir`` (which must not exist, or be empty: else an
     :class:`~cogarch.errors.InputError`) and returns its results dictionary: ``version``,
     ``kind`` ("learn"), ``config``, ``data`` (n_rows, n_episodes, modalities {name: dim},
-    has_utterances, has_labels), ``n_categories`` {concept: K, "top": K}, ``concept_accuracy``
+    has_utterances, has_labels), ``n_categories`` {concept: K, "top": K} (K_max under
+    ``"auto"``), ``n_categories_in_use`` {concept: categories in use}, ``concept_accuracy``
     {concept: accuracy} and ``category_names`` {concept: [label of each category]} when the
     dataset has labels, ``log_likelihood`` {module: per sweep} and
     ``timing`` (total_s, learn_s_per_episode).
@@ -103,8 +104,8 @@ def learn(
     start = time.perf_counter()
     report = progress or _silent
     agent = _agent_config(config)
-    sizes = {name: c.n_categories for name, c in agent.concepts.items()}
-    sizes[TOP] = agent.top.n_categories
+    sizes = {name: c.n_slots for name, c in agent.concepts.items()}
+    sizes[TOP] = agent.top.n_slots
     root = Path(data_dir)
     with fresh_directory(out_dir, InputError) as tmp:
         report("phase", name="reading the dataset")
@@ -137,6 +138,7 @@ def learn(
             },
             "n_categories": sizes,
         }
+        results["n_categories_in_use"] = model.concepts_.n_categories_in_use_
         if dataset.labels is not None:
             accuracy, names = concept_accuracy(dataset.labels, model.learnt_posteriors())
             results["concept_accuracy"], results["category_names"] = accuracy, names

@@ -296,6 +296,7 @@ class Experiment:
             "seed": cfg.seed,
             "config": cfg.to_dict(),
             "concept_accuracy": table1,
+            "n_categories_in_use": model.concepts_.n_categories_in_use_,
             "episode_rewards": [float(log.episode.reward.sum()) for log in logs],
             "test_episode_reward": float(test_log.episode.reward.sum()),
             "understanding": {
