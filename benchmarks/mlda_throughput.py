@@ -7,7 +7,11 @@ several runs and the medians are compared, so machine noise hits both alike. tom
 same tokens as one vocabulary of 4146 words (plain LDA is MLDA with one modality; the per-token
 work is the same). Our timing includes the log-likelihood we record after every sweep.
 
-    python benchmarks/mlda_throughput.py [--sweeps 10] [--repeats 5] [--json]
+The ``auto`` case times ``n_categories = "auto"`` (the weak-limit HDP prior truncated at
+K_max = 20, with the global weights redrawn every sweep) against our fixed K = 4 on the same
+corpus, alternating in the same way: the price of not knowing K.
+
+    python benchmarks/mlda_throughput.py [--sweeps 10] [--repeats 5] [--case auto] [--json]
 """
 
 from __future__ import annotations
@@ -22,6 +26,8 @@ import numpy as np
 from cogarch.concepts import MLDA
 
 N_DOCS, DIMS, TOKENS = 500, (4096, 50), 1000
+K_MAX = 20
+CASES = ("K4", "K24", "auto")
 
 
 def corpus(seed: int = 0) -> list[np.ndarray]:
@@ -35,9 +41,10 @@ def corpus(seed: int = 0) -> list[np.ndarray]:
     return blocks
 
 
-def ours(X: list[np.ndarray], k: int) -> Callable[[int], float]:
-    """A timer of our sweeps: the model starts at random (the fit's one sweep compiles)."""
-    model = MLDA(k, n_iter=1, random_state=0).fit(X)
+def ours(X: list[np.ndarray], k: int | str) -> tuple[Callable[[int], float], MLDA]:
+    """A timer of our sweeps, and its model: it starts at random (under ``"auto"``, from
+    documents seated one by one); the fit's one sweep compiles."""
+    model = MLDA(k, n_iter=1, random_state=0, max_categories=K_MAX).fit(X)
     n_tokens = sum(int(b.sum()) for b in X)
 
     def run(sweeps: int) -> float:
@@ -45,7 +52,7 @@ def ours(X: list[np.ndarray], k: int) -> Callable[[int], float]:
         model.resample(n_iter=sweeps)
         return n_tokens * sweeps / (time.perf_counter() - start)
 
-    return run
+    return run, model
 
 
 def tomotopy_rate(X: list[np.ndarray], k: int) -> Callable[[int], float]:
@@ -74,26 +81,52 @@ def tomotopy_rate(X: list[np.ndarray], k: int) -> Callable[[int], float]:
     return run
 
 
+def medians(timers: dict[str, Callable[[int], float]], sweeps: int, repeats: int) -> dict:
+    """The median rate of each timer over ``repeats`` runs, alternating between them so that
+    machine noise hits all alike."""
+    rates: dict[str, list[float]] = {name: [] for name in timers}
+    for _ in range(repeats):
+        for name, timer in timers.items():
+            rates[name].append(timer(sweeps))
+    return {name: float(np.median(r)) for name, r in rates.items()}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--sweeps", type=int, default=10, help="sweeps per timed run")
     parser.add_argument("--repeats", type=int, default=5, help="alternating runs per sampler")
+    parser.add_argument("--case", choices=CASES, action="append", help="a case (default: all)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
     X = corpus()
-    results = {}
-    for k in (4, 24):
-        timers = {"ours": ours(X, k), "tomotopy": tomotopy_rate(X, k)}
-        rates: dict[str, list[float]] = {name: [] for name in timers}
-        for _ in range(args.repeats):  # alternate, so machine noise hits both alike
-            for name, timer in timers.items():
-                rates[name].append(timer(args.sweeps))
-        a, b = float(np.median(rates["ours"])), float(np.median(rates["tomotopy"]))
-        results[f"K{k}"] = {"ours": a, "tomotopy": b, "ratio": a / b}
+    results: dict[str, dict[str, float]] = {}
+    for case in args.case or CASES:
+        if case == "auto":
+            fixed, _ = ours(X, 4)
+            auto, model = ours(X, "auto")
+            rate = medians({"K4": fixed, "auto": auto}, args.sweeps, args.repeats)
+            results[case] = rate | {
+                "slowdown": rate["K4"] / rate["auto"],
+                "in_use": model.n_categories_in_use_,
+                "holding_tokens": model.n_categories_holding_tokens_,
+            }
+            continue
+        k = int(case[1:])
+        rate = medians(
+            {"ours": ours(X, k)[0], "tomotopy": tomotopy_rate(X, k)}, args.sweeps, args.repeats
+        )
+        results[case] = rate | {"ratio": rate["ours"] / rate["tomotopy"]}
     if args.json:
         print(json.dumps(results))
         return
     for key, row in results.items():
+        if key == "auto":
+            print(
+                f"auto (K_max {K_MAX}): {row['auto'] / 1e6:.1f} M tokens/s against "
+                f"{row['K4'] / 1e6:.1f} M tokens/s at K = 4, {row['slowdown']:.2f}x slower; "
+                f"{row['in_use']} categories in use ({row['holding_tokens']} hold tokens)"
+            )
+            continue
         print(
             f"{key}: ours {row['ours'] / 1e6:.1f} M tokens/s, tomotopy "
             f"{row['tomotopy'] / 1e6:.1f} M tokens/s, ratio {row['ratio']:.2f}"
