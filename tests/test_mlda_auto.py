@@ -72,6 +72,17 @@ def test_online_learning_opens_a_category_for_documents_of_a_new_kind() -> None:
     assert np.unique(new).size == 1 and new[0] not in model.theta_[:60].argmax(axis=1)
 
 
+def test_partial_fit_without_sweeps_leaves_the_new_documents_seated() -> None:
+    corpus = planted(10, 3)
+    model = auto_fit(corpus.X, 10)
+    more = planted(11, 3)
+    model.partial_fit(more.X, n_iter=0)
+    check_counts(model, np.full(192, 55))
+    new = model.theta_[96:].argmax(axis=1)
+    assert hungarian_accuracy(more.labels, new) == 1.0
+    assert np.all(model._n_dk[96:].max(axis=1) == 55)  # each document in one block
+
+
 def test_summary_says_how_many_categories_are_in_use() -> None:
     model = auto_fit(planted(0, 3).X, 0)
     assert model.summary().startswith("MLDA: 3 categories in use of at most 20 (auto)")
@@ -271,6 +282,12 @@ def test_multilayer_model_with_every_concept_on_auto(tmp_path) -> None:
     loaded = MultilayerMLDA.load(tmp_path / "mm")
     assert loaded.n_categories_in_use_ == used
     np.testing.assert_array_equal(loaded.posteriors()[TOP], post[TOP])
+    # Online, the first round only seats an auto concept's documents: 1 round of 2 samples.
+    before = {name: len(trace) for name, trace in model.log_likelihood_.items()}
+    model.partial_fit(multilayer_corpus(1).data)
+    grown = {name: len(trace) - before[name] for name, trace in model.log_likelihood_.items()}
+    assert grown == {"object": 20, "motion": 20, "reward": 20, TOP: 40}
+    check_counts(model.lower_["motion"])
 
 
 def test_the_policy_copes_with_top_categories_left_unused(tmp_path) -> None:

@@ -194,7 +194,8 @@ def register_concept_model(name: str) -> Callable[[type], type]:
     The class needs ``from_settings(n_categories, weights, settings, random_state)`` and
     ``load(path)`` besides the :class:`ConceptModel` methods; a class that offers
     ``n_categories = "auto"`` takes ``max_categories`` and ``seat_on`` (the modalities other
-    than the words, :class:`~cogarch.concepts.MLDA`) too, as keywords of ``from_settings``.
+    than the words, :class:`~cogarch.concepts.MLDA`) too, as keywords of ``from_settings``,
+    and ``n_iter`` (0: only seat the new rows) as a keyword of ``partial_fit``.
     """
 
     def register(cls: type) -> type:

@@ -292,14 +292,20 @@ class MLDA:
         keys = ("_z", "_n_dk", "_n_wk", "_n_mk", "_doc_prior", "log_likelihood_")
         return {key: getattr(self, key) for key in keys}
 
-    def partial_fit(self, X_new: Sequence[np.ndarray], prior: np.ndarray | None = None) -> MLDA:
+    def partial_fit(
+        self,
+        X_new: Sequence[np.ndarray],
+        prior: np.ndarray | None = None,
+        n_iter: int | None = None,
+    ) -> MLDA:
         """Online step: freeze every document seen so far and learn the new ones.
 
         The earlier documents keep their assignments (their counts stay in the model); only the
-        tokens of ``X_new`` are sampled, starting from a sequential initialisation under the
-        current counts (under ``"auto"``, each new document seated as a block, which opens a
-        category for a document that none in use explains). ``theta_`` then covers every
-        document; its earlier rows do not change.
+        tokens of ``X_new`` are sampled, ``n_iter`` sweeps (``self.n_iter`` by default),
+        starting from a sequential initialisation under the current counts (under ``"auto"``,
+        each new document seated as a block, which opens a category for a document that none
+        in use explains; ``n_iter = 0`` then leaves them seated, for :meth:`resample` to
+        sample). ``theta_`` then covers every document; its earlier rows do not change.
         """
         if not hasattr(self, "_tokens"):
             return self.fit(X_new, prior)
@@ -318,7 +324,7 @@ class MLDA:
         self._prior = self._check_prior(prior, n_new)
         if self.auto:
             self._seat()
-        self._sweep(self.n_iter)
+        self._sweep(self.n_iter if n_iter is None else n_iter)
         return self
 
     def resample(self, prior: np.ndarray | None = None, n_iter: int | None = None) -> MLDA:
@@ -401,8 +407,14 @@ class MLDA:
             )  # fmt: skip
             self.log_likelihood_.append(
                 log_joint(
-                    self._n_dk, self._n_wk, self.offsets_, self.beta_, prior.alpha,
-                    prior.alpha_sum, first, prior.frozen_terms(),
+                    self._n_dk,
+                    self._n_wk,
+                    self.offsets_,
+                    self.beta_,
+                    prior.alpha,
+                    prior.alpha_sum,
+                    first,
+                    prior.frozen_terms(),
                 )  # fmt: skip
             )
 

@@ -245,13 +245,18 @@ class MultilayerMLDA:
         return self.partial_fit(data, couplings)
 
     def partial_fit(self, data: Observations, couplings: Sequence[Coupling] = ()) -> MultilayerMLDA:
-        """Online learning of one episode: earlier documents stay fixed in every MLDA."""
+        """Online learning of one episode: earlier documents stay fixed in every MLDA.
+
+        A lower concept with ``n_categories = "auto"`` only seats the episode's documents in
+        the first round and samples them from the second (:meth:`LowerConceptModule.learn`).
+        """
         if not hasattr(self, "lower_"):
             self._build()
         self._check_words(data)
         graph, schedule, lower, top = self._graph(Phase.LEARN, couplings)
+        online = getattr(self, "_fitted", False)
         for module in lower.values():
-            module.learn(data)
+            module.learn(data, seat_only=online and module.spec.auto)
         top.learn()
         graph.run(schedule, self.n_rounds)
         self._fitted = True

@@ -50,6 +50,7 @@ class Task(StrEnum):
     """What a module does at its next update."""
 
     LEARN = "learn"  # learn the staged rows (partial_fit); later updates resample them
+    SEAT = "seat"  # the same, but the first update only seats the rows (partial_fit, 0 sweeps)
     RESAMPLE = "resample"
     RECOGNIZE = "recognize"
 
@@ -91,9 +92,18 @@ class LowerConceptModule(Module):
             out.append(block)
         return out
 
-    def learn(self, data: Observations) -> None:
-        """Stage an episode's observations: the next update learns them (partial_fit)."""
-        self._staged = _Staged(Task.LEARN, self._select(data, allow_missing=False), n_docs(data))
+    def learn(self, data: Observations, seat_only: bool = False) -> None:
+        """Stage an episode's observations: the next update learns them (partial_fit).
+
+        With ``seat_only`` (an online episode of a concept with ``n_categories = "auto"``),
+        that update only seats the rows (:meth:`~cogarch.concepts.MLDA.partial_fit` with no
+        sweep) and the later ones sample them. The first update of an episode has neither the
+        top's message (Eq. 10) nor the Eq. 11 word weights, with which the earlier rows were
+        learnt: sampled then, a sentence's words that those weights give to other concepts
+        are explained by no category in use, and open categories of their own.
+        """
+        task = Task.SEAT if seat_only else Task.LEARN
+        self._staged = _Staged(task, self._select(data, allow_missing=False), n_docs(data))
         self._applied_weights = None
 
     def recognize(self, data: Observations) -> None:
@@ -136,6 +146,9 @@ class LowerConceptModule(Module):
             return {"posterior": self.model.transform(data, prior)}
         if staged.task is Task.LEARN:
             self.model.partial_fit(self._weighted(staged.data, weights), prior)
+            staged.task = Task.RESAMPLE
+        elif staged.task is Task.SEAT:
+            self.model.partial_fit(self._weighted(staged.data, weights), prior, n_iter=0)
             staged.task = Task.RESAMPLE
         else:
             if weights is not None and self._applied_weights is not weights:
