@@ -5,6 +5,7 @@ persistence, and the configuration that asks for it."""
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -323,6 +324,13 @@ def test_auto_is_accepted_for_every_concept_and_the_top() -> None:
     assert config.concepts["object"].n_slots == 8 and config.top.n_slots == 10
     assert AgentConfig().concepts["object"].n_slots == 4 and AgentConfig().top.n_slots == 24
     assert AgentConfig.from_dict(config.to_dict()) == config
+
+
+def test_the_example_puts_every_concept_on_auto() -> None:
+    example = Path(__file__).parents[1] / "examples" / "auto_categories.toml"
+    config = AgentConfig.load(example, base=AgentConfig())
+    assert {c.n_categories for c in config.concepts.values()} == {"auto"}
+    assert config.top.n_categories == "auto" and config.top.n_slots == 48
 
 
 @pytest.mark.parametrize(

@@ -39,6 +39,16 @@ def _uniform(state: np.ndarray) -> float:
     return float(result >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
+@njit(cache=True, inline="always")
+def _tokens_per_category(n_mk: np.ndarray) -> np.ndarray:
+    """``Σ_m N_mk`` per category: zero for an empty one."""
+    used = np.zeros(n_mk.shape[1], dtype=np.int64)
+    for m in range(n_mk.shape[0]):
+        for k in range(n_mk.shape[1]):
+            used[k] += n_mk[m, k]
+    return used
+
+
 @njit(cache=True, nogil=True)
 def gibbs_sweeps(
     doc: np.ndarray,
@@ -90,10 +100,7 @@ def gibbs_sweeps(
             inv_den[m, k] = 1.0 / (n_mk[m, k] + dim[m] * beta[m])
     # live[:n_live] are the categories visited by the loop; slot[k] is k's place there, or -1
     # for an empty category (sparse only), whose q[k] is then part of ``lump``.
-    used = np.zeros(n_k, dtype=np.int64)
-    for m in range(n_mod):
-        for k in range(n_k):
-            used[k] += n_mk[m, k]
+    used = _tokens_per_category(n_mk)
     live = np.empty(n_k, dtype=np.int64)
     slot = np.full(n_k, -1, dtype=np.int64)
     n_live = 0
@@ -320,7 +327,7 @@ def seat_documents(
     alpha: np.ndarray,
     prior: np.ndarray,
     prior_offset: int,
-    decides: np.ndarray,
+    seat_on: np.ndarray,
     rng_state: np.ndarray,
 ) -> None:
     """Assign each document's tokens as one block to a category drawn from its exact conditional
@@ -330,7 +337,8 @@ def seat_documents(
     their tokens must be unassigned. Document j goes to k with probability ∝ ``p(all of j's
     tokens in k | the others)`` = ``Γ(N_j + α_k) / Γ(α_k) · prior[j, k]^{N_j} · Π_m DM(j's
     modality-m bag | N_mk·)``, the Dirichlet–multinomial predictive of its bag under k's counts
-    (for an empty category, under the prior alone). This is the collapsed Gibbs step of a
+    (for an empty category, under the prior alone), the product over the modalities m with
+    ``seat_on[m]`` (the others are seated with the rest of the document but do not decide). This is the collapsed Gibbs step of a
     Dirichlet-process mixture of documents (Neal 2000, algorithm 3) taken once, document by
     document: a new document opens a category when no category in use explains it. A
     token-by-token sequential start decides a document's category by its first token, which
@@ -338,10 +346,7 @@ def seat_documents(
     """
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
-    used = np.zeros(n_k, dtype=np.int64)
-    for m in range(n_mod):
-        for k in range(n_k):
-            used[k] += n_mk[m, k]
+    used = _tokens_per_category(n_mk)
     extra_w = np.zeros(n_wk.shape[0], dtype=np.int64)
     extra_m = np.zeros(n_mod, dtype=np.int64)
     score = np.empty(n_k)
@@ -357,7 +362,7 @@ def seat_documents(
             score[k] = 0.0
         for i in range(a, b_end):
             w, m = feat[i], mod[i]
-            if not decides[m]:
+            if not seat_on[m]:
                 continue
             b = beta[m]
             den_empty = extra_m[m] + dim[m] * b
