@@ -29,8 +29,8 @@ SMALL = AGENT.with_changes(
 TINY = SMALL.with_changes(
     {"sampler": {"n_iter": 10, "n_init": 1, "n_rounds": 1}, "language": {"n_iter": 5}}
 )
-KEYS = {"version", "kind", "config", "data", "n_categories", "concept_accuracy",
-        "category_names", "log_likelihood", "timing"}  # fmt: skip
+KEYS = {"version", "kind", "config", "data", "n_categories", "n_categories_in_use",
+        "concept_accuracy", "category_names", "log_likelihood", "timing"}  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -56,6 +56,9 @@ def _check_run(out: Path, results: dict) -> None:
         "has_labels": True,
     }
     assert results["n_categories"] == {"object": 4, "motion": 4, "reward": 3, "top": 12}
+    used = results["n_categories_in_use"]
+    assert used.keys() == results["n_categories"].keys()
+    assert all(1 <= used[c] <= k for c, k in results["n_categories"].items())
     assert set(results["log_likelihood"]) == {*CONCEPTS, "top", "bhmm"}
     assert all(np.isfinite(v).all() and v for v in results["log_likelihood"].values())
     assert len(results["timing"]["learn_s_per_episode"]) == 4
