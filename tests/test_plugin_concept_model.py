@@ -169,6 +169,8 @@ def test_a_gaussian_mixture_joins_the_mlda_concepts_on_the_graph() -> None:
     posterior = mmlda.posteriors()
     assert hungarian_accuracy(episode.object, posterior["size"].argmax(axis=1)) >= 0.95
     assert hungarian_accuracy(episode.object, posterior["object"].argmax(axis=1)) >= 0.95
+    # A model without n_categories_in_use_ counts the categories some row is most probable in.
+    assert mmlda.n_categories_in_use_["size"] == np.unique(posterior["size"].argmax(1)).size == 4
     # Through the top, the size alone now predicts the object concept (Eq. 9 into Eq. 10).
     test, test_data = _with_size(7)
     out = mmlda.transform({"size": test_data["size"]})
@@ -223,6 +225,14 @@ def test_a_configuration_names_the_model_and_the_whole_architecture_learns() -> 
     assert hungarian_accuracy(episode.object, posterior["size"].argmax(axis=1)) >= 0.95
     predicted = model.predict_modalities(Episode({"vision": data["vision"][:10]}))
     assert predicted["size"].shape == (10, 2)
+
+
+def test_a_model_that_does_not_offer_auto_is_a_config_error() -> None:
+    concepts = {"size": ConceptSpec("auto", ("size",), None, None, model="gaussian_mixture")}
+    with pytest.raises(
+        ConfigError, match="'gaussian_mixture' does not offer n_categories = 'auto'"
+    ):
+        MultilayerMLDA(concepts).fit({"size": np.zeros((3, 2))})
 
 
 def test_an_unknown_model_name_is_a_config_error() -> None:
