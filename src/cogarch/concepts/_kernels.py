@@ -338,11 +338,12 @@ def seat_documents(
     tokens in k | the others)`` = ``Γ(N_j + α_k) / Γ(α_k) · prior[j, k]^{N_j} · Π_m DM(j's
     modality-m bag | N_mk·)``, the Dirichlet–multinomial predictive of its bag under k's counts
     (for an empty category, under the prior alone), the product over the modalities m with
-    ``seat_on[m]`` (the others are seated with the rest of the document but do not decide). This is the collapsed Gibbs step of a
-    Dirichlet-process mixture of documents (Neal 2000, algorithm 3) taken once, document by
-    document: a new document opens a category when no category in use explains it. A
-    token-by-token sequential start decides a document's category by its first token, which
-    for documents of hundreds of tokens opens a category for almost every document.
+    ``seat_on[m]`` (the others are seated with the rest of the document but do not decide).
+    This is the collapsed Gibbs step of a Dirichlet-process mixture of documents (Neal 2000,
+    algorithm 3) taken once, document by document: a new document opens a category when no
+    category in use explains it. A token-by-token sequential start decides a document's
+    category by its first token, which for documents of hundreds of tokens opens a category
+    for almost every document.
     """
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
