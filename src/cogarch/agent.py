@@ -4,7 +4,9 @@
 the language module (:class:`~cogarch.language.Language` with its BHMM, coupled to the lower
 concepts by P3C / P4C) and decision making (:class:`~cogarch.policy.Reinforce`, fed the top
 concept by P5). It offers the four uses of Fig. 5: categorize (A), act (B), understand (C) and
-describe (D), and learns online, episode by episode, with Algorithm 1.
+describe (D), and learns online, episode by episode, with Algorithm 1. The temporal module of
+§6 (:mod:`cogarch.temporal`: transitions between top concepts) joins the graph when configured,
+and the planner (:func:`cogarch.inference.plan`) uses its transitions.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from cogarch.persistence import (
     save_directory,
 )
 from cogarch.policy import Reinforce
+from cogarch.temporal import Temporal, Transitions
 
 __all__ = ["AgentConfig", "IntegratedModel"]
 
@@ -125,8 +128,14 @@ class IntegratedModel:
             init_scale=c.policy.init_scale,
             random_state=policy_rng,
         )
+        self.temporal_ = self._temporal(Transitions(c.top.n_categories, gamma=c.temporal.gamma))
         self.episodes_: list[Episode] = []
         self.category_names_: dict[str, tuple[str, ...]] = {}
+
+    def _temporal(self, transitions: Transitions) -> Temporal | None:
+        """The temporal module (§6) joined to the top concept, or none when not enabled."""
+        t = self.config.temporal
+        return Temporal(transitions, weight=t.prior_weight) if t.enabled else None
 
     def _language(self, rng: np.random.Generator) -> Language:
         """The language module: a BHMM over the concepts that hold words, or none (model 2)."""
@@ -193,8 +202,9 @@ class IntegratedModel:
         if not self.episodes_:
             return self.fit([episode])
         data = self._observations(episode, self._words(episode, learn=True))
-        self.concepts_.partial_fit(data, self._couplings())
+        self.concepts_.partial_fit(data, self._couplings([len(episode)]))
         self.episodes_.append(episode)
+        self._learn_transitions([episode])
         self._update_policy()
         return self
 
@@ -203,13 +213,41 @@ class IntegratedModel:
         self._reset(self._rng)
         everything = Episode.concatenate(episodes)
         data = self._observations(everything, self._words(everything, learn=True))
-        self.concepts_.fit(data, self._couplings())
+        self.concepts_.fit(data, self._couplings([len(e) for e in episodes]))
         self.episodes_ = list(episodes)
+        self._learn_transitions(self.episodes_)
         self._update_policy()
         return self
 
-    def _couplings(self) -> list[Language]:
-        return [self.language_] if self.config.word_modality is not None else []
+    def _couplings(
+        self, lengths: Sequence[int], previous: np.ndarray | None = None
+    ) -> list[Language | Temporal]:
+        """The modules joined to the mMLDA for rows that form sequences of ``lengths``."""
+        out: list[Language | Temporal] = []
+        if self.config.word_modality is not None:
+            out.append(self.language_)
+        if self.temporal_ is not None:
+            self.temporal_.stage(lengths, previous)
+            out.append(self.temporal_)
+        return out
+
+    def _learn_transitions(self, episodes: Sequence[Episode]) -> None:
+        """The temporal module counts the learnt episodes' transitions (after Algorithm 1)."""
+        if self.temporal_ is not None:
+            n = sum(len(e) for e in episodes)
+            theta = self.concepts_.posteriors()[TOP][-n:]
+            self.temporal_.learn(theta, [len(e) for e in episodes])
+
+    def transitions(self) -> Transitions:
+        """The transitions between top concepts (§6): the temporal module's when it is
+        enabled, otherwise counted now from every learnt step's posterior (the same counts,
+        since the online rule keeps a step's posterior fixed once learnt)."""
+        self._check_fitted()
+        if self.temporal_ is not None:
+            return self.temporal_.transitions
+        c = self.config
+        counted = Transitions(c.top.n_categories, gamma=c.temporal.gamma)
+        return counted.fit(self.concepts_.posteriors()[TOP], [len(e) for e in self.episodes_])
 
     def _update_policy(self) -> None:
         """P5 then Eqs. 6–7: ``ẑ_t`` of every step learnt so far, transitions within episodes."""
@@ -235,17 +273,21 @@ class IntegratedModel:
             )
 
     # ------------------------------------------------------------------ Fig. 5A / 5B
-    def categorize(self, episode: Episode) -> dict[str, np.ndarray]:
+    def categorize(
+        self, episode: Episode, previous: np.ndarray | None = None
+    ) -> dict[str, np.ndarray]:
         """Posteriors of every concept and the top for each step of ``episode`` (Fig. 5A).
 
-        Modalities the episode lacks are left out (recognition from the others)."""
+        Modalities the episode lacks are left out (recognition from the others). The steps are
+        one sequence; ``previous`` is ``ẑ`` of the step before its first, if known (the temporal
+        module, when enabled, predicts each step's top concept from the step before)."""
         self._check_fitted()
         seen = [m for m in self.config.sensor_modalities() if m in episode.observations]
         data = {m: episode.observations[m] for m in seen}
         words = self._words(episode, learn=False)
         if words is not None:
             data[str(self.config.word_modality)] = words
-        return self.concepts_.transform(data, self._couplings())
+        return self.concepts_.transform(data, self._couplings([len(episode)], previous))
 
     def learnt_posteriors(self) -> dict[str, np.ndarray]:
         """``P(z | step)`` of every step learnt, per lower concept and for the top."""
@@ -271,11 +313,15 @@ class IntegratedModel:
         return {m: np.mean(ps, axis=0) for m, ps in sums.items()}
 
     def state(
-        self, observation: Mapping[str, np.ndarray], utterances: Sequence[str] = ()
+        self,
+        observation: Mapping[str, np.ndarray],
+        utterances: Sequence[str] = (),
+        previous: np.ndarray | None = None,
     ) -> np.ndarray:
-        """``ẑ_t`` (Eq. 3): the top-concept posterior of one step's observations."""
+        """``ẑ_t`` (Eq. 3): the top-concept posterior of one step's observations (``previous``:
+        ``ẑ_{t−1}``, for the temporal module's prior)."""
         rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
-        return self.categorize(Episode(rows, [tuple(utterances)]))[TOP][0]
+        return self.categorize(Episode(rows, [tuple(utterances)]), previous)[TOP][0]
 
     def next_concept(self, state: np.ndarray | None) -> np.ndarray:
         """``z̄_{t+1} = π(· | ẑ_t)`` (Eq. 4); uniform at an episode's first step (no ``ẑ_0``)."""
@@ -371,7 +417,8 @@ class IntegratedModel:
 
     # ------------------------------------------------------------------ persistence
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Save as a model directory: ``model.json`` + concepts/, language/, policy/."""
+        """Save as a model directory: ``model.json`` + concepts/, language/, policy/ and, when
+        the temporal module is enabled, temporal/."""
         self._check_fitted()
         meta: dict[str, Any] = {
             "config": self.config.to_dict(),
@@ -388,6 +435,8 @@ class IntegratedModel:
             "language": self.language_.save,
             "policy": self.policy_.save,
         }
+        if self.temporal_ is not None:
+            children["temporal"] = self.temporal_.transitions.save
         save_directory(path, _KIND, meta, arrays, children)
 
     @classmethod
@@ -410,6 +459,8 @@ class IntegratedModel:
         model.language_ = Language.load(root / "language")
         model.vocabulary = model.language_.vocabulary
         model.policy_ = Reinforce.load(root / "policy")
+        if model.temporal_ is not None:
+            model.temporal_ = model._temporal(Transitions.load(root / "temporal"))
         steps = sum(len(e) for e in model.episodes_)
         if steps != model.concepts_.top_.n_docs_:
             raise ModelFileError(

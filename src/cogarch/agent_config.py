@@ -33,6 +33,7 @@ __all__ = [
     "LanguageConfig",
     "PolicyConfig",
     "SamplerConfig",
+    "TemporalConfig",
     "TopConfig",
 ]
 
@@ -186,6 +187,30 @@ class PolicyConfig:
 
 
 @dataclass(frozen=True)
+class TemporalConfig:
+    """The temporal module (paper §6): transitions between top concepts, and the planner.
+
+    ``enabled`` learns the transitions online and joins them to the top concept, whose prior at
+    each step becomes their prediction from the step before (:mod:`cogarch.temporal`), raised
+    to ``prior_weight``. Disabled, the planner still has the transitions: it counts them from
+    the learnt steps when it needs them (:meth:`cogarch.agent.IntegratedModel.transitions`),
+    which gives the same counts, since the online rule keeps each step's posterior fixed once
+    learnt. ``gamma`` is the Dirichlet concentration of each transition row. The planner
+    (:func:`cogarch.inference.plan`) looks ``horizon`` steps ahead and weighs the policy's
+    log-probability of each step by ``policy_weight``; docs/tuning.md measures the defaults.
+    """
+
+    enabled: bool = False
+    gamma: float = bounded(0.01, low=0.0, strict=True)
+    prior_weight: float = bounded(1.0, low=0.0, strict=True)
+    horizon: int = bounded(6, low=1)
+    policy_weight: float = bounded(0.0, low=0.0)
+
+    def __post_init__(self) -> None:
+        check(self)
+
+
+@dataclass(frozen=True)
 class ActionConfig:
     """Which concepts and modalities choose the robot's actions (Eqs. 1–2).
 
@@ -218,6 +243,7 @@ class AgentConfig:
     language: LanguageConfig = bounded(LanguageConfig())
     generation: GenerationConfig = bounded(GenerationConfig())
     policy: PolicyConfig = bounded(PolicyConfig())
+    temporal: TemporalConfig = bounded(TemporalConfig())
     action: ActionConfig = bounded(ActionConfig())
     labels: dict[str, tuple[str, ...]] = bounded({"motion": MOTIONS, "reward": REWARD_SIGNS})
 

@@ -12,7 +12,10 @@ Ports of a lower concept module (object, motion, reward):
   while learning; recognition leaves the counts as they are).
 
 The top module has one input and one output per lower concept: in, the lower posterior (P1C);
-out, ``P(z^C | ẑ^O, ẑ^M, ẑ^R) = Σ_z φ^{top,C}_{zk} θ^{top}_z`` (Eq. 9, message P2C).
+out, ``P(z^C | ẑ^O, ẑ^M, ẑ^R) = Σ_z φ^{top,C}_{zk} θ^{top}_z`` (Eq. 9, message P2C). It also has
+an optional input ``prior`` (categorical, ``(n, K)``: a prior over the top concept of each row,
+used like Eq. 10's, e.g. the temporal module's prediction from the step before, paper §6) and
+an output ``posterior`` (``(n, K)``: ``ẑ`` of the rows, Eq. 3).
 
 A module is told what to do before the graph runs: :meth:`learn` stages an episode's data (the
 first update learns it with ``partial_fit``, later rounds resample with the new messages, warm),
@@ -169,11 +172,17 @@ class TopConceptModule(Module):
     """
 
     def __init__(self, model: ConceptModel, concepts: Mapping[str, int], name: str = TOP) -> None:
+        clash = {"prior", "posterior"} & set(concepts)
+        if clash:
+            raise InputError(f"a lower concept may not be called {sorted(clash)[0]!r}")
         self.name = name
         self.model = model
         self.concepts = tuple(concepts)
-        self.inputs = {c: Port(c, "categorical", (None, k)) for c, k in concepts.items()}
-        self.outputs = {c: Port(c, "categorical", (None, k)) for c, k in concepts.items()}
+        k = model.n_categories
+        self.inputs = {c: Port(c, "categorical", (None, n)) for c, n in concepts.items()}
+        self.inputs["prior"] = Port("prior", "categorical", (None, k), required=False)
+        self.outputs = {c: Port(c, "categorical", (None, n)) for c, n in concepts.items()}
+        self.outputs["posterior"] = Port("posterior", "categorical", (None, k))
         self._task: Task | None = None
 
     def learn(self) -> None:
@@ -188,16 +197,18 @@ class TopConceptModule(Module):
         if self._task is None:
             raise InputError(f"module {self.name!r} has no task staged (call learn or recognize)")
         data: Sequence[np.ndarray] = [inbox[c].data for c in self.concepts]
+        prior = inbox["prior"].data if "prior" in inbox else None
         if self._task is Task.RECOGNIZE:
-            theta = self.model.transform(data)
+            theta = self.model.transform(data, prior)
         elif self._task is Task.LEARN:
-            self.model.partial_fit(data)
+            self.model.partial_fit(data, prior)
             self._task = Task.RESAMPLE
             theta = self.model.posterior(latest=True)
         else:
             for m, block in enumerate(data):
                 self.model.replace_modality(m, block)
-            self.model.resample()
+            self.model.resample(prior)
             theta = self.model.posterior(latest=True)
         self.last_theta_ = theta
-        return {c: self.model.predict_modality(m, theta) for m, c in enumerate(self.concepts)}
+        sent = {c: self.model.predict_modality(m, theta) for m, c in enumerate(self.concepts)}
+        return {**sent, "posterior": theta}

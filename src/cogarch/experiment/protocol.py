@@ -115,14 +115,26 @@ def decide(model: IntegratedModel, z_bar: np.ndarray, obs: dict[str, Any]) -> tu
     return model.act(z_bar, None if holding else candidates, holding)
 
 
+def observe_step(
+    model: IntegratedModel,
+    observations: dict[str, np.ndarray],
+    utterances: tuple[str, ...],
+    previous: np.ndarray | None = None,
+) -> tuple[np.ndarray | None, np.ndarray]:
+    """``(ẑ_t, z̄_{t+1})``: infer ``ẑ_t`` from the step's observations and speech (Eq. 3;
+    ``previous``, ``ẑ_{t−1}``, for the temporal module's prior), then the policy's prediction
+    (Eq. 4); no state and a uniform prediction while nothing is learnt."""
+    if not model.is_fitted:
+        return None, model.next_concept(None)
+    z_hat = model.state(observations, utterances, previous=previous)
+    return z_hat, model.next_concept(z_hat)
+
+
 def predict_next(
     model: IntegratedModel, observations: dict[str, np.ndarray], utterances: tuple[str, ...]
 ) -> np.ndarray:
-    """``z̄_{t+1}``: infer ``ẑ_t`` from the step's observations and speech (Eq. 3), then the
-    policy's prediction (Eq. 4); uniform while nothing is learnt."""
-    if not model.is_fitted:
-        return model.next_concept(None)
-    return model.next_concept(model.state(observations, utterances))
+    """``z̄_{t+1}`` of :func:`observe_step` (a step on its own, no step before it)."""
+    return observe_step(model, observations, utterances)[1]
 
 
 def run_episode(
@@ -139,6 +151,7 @@ def run_episode(
     actions: list[tuple[int, int]] = []
     decision_ms: list[float] = []
     z_bar = model.next_concept(None)
+    z_hat: np.ndarray | None = None  # ẑ_{t−1}, the temporal module's context
     for _ in range(steps):
         start = time.perf_counter()
         action = decide(model, z_bar, obs)
@@ -152,7 +165,7 @@ def run_episode(
             truth.setdefault(concept, []).append(label)
         actions.append((int(action[0]), int(action[1])))
         start = time.perf_counter()
-        z_bar = predict_next(model, info["observations"], info["utterances"])
+        z_hat, z_bar = observe_step(model, info["observations"], info["utterances"], z_hat)
         decision_ms[-1] += (time.perf_counter() - start) * 1e3
         progress("step")
     episode = Episode({m: np.stack(r) for m, r in rows.items()}, utterances, rewards)
