@@ -1,0 +1,98 @@
+"""Inflected Japanese verbs → the forms the robot has heard (romanized, as in paper Table 2).
+
+The robot's vocabulary holds the verb forms its partner used ("huru", "hutta", "tsukame"), but an
+instruction asks with other forms: the imperative "hure" (shake!), the request "katazukete"
+(clean it up, please), "nigitte", "tsukande". In the paper the words come from MeCab, which
+segments the inflection off; romanized input has no such analysis, so :func:`known_form` does
+a small part of it by rule: it undoes the common endings of the two regular conjugations
+(godan, by the stem's last consonant, and ichidan, after a stem in -e / -i) to candidate
+dictionary forms, conjugates each candidate again, and keeps the forms the vocabulary knows.
+A form of the same verb is what the robot can understand; which form it heard matters little,
+and of several the one sharing the longest beginning with the word is taken.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Container, Iterable
+
+__all__ = ["dictionary_forms", "inflections", "known_form"]
+
+# Godan verbs, by the dictionary form's last mora: (imperative / e-row, te-form, past).
+_GODAN: dict[str, tuple[str, str, str]] = {
+    "ru": ("re", "tte", "tta"),
+    "tsu": ("te", "tte", "tta"),
+    "u": ("e", "tte", "tta"),
+    "mu": ("me", "nde", "nda"),
+    "bu": ("be", "nde", "nda"),
+    "nu": ("ne", "nde", "nda"),
+    "ku": ("ke", "ite", "ita"),
+    "gu": ("ge", "ide", "ida"),
+    "su": ("se", "shite", "shita"),
+}
+# The i-row stem of the polite, request and wish forms ("hurimasu", "hurinasai"), by last mora.
+_GODAN_I: dict[str, str] = {
+    "ru": "ri",
+    "tsu": "chi",
+    "u": "i",
+    "mu": "mi",
+    "bu": "bi",
+    "nu": "ni",
+    "ku": "ki",
+    "gu": "gi",
+    "su": "shi",
+}
+_I_ENDINGS = ("masu", "mashita", "nasai", "tai")
+# Ichidan verbs (-eru / -iru) drop "ru" and add these.
+_ICHIDAN = ("te", "ta", "ro", "yo", "masu", "mashita", "nasai", "tai", "nai")
+
+
+def inflections(lemma: str) -> set[str]:
+    """The forms of the verb whose dictionary form is ``lemma``, in either regular conjugation
+    that fits its ending (``lemma`` included)."""
+    forms = {lemma}
+    for ending, (imperative, te, past) in _GODAN.items():
+        if lemma.endswith(ending) and len(lemma) > len(ending):
+            stem = lemma[: -len(ending)]
+            if ending == "u" and stem[-1] not in "aiueo":
+                continue  # "ru", "mu", ... are handled by their own rows
+            forms |= {stem + imperative, stem + te, stem + past}
+            forms |= {stem + _GODAN_I[ending] + e for e in _I_ENDINGS}
+    if lemma.endswith(("eru", "iru")):
+        forms |= {lemma[:-2] + e for e in _ICHIDAN}
+    return forms
+
+
+def dictionary_forms(word: str) -> set[str]:
+    """Every dictionary form ``word`` could be an inflection of, by the rules of
+    :func:`inflections` run backwards (``word`` itself included)."""
+    lemmas = {word}
+    for ending, (imperative, te, past) in _GODAN.items():
+        endings = (imperative, te, past, *(_GODAN_I[ending] + e for e in _I_ENDINGS))
+        for inflected in endings:
+            if word.endswith(inflected) and len(word) > len(inflected):
+                lemmas.add(word[: -len(inflected)] + ending)
+    for inflected in _ICHIDAN:
+        stem = word[: -len(inflected)]
+        if word.endswith(inflected) and stem.endswith(("e", "i")) and len(stem) > 1:
+            lemmas.add(stem + "ru")
+    return {lemma for lemma in lemmas if word in inflections(lemma)}
+
+
+def _shared_start(a: str, b: str) -> int:
+    n = 0
+    for x, y in zip(a, b, strict=False):
+        if x != y:
+            break
+        n += 1
+    return n
+
+
+def known_form(word: str, vocabulary: Container[str] & Iterable[str]) -> str | None:
+    """``word`` if the vocabulary knows it, else a known form of the same verb, else None."""
+    if word in vocabulary:
+        return word
+    forms = {f for lemma in dictionary_forms(word) for f in inflections(lemma)}
+    known = [w for w in vocabulary if w in forms]
+    if not known:
+        return None
+    return max(known, key=lambda w: _shared_start(w, word))
