@@ -31,8 +31,10 @@ SMALL = ExperimentConfig(
         ),
         language=LanguageConfig(n_iter=10),
     ),
+    instruction_layouts=0,
 )
-"""The small configuration: 2 episodes × 12 steps, few sweeps (about 20 s on 2 cores)."""
+"""The small configuration: 2 episodes × 12 steps, few sweeps (about 20 s on 2 cores); no
+instruction-following evaluation (tests/test_instructions.py runs a small one)."""
 
 
 @dataclass(frozen=True)

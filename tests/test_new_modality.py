@@ -56,7 +56,7 @@ def _config(seed: int) -> ExperimentConfig:
             "generation": {"n_samples": 5},
         }
     )
-    return ExperimentConfig(seed=seed, episodes=2, steps=12, agent=agent)
+    return ExperimentConfig(seed=seed, episodes=2, steps=12, agent=agent, instruction_layouts=0)
 
 
 def test_touch_joins_the_object_concept_from_a_sensor_and_a_config_entry(tmp_path) -> None:

@@ -7,18 +7,30 @@ protocol with the simulated partner), learnt on a few episodes.
 
 from __future__ import annotations
 
+import importlib
 import itertools
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 from cogarch.agent import IntegratedModel
+from cogarch.agent_config import AgentConfig
 from cogarch.errors import InputError
 from cogarch.experiment.evaluate import concept_names
 from cogarch.inference.instruct import goal_concepts, read_instruction
-from cogarch.inference.plan import concept_meanings, plan, plan_from, planned_action, viterbi
+from cogarch.inference.plan import (
+    ConceptMeanings,
+    concept_meanings,
+    hand_moves,
+    plan,
+    plan_from,
+    planned_action,
+    viterbi,
+)
 from cogarch.language.inflection import dictionary_forms, known_form
 from cogarch.names import CATEGORIES, MOTIONS
+from cogarch.temporal import Transitions
 from cogarch.world.partner import LEXICON
 from test_agent import CONFIG, candidates, make_episode
 
@@ -57,8 +69,10 @@ def test_viterbi_takes_the_detour_where_the_greedy_move_fails():
 def test_viterbi_horizon_first_step_and_ties():
     start = log(np.eye(4)[S])
     assert viterbi(start, log(TRAP), [G], horizon=1) == ([], -np.inf)  # no one-move route
-    # only the trap allowed first: through it, the best the goal can get
-    path, score = viterbi(start, log(TRAP), [G], horizon=3, first=np.array([0, 1, 0, 0]))
+    # the detour forbidden: through the trap, the best the goal can get
+    no_detour = TRAP.copy()
+    no_detour[S, D] = 0.0
+    path, score = viterbi(start, log(no_detour), [G], horizon=3)
     assert path == [S, T, G] and score == pytest.approx(np.log(0.6 * 0.01))
     # a goal reached in one move and (with the same score) in two: the shorter path wins
     loop = np.array([[0.0, 1.0], [0.0, 1.0]])
@@ -93,17 +107,59 @@ def learnt() -> IntegratedModel:
     return model
 
 
-def test_every_plan_ends_in_its_goal_and_starts_with_what_the_hand_allows(learnt):
-    meanings = concept_meanings(learnt)
-    assert meanings.objects.shape[0] == meanings.motions.shape[0] == CONFIG.top.n_categories
-    np.testing.assert_allclose(meanings.motions.sum(axis=1), 1.0)
+def meanings_of(concepts: list[tuple[int, str]]) -> ConceptMeanings:
+    """Hand-made meanings: each concept's object category (of 2) and motion, for certain."""
+    objects = np.eye(2)[[o for o, _ in concepts]]
+    motions = np.eye(len(MOTIONS))[[MOTIONS.index(m) for _, m in concepts]]
+    return ConceptMeanings(objects, motions, ("a", "b"), MOTIONS)
+
+
+def test_the_hand_allows_only_the_moves_of_the_desk_protocol():
+    # 0 pick up a, 1 grasp a, 2 clean up a, 3 pick up b, 4 shake b
+    concepts = [(0, "pick_up"), (0, "grasp"), (0, "clean_up"), (1, "pick_up"), (1, "shake")]
+    moves, after = hand_moves(meanings_of(concepts))
+    empty = 2
+    np.testing.assert_array_equal(after, [0, 0, empty, 1, 1])
+
+    def allowed(i: int, hand: int) -> set[int]:
+        return {j for j in range(5) if moves[i, hand, j, after[j]]}
+
+    assert allowed(2, empty) == {0, 3}  # empty hand: only pick-ups
+    assert allowed(0, 0) == {0, 1, 2}  # holding a: the idle pick-up, its motions, clean-up
+    assert allowed(4, 1) == {3, 4}  # holding b: b's pick-up (idle) and shake; no clean-up of b
+    assert not moves[0, 0, 1, empty]  # grasping does not empty the hand
+    assert hand_moves(ConceptMeanings(np.eye(2), np.eye(2), ("a", "b"), ("x", "y"))) is None
+
+
+def test_a_learnt_move_the_hand_cannot_make_is_never_planned(monkeypatch):
+    """Training's recognition errors leave moves no hand can make (grasping a, then grasping
+    b): the most probable route by the transitions alone, but not a plan."""
+    concepts = [(0, "pick_up"), (0, "grasp"), (0, "clean_up"), (1, "pick_up"), (1, "grasp")]
+    counts = np.zeros((5, 5))
+    counts[1, 4] = 5  # grasp a -> "grasp b"
+    counts[1, 2] = counts[2, 3] = counts[3, 4] = 1  # grasp a -> clean up a -> pick b -> grasp b
+    transitions = Transitions(5, gamma=0.01)
+    transitions.counts_ = counts
+    model = SimpleNamespace(config=AgentConfig(), transitions=lambda: transitions)
+    planner = importlib.import_module("cogarch.inference.plan")  # the module, not the function
+    monkeypatch.setattr(planner, "concept_meanings", lambda _: meanings_of(concepts))
+    grasping_a = np.eye(5)[1]
+    alone = viterbi(np.log(grasping_a + 1e-300), np.log(transitions.transition_), [4], 6)
+    assert alone[0] == [1, 4]
+    route = plan_from(model, grasping_a, 4)
+    assert [s.concept for s in route.steps] == [2, 3, 4]
+    assert [s.describe() for s in route.steps] == ["clean up the a", "pick up the b", "grasp the b"]
+    # told the hand is empty, the robot starts by picking b up, whatever the state says
+    assert [s.concept for s in plan_from(model, grasping_a, 4, holding=False).steps] == [3, 4]
+
+
+def test_plans_of_a_learnt_model_end_in_their_goal(learnt):
+    transition = learnt.transitions().transition_
     for k in range(CONFIG.top.n_categories):
         route = plan_from(learnt, None, k, holding=False)
         assert route.steps[-1].concept == k
-        assert route.steps[0].motion == "pick_up"  # the empty hand can only pick up
         assert len(route.steps) <= CONFIG.temporal.horizon
         assert all(0 < s.probability <= 1 for s in route.steps)
-        transition = learnt.transitions().transition_
         concepts = [route.start, *(s.concept for s in route.steps)]
         expected = sum(np.log(transition[i, j]) for i, j in itertools.pairwise(concepts))
         assert route.log_score == pytest.approx(expected - np.log(CONFIG.top.n_categories))

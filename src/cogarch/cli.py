@@ -1,7 +1,7 @@
 """The ``cogarch`` command line.
 
 - ``cogarch experiment --out DIR [--seed N] [--episodes 10] [--steps 50] [--resume]
-  [--agent FILE] [--partner FILE]``
+  [--agent FILE] [--partner FILE] [--instructions 3]``
 - ``cogarch understand DIR "sentence"`` → one JSON object on stdout
 - ``cogarch describe DIR --object ID --motion NAME`` → the robot's sentence
 - ``cogarch sweep --out DIR --seeds 100-109 [--grid FILE] [--agent FILE] [--address ADDR]
@@ -9,6 +9,7 @@
 - ``cogarch sweep-report DIR`` rebuilds ``sweep.json`` and ``sweep.html`` from the runs
 - ``cogarch teach --out RUN [--web | --terminal] [--resume] [--voice]``; ``cogarch teach
   --export RUN DIR``
+- ``cogarch instruct DIR "sentence" [--seed N] [--json]`` → plan and follow an instruction
 - ``cogarch --version``; ``python -m cogarch`` is the same command.
 
 Errors a user can cause (a :class:`~cogarch.errors.CogarchError`, or a usage error of the
@@ -19,6 +20,7 @@ exception is a bug and keeps its traceback (status 1). Warnings derived from
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import sys
@@ -158,6 +160,9 @@ def experiment(
             help="TOML or JSON file of PartnerConfig overrides, e.g. word_error_rate = 0",
         ),
     ] = None,
+    instructions: Annotated[
+        int, typer.Option(min=0, help="desk layouts of the instruction-following evaluation")
+    ] = 3,
 ) -> None:
     """Run the paper's experiment on the simulated world and write the report."""
     _import_world()
@@ -170,7 +175,12 @@ def experiment(
         PartnerConfig() if partner is None else PartnerConfig.load(partner, PartnerConfig())
     )
     config = ExperimentConfig(
-        seed=seed, episodes=episodes, steps=steps, agent=agent_config, partner=partner_config
+        seed=seed,
+        episodes=episodes,
+        steps=steps,
+        agent=agent_config,
+        partner=partner_config,
+        instruction_layouts=instructions,
     )
     run = Experiment(out, config)
     _check_out(out, resume, run)
@@ -235,6 +245,60 @@ def describe(
         env.close()
     description = model.describe(observation)
     typer.echo(description.sentence)
+
+
+@app.command()
+def instruct(
+    run_dir: Annotated[Path, typer.Argument(help="a run directory made by experiment")],
+    sentence: Annotated[str, typer.Argument(help='an instruction, e.g. "boru wo hure"')],
+    seed: Annotated[int, typer.Option(help="desk layout of the test toys")] = 0,
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
+    max_steps: Annotated[int, typer.Option(min=1, help="steps before giving up")] = 6,
+) -> None:
+    """Understand an instruction, plan toward it and carry it out in the simulated world
+    (paper §6); whether it was done is judged by the world."""
+    from cogarch.inference.instruct import read_instruction
+
+    model = _load_model(run_dir)
+    instruction = read_instruction(model, sentence)
+    _import_world()
+    config = _run_config(run_dir)
+    from cogarch.experiment.instructions import follow
+    from cogarch.experiment.protocol import make_world
+
+    env = make_world(config.seed, model.config)
+    try:
+        obs, _ = env.reset(seed=seed, options={"group": "test"})
+        target = (instruction.object, instruction.motion)
+        outcome, _ = follow(env, model, instruction, obs, target, max_steps=max_steps)
+    finally:
+        env.close()
+    if as_json:
+        steps = [dataclasses.asdict(step) for step in outcome.steps]
+        understood = {
+            "object": instruction.object,
+            "motion": instruction.motion,
+            "words": list(instruction.words),
+            "read_as": instruction.read_as,
+            "unknown_words": list(instruction.unknown),
+        }
+        out = {"sentence": sentence, "understood": understood, "goal": list(instruction.goal)}
+        out |= {"steps": steps, "reached": outcome.reached, "believed": outcome.believed}
+        typer.echo(json.dumps(out))
+        return
+    read = "".join(f", {w!r} read as {f!r}" for w, f in instruction.read_as.items())
+    typer.echo(
+        f"understood: object {instruction.object}, motion {instruction.motion} "
+        f"(words: {' '.join(instruction.words)}{read}); goal concepts {list(instruction.goal)}"
+    )
+    for i, step in enumerate(outcome.steps, 1):
+        said = "; ".join(step.utterances) or "nothing"
+        typer.echo(
+            f"{i}. plan: {' -> '.join(step.plan)}\n"
+            f"   did: {step.motion} {step.object_id} (reward {step.reward:+g}, partner: {said})"
+        )
+    verdict = "yes" if outcome.reached else "no"
+    typer.echo(f"goal reached: {verdict} (by the world's ground truth)")
 
 
 @app.command()

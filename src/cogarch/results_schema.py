@@ -315,6 +315,82 @@ class ExperimentTiming:
 
 
 @dataclass(frozen=True)
+class StartScores:
+    """A method's success rate from each start of the instruction-following trials."""
+
+    empty: float
+    """Share of the trials started with the hand empty that carried the instruction out."""
+    holding: float
+    """Share of the trials started holding a toy of another category (which the robot must
+    put away first) that carried the instruction out."""
+
+
+@dataclass(frozen=True)
+class FollowingScores:
+    """How well one method followed the instructions, judged by the world's ground truth."""
+
+    success: float
+    """Share of all trials in which some step did the asked motion on a toy of the asked
+    category (a pick-up from the desk for "tsukame")."""
+    n: int
+    """Number of trials: instructions × desk layouts × starts."""
+    by_start: StartScores
+    """The success rate from each start."""
+    mean_steps: float | None
+    """Mean number of steps the successful trials took (null if none succeeded)."""
+
+
+@dataclass(frozen=True)
+class UnderstoodInstruction:
+    """What the robot understood an instruction to ask (paper Fig. 5C)."""
+
+    object: str
+    """The object category understood."""
+    motion: str
+    """The motion understood."""
+
+
+@dataclass(frozen=True)
+class InstructionResult:
+    """One instruction of the evaluation and how each method did on it."""
+
+    sentence: str
+    """The instruction (romanised Japanese, an imperative verb form the partner never says)."""
+    object: str
+    """The object category it asks for."""
+    motion: str
+    """The motion it asks for."""
+    planner: float
+    """Share of its trials the planner carried out."""
+    baseline: float
+    """Share of its trials the policy alone carried out."""
+    understood: UnderstoodInstruction | None = None
+    """What the robot understood; absent if it could not read the instruction (no word for
+    the object or the motion), in which case every trial failed."""
+
+
+@dataclass(frozen=True)
+class InstructionFollowing:
+    """Paper §6: following instructions by planning with the temporal module, on the test toys,
+    against acting with the policy alone."""
+
+    layouts: list[int]
+    """The desk layouts of the test toys (reset seeds of the world)."""
+    max_steps: int
+    """Steps a trial may take before it counts as failed."""
+    understood: float
+    """Share of the instructions whose object and motion were both understood right."""
+    planner: FollowingScores
+    """Planning to the goal concept by Viterbi over the learnt transitions, re-planned after
+    every step (``cogarch instruct``)."""
+    baseline: FollowingScores
+    """The policy alone: the next concept π(· | ẑ_t) times the instruction's top-concept
+    posterior, acted on by Eqs. 1-2."""
+    sentences: list[InstructionResult]
+    """Every object category × motion instruction (16) and its success rates."""
+
+
+@dataclass(frozen=True)
 class ExperimentResults:
     """The results of ``cogarch experiment``: the protocol of paper §4 and the evaluations of §5."""
 
@@ -348,6 +424,9 @@ class ExperimentResults:
     """Per lower concept and ``top``, the online model's categories in use (the most probable
     category of at least one step learnt): at most K, or at most ``max_categories`` for a
     concept with ``n_categories = "auto"``; absent from files written before it was added."""
+    instructions: InstructionFollowing | None = None
+    """Paper §6: instruction following by planning on the test toys; absent when the run's
+    ``instruction_layouts`` is 0."""
 
 
 # --- the results of learning from a robot's own data ----------------------------------------

@@ -5,6 +5,7 @@
 2. An extra episode on the test group with the learnt model, action selection only.
 3. Models 1 and 2 (with and without the BHMM) learnt offline on all training steps, for the
    evaluations of Table 2, Figs. 10–13.
+4. Instruction following on the test toys by planning (§6), against the policy alone.
 
 A killed run resumes from its last checkpoint: the model is loaded and the world is brought back
 to the same state by replaying the recorded actions (the world is deterministic given its seed),
@@ -27,6 +28,7 @@ from cogarch.config import bounded, check, from_mapping, to_mapping
 from cogarch.errors import InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.experiment import evaluate
+from cogarch.experiment.instructions import evaluate_instructions
 from cogarch.experiment.report import write_report
 from cogarch.persistence import load_directory, save_directory, write_atomically
 from cogarch.results_schema import RESULTS_VERSION, validate_results
@@ -49,13 +51,20 @@ def _silent(event: str, **details: Any) -> None:
 @dataclass(frozen=True)
 class ExperimentConfig:
     """The protocol's settings (§4.1: 10 episodes of 50 steps); ``agent`` holds the model's,
-    ``partner`` the simulated partner's (how it speaks, how the robot hears it)."""
+    ``partner`` the simulated partner's (how it speaks, how the robot hears it).
+
+    ``instruction_layouts`` desk layouts of the test toys, each trial at most
+    ``instruction_steps`` steps, evaluate instruction following after the test episode
+    (:func:`cogarch.experiment.instructions.evaluate_instructions`; 0 layouts: none).
+    """
 
     seed: int = bounded(0, low=0)
     episodes: int = bounded(10, low=1)
     steps: int = bounded(50, low=2)
     agent: AgentConfig = field(default_factory=AgentConfig)
     partner: PartnerConfig = field(default_factory=PartnerConfig)
+    instruction_layouts: int = bounded(3, low=0)
+    instruction_steps: int = bounded(6, low=1)
 
     def __post_init__(self) -> None:
         check(self)
@@ -262,8 +271,14 @@ class Experiment:
         progress("phase", name="test episode")
         obs, _ = env.reset(options={"group": "test"})
         test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
-        env.close()
         results, offline = self._evaluate(model, logs, test_log, progress)
+        if cfg.instruction_layouts:  # after _evaluate, which names the object categories
+            progress("phase", name="instructions")
+            layouts = range(cfg.instruction_layouts)
+            results["instructions"] = evaluate_instructions(
+                env, model, layouts, cfg.instruction_steps
+            )
+        env.close()
         results["timing"] = {
             "total_s": time.perf_counter() - t0,
             "learn_s_per_episode": learn_s,

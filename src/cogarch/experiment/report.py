@@ -2,7 +2,8 @@
 
 :func:`write_report` draws the figures (:mod:`cogarch.experiment.figures`) into
 ``out_dir/figures/`` and writes ``out_dir/report.html`` with every table and figure of the
-paper's evaluation (Table 1, Figs. 8–13, Table 2), the paper's numbers
+paper's evaluation (Table 1, Figs. 8–13, Table 2, and the instruction following of §6), the
+paper's numbers
 (:mod:`cogarch.experiment.paper_numbers`) beside the run's, the figures embedded as base64 data
 URIs and the style inline: the page references nothing outside itself.
 
@@ -351,6 +352,51 @@ def _fig12(results: Results) -> Table | None:
     return Table(["model", *CONCEPTS], rows)
 
 
+def _instructions(results: Results) -> tuple[Table, Table] | None:
+    """§6's tables: the success of the planner and of the policy alone, by start, and per
+    instruction."""
+    following = results.get("instructions")
+    if not following:
+        return None
+    methods = {"planner": "planner (Viterbi)", "baseline": "policy alone"}
+    summary = []
+    for key, label in methods.items():
+        m = following[key]
+        steps = "—" if m["mean_steps"] is None else f"{m['mean_steps']:.2f}"
+        summary.append(
+            [Cell(label), Cell(_number(m["success"]), "num")]
+            + [Cell(_number(m["by_start"][s]), "num") for s in ("empty", "holding")]
+            + [Cell(steps, "num"), Cell(str(m["n"]), "num")]
+        )
+    caption = (
+        f"Desk layouts {following['layouts']} of the test toys, at most "
+        f"{following['max_steps']} steps a trial; instructions understood right: "
+        f"{_number(following['understood'])}."
+    )
+    header = ["method", "success", "hand empty", "holding another toy", "mean steps", "trials"]
+    rows = []
+    for r in following["sentences"]:
+        understood = r.get("understood")
+        said = (
+            "not read" if understood is None else f"{understood['object']}, {understood['motion']}"
+        )
+        right = understood is not None and (understood["object"], understood["motion"]) == (
+            r["object"],
+            r["motion"],
+        )
+        rows.append(
+            [
+                Cell(r["sentence"]),
+                Cell(f"{r['object']}, {r['motion']}"),
+                Cell(said, "ok" if right else "bad"),
+                Cell(_number(r["planner"]), "num"),
+                Cell(_number(r["baseline"]), "num"),
+            ]
+        )
+    per_sentence = Table(["instruction", "asks", "understood", *methods.values()], rows)
+    return Table(header, summary, caption), per_sentence
+
+
 # --- page ---------------------------------------------------------------------------------------
 
 
@@ -377,6 +423,7 @@ def render_html(results: Results, figures: Mapping[str, Path]) -> str:
         ),
         log_likelihood=_log_likelihood(results),
         fig12=_fig12(results),
+        instructions=_instructions(results),
     )
 
 

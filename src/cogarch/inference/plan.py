@@ -16,12 +16,22 @@ longer paths multiply more probabilities, so the shortest likely route wins. The
 are the temporal module's posterior means (:class:`~cogarch.temporal.Transitions`), in which a
 move never seen is improbable but not impossible.
 
+The hand constrains the path (Fig. 7B): with it empty the robot can only pick a toy up; a toy
+held stays in the hand, the same toy (``w^O_t = w^O_{t−1}``), until it is cleaned up. The
+recursion therefore runs over pairs (concept, category of the held toy or none), with the
+concept's meaning (its most probable object category and motion, Eq. 9) deciding the moves: a
+pick-up concept needs the hand empty (or, the idle pick-up, holding its object) and fills it
+with its object; any other concept needs its object in the hand; a clean-up concept empties
+it. The current hand is the state's (empty after a clean-up, else its object held), or what
+the caller knows (``holding``). A learnt transition that breaks these rules (a recognition
+error in training: grasping a toy, then "grasping" another) is thereby never planned. Where the
+rules leave no path (concepts too few to tell every object and motion apart, after a short
+learning), the transitions alone are planned with. Before any step is observed (no ``ẑ_t``)
+every state is taken as equally likely.
+
 Each planned concept is an action by Eqs. 1–2 (:func:`planned_action`): with the hand empty, the
 candidate on the desk closest to the object the concept predicts is picked up (Eq. 2); holding,
-the motion it predicts most is done (Eq. 1, its most probable motion rather than a draw). With
-the hand empty the robot can only pick up (Fig. 7B), so a first step is then restricted to the
-concepts whose motion is the pick-up; before any step is observed (no ``ẑ_t``) the current state
-is unknown and every state is taken as equally likely.
+the motion it predicts most is done (Eq. 1, its most probable motion rather than a draw).
 """
 
 from __future__ import annotations
@@ -45,13 +55,15 @@ __all__ = [
     "Plan",
     "PlannedStep",
     "concept_meanings",
+    "hand_moves",
     "plan",
     "plan_from",
     "planned_action",
     "viterbi",
 ]
 
-_PICK_UP = "pick_up"
+_PICK_UP = "pick_up"  # takes a toy from the desk into the empty hand
+_RELEASE = "clean_up"  # puts the held toy away: the hand is empty again
 
 
 @dataclass(frozen=True)
@@ -132,19 +144,15 @@ def concept_meanings(model: IntegratedModel) -> ConceptMeanings:
 
 
 def viterbi(
-    log_start: np.ndarray,
-    log_step: np.ndarray,
-    goal: Sequence[int],
-    horizon: int,
-    first: np.ndarray | None = None,
+    log_start: np.ndarray, log_step: np.ndarray, goal: Sequence[int], horizon: int
 ) -> tuple[list[int], float]:
     """The best path from a current state through at most ``horizon`` moves to a state of
     ``goal`` (the Viterbi recursion).
 
-    ``log_start[i]`` scores i as the current state, ``log_step[i, j]`` the move from i to j;
-    ``first`` (a ``(K,)`` mask), if given, allows only its states after the first move. Returns
-    the path, the current state first, and its score, the best over every number of moves; fewer
-    moves win a tie. An empty path means no goal can be reached.
+    ``log_start[i]`` scores i as the current state, ``log_step[i, j]`` the move from i to j
+    (``-inf`` forbids it). Returns the path, the current state first, and its score, the best
+    over every number of moves; fewer moves win a tie. An empty path means no goal can be
+    reached.
     """
     log_start = np.asarray(log_start, dtype=np.float64)
     log_step = np.asarray(log_step, dtype=np.float64)
@@ -161,8 +169,6 @@ def viterbi(
     best_score, best_moves, best_end = -np.inf, 0, -1
     for moves in range(1, horizon + 1):
         total = score[:, None] + log_step
-        if moves == 1 and first is not None:
-            total = np.where(np.asarray(first, dtype=bool)[None, :], total, -np.inf)
         back.append(np.argmax(total, axis=0))
         score = total.max(axis=0)
         end = int(goals[np.argmax(score[goals])])
@@ -176,6 +182,28 @@ def viterbi(
     return path[::-1], best_score
 
 
+def hand_moves(meanings: ConceptMeanings) -> tuple[np.ndarray, np.ndarray] | None:
+    """The moves the hand allows between (concept, held object) states (module docstring).
+
+    State ``(k, h)``: concept k was the last step and the hand holds an object of category h
+    (``h = K_O``: empty). Returns the ``(K, H, K, H)`` mask of allowed moves and, per concept,
+    the hand after it; ``None`` if the motions have no pick-up or no clean-up to reason with.
+    """
+    names = meanings.motion_names
+    if _PICK_UP not in names or _RELEASE not in names:
+        return None
+    obj = meanings.objects.argmax(axis=1)
+    motion = meanings.motions.argmax(axis=1)
+    k, empty = obj.shape[0], meanings.objects.shape[1]
+    picks = motion == names.index(_PICK_UP)
+    after = np.where(motion == names.index(_RELEASE), empty, obj)
+    hand = np.arange(empty + 1)[:, None]  # h, against each concept j
+    allowed = (hand == obj[None, :]) | (picks[None, :] & (hand == empty))  # (H, K)
+    arrive = np.arange(empty + 1)[None, :] == after[:, None]  # (K, H'): the hand after j
+    moves = allowed[None, :, :, None] & arrive[None, None, :, :]
+    return np.broadcast_to(moves, (k, empty + 1, k, empty + 1)), after
+
+
 def plan_from(
     model: IntegratedModel,
     state: np.ndarray | None,
@@ -186,9 +214,9 @@ def plan_from(
     policy_weight: float | None = None,
 ) -> Plan:
     """A plan from the current state ``ẑ_t`` (``None``: not known) to ``goal`` (one top
-    concept or several); ``holding`` (known) restricts the first step as the module docstring
-    says. ``horizon`` and ``policy_weight`` default to the configuration's
-    (:class:`~cogarch.agent_config.TemporalConfig`)."""
+    concept or several). ``holding`` says whether the hand holds a toy, when known; otherwise
+    the state tells (module docstring). ``horizon`` and ``policy_weight`` default to the
+    configuration's (:class:`~cogarch.agent_config.TemporalConfig`)."""
     settings = model.config.temporal
     horizon = settings.horizon if horizon is None else horizon
     weight = settings.policy_weight if policy_weight is None else policy_weight
@@ -202,12 +230,26 @@ def plan_from(
     if weight > 0:
         log_step = log_step + weight * np.log(model.policy_.policy(np.eye(k)))
     meanings = concept_meanings(model)
-    first = None
-    if holding is False and _PICK_UP in meanings.motion_names:
-        first = meanings.motions.argmax(axis=1) == meanings.motion_names.index(_PICK_UP)
     with np.errstate(divide="ignore"):
         log_start = np.log(belief)
-    path, score = viterbi(log_start, log_step, goals, horizon, first)
+    hands = hand_moves(meanings)
+    path: list[int] = []
+    if hands is not None:
+        moves, after = hands
+        h = moves.shape[1]
+        if holding is None:  # the state tells: empty after a clean-up, else its object held
+            held = after
+        elif holding:  # the object the state is about is held
+            held = meanings.objects.argmax(axis=1)
+        else:
+            held = np.full(k, h - 1)
+        start = np.where(np.arange(h)[None, :] == held[:, None], log_start[:, None], -np.inf)
+        step = np.where(moves, log_step[:, None, :, None], -np.inf)
+        wanted = [g * h + i for g in goals for i in range(h)]
+        path, score = viterbi(start.reshape(-1), step.reshape(k * h, k * h), wanted, horizon)
+        path = [state_index // h for state_index in path]
+    if not path:  # no hand rules, or concepts too coarse for them: the transitions alone
+        path, score = viterbi(log_start, log_step, goals, horizon)
     if not path:
         raise InputError(f"no plan reaches the goal {goals} from this state")
     steps = tuple(
