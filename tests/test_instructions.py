@@ -1,0 +1,167 @@
+"""Tests of instruction following (paper §6): ``cogarch instruct`` on the shared small run,
+its one-line errors, and the evaluation that results.json and the report carry.
+
+The small run's robot learnt little (two episodes of 12 steps), so the tests check what must
+hold of any run: the verdict is the world's ground truth, the robot stops when it believes the
+goal reached, the numbers are rates over the trials, the results validate and render.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import warnings
+
+import numpy as np
+import pytest
+
+from cogarch.agent import IntegratedModel
+from cogarch.errors import InputError
+from cogarch.experiment.instructions import (
+    IMPERATIVES,
+    evaluate_instructions,
+    follow,
+    instruction_sentences,
+)
+from cogarch.experiment.protocol import make_world
+from cogarch.experiment.report import write_report
+from cogarch.inference.instruct import naming_words, read_instruction
+from cogarch.names import CATEGORIES, MOTIONS
+from cogarch.results_schema import validate_results
+from test_cli import assert_one_line_error, cogarch
+
+pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
+
+
+@pytest.fixture(scope="module")
+def model(small_run) -> IntegratedModel:
+    return IntegratedModel.load(small_run.out / "model")
+
+
+@pytest.fixture(scope="module")
+def readable(model) -> list[tuple[str, str, str]]:
+    """The instructions the small run's robot can read (names an object and a motion)."""
+    out = []
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for sentence, category, motion in instruction_sentences():
+            try:
+                read_instruction(model, sentence)
+            except InputError:
+                continue
+            out.append((sentence, category, motion))
+    assert out, "the small run reads none of the 16 instructions"
+    return out
+
+
+@pytest.fixture(scope="module")
+def world(small_run, model):
+    env = make_world(small_run.config.seed, model.config)
+    yield env
+    env.close()
+
+
+def test_the_instructions_are_every_object_and_motion():
+    sentences = instruction_sentences()
+    assert len(sentences) == len(CATEGORIES) * len(MOTIONS) == 16
+    assert {(c, m) for _, c, m in sentences} == {(c, m) for c in CATEGORIES for m in MOTIONS}
+    assert "boru wo hure" in [s for s, *_ in sentences]
+    assert set(IMPERATIVES) == set(MOTIONS)
+
+
+def done(step: dict, target: tuple[str, str]) -> bool:
+    """The world's verdict on one step: the asked motion on the asked category (a pick-up
+    from the desk, not the idle one while holding)."""
+    truth = (step["truth"]["object"], step["truth"]["motion"])
+    return truth == target and (target[1] != "pick_up" or not step["was_holding"])
+
+
+def test_instruct_plans_acts_and_is_judged_by_the_world(small_run, readable):
+    sentence = readable[0][0]
+    result = cogarch("instruct", small_run.out, sentence, "--json", "--max-steps", "4")
+    assert result.returncode == 0, result.stderr
+    lines = result.stdout.splitlines()
+    assert len(lines) == 1, result.stdout
+    out = json.loads(lines[0])
+    understood = out["understood"]
+    assert out["sentence"] == sentence
+    assert understood["object"] in CATEGORIES and understood["motion"] in MOTIONS
+    assert understood["unknown_words"] == []
+    assert 1 <= len(out["steps"]) <= 4
+    for step in out["steps"]:
+        assert step["plan"] and step["motion"] in MOTIONS and step["truth"]["motion"] in MOTIONS
+    target = (understood["object"], understood["motion"])
+    assert out["reached"] == any(done(step, target) for step in out["steps"])
+    if out["believed"]:  # it stopped because its state was a goal concept
+        assert out["steps"][-1]["state"] in out["goal"]
+    else:
+        assert len(out["steps"]) == 4
+    # the same in words: the plan and the deed of every step, then the verdict
+    text = cogarch("instruct", small_run.out, sentence, "--max-steps", "1")
+    assert text.returncode == 0, text.stderr
+    lines = text.stdout.splitlines()
+    assert lines[0].startswith(f"understood: object {understood['object']}, motion ")
+    assert lines[1].startswith("1. plan: ") and lines[2].startswith("   did: ")
+    assert lines[-1].startswith("goal reached: ") and len(lines) == 4
+
+
+def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
+    # a word that names the object concept and not the motion (which words do depends on
+    # what the small run heard)
+    objects, motions = naming_words(model, "object"), naming_words(model, "motion")
+    (object_words,) = np.nonzero(objects & ~motions)
+    (motion_words,) = np.nonzero(motions & ~objects)
+    assert object_words.size and motion_words.size
+    thing = model.vocabulary.word(int(object_words[0]))
+    unknown_verb = cogarch("instruct", small_run.out, f"{thing} wo nagete")
+    assert_one_line_error(unknown_verb, "names no motion the robot knows (unknown words: nagete)")
+    verb = model.vocabulary.word(int(motion_words[0]))
+    assert_one_line_error(cogarch("instruct", small_run.out, verb), "names no object")
+    assert_one_line_error(cogarch("instruct", small_run.out, "   "), "empty")
+
+
+def test_instruct_without_a_run_is_a_one_line_error(tmp_path):
+    assert_one_line_error(cogarch("instruct", tmp_path / "none", "boru wo hure"), "not a dir")
+
+
+def test_follow_with_the_planner_and_the_baseline_from_an_empty_hand(model, readable, world):
+    sentence, category, motion = readable[0]
+    instruction = read_instruction(model, sentence)
+    for planner in (True, False):
+        obs, _ = world.reset(seed=0, options={"group": "test"})
+        assert not obs["holding"]
+        outcome, obs = follow(
+            world, model, instruction, obs, (category, motion), planner=planner, max_steps=3
+        )
+        steps = [
+            {"truth": s.truth, "was_holding": s.was_holding, "state": s.state}
+            for s in outcome.steps
+        ]
+        assert outcome.reached == any(done(s, (category, motion)) for s in steps)
+        assert all(bool(s.plan) == planner for s in outcome.steps)
+        assert not outcome.steps[0].was_holding  # the hand was empty: a pick-up first
+        assert outcome.steps[0].motion == "pick_up"
+
+
+def test_the_evaluation_is_rates_over_its_trials_and_is_reported(
+    small_run, model, readable, world, tmp_path
+):
+    sentences = readable[:1]
+    got = evaluate_instructions(world, model, [0], max_steps=3, sentences=sentences)
+    assert got["layouts"] == [0] and got["max_steps"] == 3
+    n = len(sentences) * 2  # one layout, two starts
+    for method in ("planner", "baseline"):
+        scores = got[method]
+        assert scores["n"] == n
+        assert scores["success"] == pytest.approx(np.mean(list(scores["by_start"].values())))
+        assert all(
+            v * len(sentences) == round(v * len(sentences)) for v in scores["by_start"].values()
+        )
+        assert (scores["mean_steps"] is None) == (scores["success"] == 0)
+    assert [r["sentence"] for r in got["sentences"]] == [s for s, *_ in sentences]
+    results = copy.deepcopy(small_run.results) | {"instructions": got}
+    validate_results(results)
+    page = write_report(results, tmp_path).read_text()
+    assert "§6 — following instructions by planning" in page
+    for sentence, *_ in sentences:
+        assert sentence in page
