@@ -26,6 +26,7 @@ from cogarch.experiment.instructions import (
 from cogarch.experiment.protocol import make_world
 from cogarch.experiment.report import write_report
 from cogarch.inference.instruct import naming_words, read_instruction
+from cogarch.inference.plan import plan_from
 from cogarch.names import CATEGORIES, MOTIONS
 from cogarch.results_schema import validate_results
 from test_cli import assert_one_line_error, cogarch
@@ -40,17 +41,18 @@ def model(small_run) -> IntegratedModel:
 
 @pytest.fixture(scope="module")
 def readable(model) -> list[tuple[str, str, str]]:
-    """The instructions the small run's robot can read (names an object and a motion)."""
+    """The instructions the small run's robot can read (names an object and a motion) and
+    plan for from an empty hand."""
     out = []
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for sentence, category, motion in instruction_sentences():
             try:
-                read_instruction(model, sentence)
+                plan_from(model, None, read_instruction(model, sentence).goal)
             except InputError:
                 continue
             out.append((sentence, category, motion))
-    assert out, "the small run reads none of the 16 instructions"
+    assert out, "the small run reads and plans none of the 16 instructions"
     return out
 
 
@@ -92,15 +94,16 @@ def test_instruct_plans_acts_and_is_judged_by_the_world(small_run, readable):
         assert step["plan"] and step["motion"] in MOTIONS and step["truth"]["motion"] in MOTIONS
     target = (understood["object"], understood["motion"])
     assert out["reached"] == any(done(step, target) for step in out["steps"])
-    if out["believed"]:  # it stopped because its state was a goal concept
-        assert out["steps"][-1]["state"] in out["goal"]
+    if out["believed"]:  # it stopped because it recognised its step as the goal's
+        assert out["steps"][-1]["recognised"] == [understood["object"], understood["motion"]]
     else:
-        assert len(out["steps"]) == 4
+        assert len(out["steps"]) == 4 or out["no_plan"]  # out of steps, or of plans
     # the same in words: the plan and the deed of every step, then the verdict
     text = cogarch("instruct", small_run.out, sentence, "--max-steps", "1")
     assert text.returncode == 0, text.stderr
     lines = text.stdout.splitlines()
-    assert lines[0].startswith(f"understood: object {understood['object']}, motion ")
+    motion, category = understood["motion"], understood["object"]
+    assert lines[0].startswith(f"understood: {motion} the {category} (words: ")
     assert lines[1].startswith("1. plan: ") and lines[2].startswith("   did: ")
     assert lines[-1].startswith("goal reached: ") and len(lines) == 4
 

@@ -1,7 +1,7 @@
-"""Tests of planning toward a goal concept (paper §6): the Viterbi recursion on hand-built
-transition models, the plan of a learnt model, reading instructions, and verb forms.
+"""Tests of planning toward a goal (paper §6): the Viterbi recursion on hand-built transition
+models, the hand's rules, the plans of a learnt model, reading instructions, and verb forms.
 
-The learnt model is the small one of ``tests/test_agent.py`` (planted episodes of the desk
+The learnt model is a small one on the planted episodes of ``tests/test_agent.py`` (the desk
 protocol with the simulated partner), learnt on a few episodes.
 """
 
@@ -18,14 +18,16 @@ from cogarch.agent import IntegratedModel
 from cogarch.agent_config import AgentConfig
 from cogarch.errors import InputError
 from cogarch.experiment.evaluate import concept_names
-from cogarch.inference.instruct import goal_concepts, read_instruction
+from cogarch.inference.instruct import read_instruction
 from cogarch.inference.plan import (
     ConceptMeanings,
+    Goal,
     concept_meanings,
     hand_moves,
     plan,
     plan_from,
     planned_action,
+    recognise,
     viterbi,
 )
 from cogarch.language.inflection import dictionary_forms, known_form
@@ -96,15 +98,7 @@ def test_viterbi_bad_arguments_are_input_errors(goal, horizon, shape, match):
         viterbi(np.zeros(4), np.zeros(shape), goal, horizon)
 
 
-# ---------------------------------------------------------------------------- learnt model
-
-
-@pytest.fixture(scope="module")
-def learnt() -> IntegratedModel:
-    model = IntegratedModel(LEXICON.words, CONFIG, random_state=0)
-    for seed in (1, 2, 3):
-        model.learn_episode(make_episode(40, seed)[0])
-    return model
+# ---------------------------------------------------------------------------- the hand
 
 
 def meanings_of(concepts: list[tuple[int, str]]) -> ConceptMeanings:
@@ -114,27 +108,38 @@ def meanings_of(concepts: list[tuple[int, str]]) -> ConceptMeanings:
     return ConceptMeanings(objects, motions, ("a", "b"), MOTIONS)
 
 
+# 0 pick up a, 1 grasp a, 2 clean up a, 3 pick up b, 4 grasp b
+DESK = [(0, "pick_up"), (0, "grasp"), (0, "clean_up"), (1, "pick_up"), (1, "grasp")]
+A, B, EMPTY = 0, 1, 2
+
+
 def test_the_hand_allows_only_the_moves_of_the_desk_protocol():
-    # 0 pick up a, 1 grasp a, 2 clean up a, 3 pick up b, 4 shake b
-    concepts = [(0, "pick_up"), (0, "grasp"), (0, "clean_up"), (1, "pick_up"), (1, "shake")]
-    moves, after = hand_moves(meanings_of(concepts))
-    empty = 2
-    np.testing.assert_array_equal(after, [0, 0, empty, 1, 1])
+    moves, does, objects = hand_moves(meanings_of(DESK), Goal("b", "grasp"))
+    np.testing.assert_array_equal(objects, [A, A, A, B, B])
 
-    def allowed(i: int, hand: int) -> set[int]:
-        return {j for j in range(5) if moves[i, hand, j, after[j]]}
+    def after(hand: int) -> dict[int, int]:
+        """Each concept that may follow with this hand, and the hand after it."""
+        return {j: int(np.argmax(moves[0, hand, j])) for j in range(5) if moves[0, hand, j].any()}
 
-    assert allowed(2, empty) == {0, 3}  # empty hand: only pick-ups
-    assert allowed(0, 0) == {0, 1, 2}  # holding a: the idle pick-up, its motions, clean-up
-    assert allowed(4, 1) == {3, 4}  # holding b: b's pick-up (idle) and shake; no clean-up of b
-    assert not moves[0, 0, 1, empty]  # grasping does not empty the hand
-    assert hand_moves(ConceptMeanings(np.eye(2), np.eye(2), ("a", "b"), ("x", "y"))) is None
+    assert after(EMPTY) == {0: A, 3: B}  # the empty hand only picks up, the concept's object
+    # holding a: grasps (either grasping concept acts on the a in the hand) and its clean-up;
+    # no pick-up while holding
+    assert after(A) == {1: A, 2: EMPTY, 4: A}
+    assert np.all(moves[1] == moves[3])  # the moves do not depend on the concept before
+    # the goal is done by a grasp while b is held, whichever grasping concept it is
+    np.testing.assert_array_equal(np.argwhere(does), [[B, 1], [B, 4]])
+    _, picks, _ = hand_moves(meanings_of(DESK), Goal("b", "pick_up"))
+    np.testing.assert_array_equal(np.argwhere(picks), [[EMPTY, 3]])  # from the desk only
+    with pytest.raises(InputError, match="no object category is named 'c'"):
+        hand_moves(meanings_of(DESK), Goal("c", "grasp"))
+    other = ConceptMeanings(np.eye(2), np.eye(2), ("a", "b"), ("x", "y"))
+    with pytest.raises(InputError, match="planning needs the motion 'pick_up'"):
+        hand_moves(other, Goal("a", "x"))
 
 
 def test_a_learnt_move_the_hand_cannot_make_is_never_planned(monkeypatch):
-    """Training's recognition errors leave moves no hand can make (grasping a, then grasping
-    b): the most probable route by the transitions alone, but not a plan."""
-    concepts = [(0, "pick_up"), (0, "grasp"), (0, "clean_up"), (1, "pick_up"), (1, "grasp")]
+    """Training's recognition errors leave moves no hand makes (grasping a, then "grasping b"):
+    the best route to "grasp b" by the transitions alone, which would grasp the a held."""
     counts = np.zeros((5, 5))
     counts[1, 4] = 5  # grasp a -> "grasp b"
     counts[1, 2] = counts[2, 3] = counts[3, 4] = 1  # grasp a -> clean up a -> pick b -> grasp b
@@ -142,40 +147,84 @@ def test_a_learnt_move_the_hand_cannot_make_is_never_planned(monkeypatch):
     transitions.counts_ = counts
     model = SimpleNamespace(config=AgentConfig(), transitions=lambda: transitions)
     planner = importlib.import_module("cogarch.inference.plan")  # the module, not the function
-    monkeypatch.setattr(planner, "concept_meanings", lambda _: meanings_of(concepts))
+    monkeypatch.setattr(planner, "concept_meanings", lambda _: meanings_of(DESK))
     grasping_a = np.eye(5)[1]
-    alone = viterbi(np.log(grasping_a + 1e-300), np.log(transitions.transition_), [4], 6)
+    alone = viterbi(log(grasping_a), np.log(transitions.transition_), [4], 6)
     assert alone[0] == [1, 4]
-    route = plan_from(model, grasping_a, 4)
-    assert [s.concept for s in route.steps] == [2, 3, 4]
+    route = plan_from(model, grasping_a, Goal("b", "grasp"), hand=A)
+    assert route.start == 1 and [s.concept for s in route.steps] == [2, 3, 4]
     assert [s.describe() for s in route.steps] == ["clean up the a", "pick up the b", "grasp the b"]
-    # told the hand is empty, the robot starts by picking b up, whatever the state says
-    assert [s.concept for s in plan_from(model, grasping_a, 4, holding=False).steps] == [3, 4]
+    expected = np.log(transitions.transition_[[1, 2, 3], [2, 3, 4]]).sum()
+    assert route.log_score == pytest.approx(expected)
+    # with the hand empty, the robot starts by picking b up, whatever the state before was
+    empty = plan_from(model, grasping_a, Goal("b", "grasp"))
+    assert [s.concept for s in empty.steps] == [3, 4]
+    # a grasp of the a in the hand with b's grasping concept is a grasp of the a
+    route = plan_from(model, np.eye(5)[0], Goal("a", "grasp"), hand=A)
+    assert route.steps[-1].describe() == "grasp the a"
+    with pytest.raises(InputError, match="no plan of at most 1 steps will grasp the b"):
+        plan_from(model, grasping_a, Goal("b", "grasp"), hand=A, horizon=1)
+    with pytest.raises(InputError, match="hand must be an object category"):
+        plan_from(model, grasping_a, Goal("b", "grasp"), hand=2)
 
 
-def test_plans_of_a_learnt_model_end_in_their_goal(learnt):
+# ---------------------------------------------------------------------------- learnt model
+
+
+@pytest.fixture(scope="module")
+def learnt() -> IntegratedModel:
+    """A small model (16 top concepts: enough for every object x motion), its object
+    categories named as the experiment names them."""
+    config = CONFIG.with_changes({"top": {"n_categories": 16}})
+    model = IntegratedModel(LEXICON.words, config, random_state=0)
+    episodes = [make_episode(40, seed) for seed in (1, 2, 3)]
+    for episode, _ in episodes:
+        model.learn_episode(episode)
+    truth = [t for _, labels in episodes for t in labels]
+    names = concept_names(model, model.learnt_posteriors(), {"object": truth})
+    model.name_categories("object", names["object"])
+    return model
+
+
+def test_plans_of_a_learnt_model_follow_the_hand_to_the_goal(learnt):
     transition = learnt.transitions().transition_
-    for k in range(CONFIG.top.n_categories):
-        route = plan_from(learnt, None, k, holding=False)
-        assert route.steps[-1].concept == k
-        assert len(route.steps) <= CONFIG.temporal.horizon
-        assert all(0 < s.probability <= 1 for s in route.steps)
-        concepts = [route.start, *(s.concept for s in route.steps)]
-        expected = sum(np.log(transition[i, j]) for i, j in itertools.pairwise(concepts))
-        assert route.log_score == pytest.approx(expected - np.log(CONFIG.top.n_categories))
+    n_top = learnt.config.top.n_categories
+    for category in CATEGORIES:
+        for motion in MOTIONS:
+            route = plan_from(learnt, None, Goal(category, motion))
+            assert route.goal == Goal(category, motion)
+            last = route.steps[-1]
+            assert (last.object, last.motion) == (category, motion)
+            assert len(route.steps) <= learnt.config.temporal.horizon
+            held = None  # the hand was empty
+            for step in route.steps:
+                if step.motion == "pick_up":
+                    assert held is None  # only from the desk
+                    held = step.object
+                else:
+                    assert step.object == held  # a motion acts on the toy in the hand
+                    held = None if step.motion == "clean_up" else held
+            concepts = [route.start, *(s.concept for s in route.steps)]
+            expected = sum(np.log(transition[i, j]) for i, j in itertools.pairwise(concepts))
+            assert route.log_score == pytest.approx(expected - np.log(n_top))
 
 
 def test_plan_recognises_the_observation_first(learnt):
     episode, _ = make_episode(5, seed=9)
-    row = {m: rows[1] for m, rows in episode.observations.items()}
-    route = plan(learnt, row, [0, 1], utterances=episode.utterances[1])
-    assert route.goal == (0, 1) and route.steps[-1].concept in (0, 1)
+    row = {m: rows[0] for m, rows in episode.observations.items()}  # a pick-up from the desk
+    seen = recognise(learnt, row, episode.utterances[0])
+    assert seen.state.shape == (learnt.config.top.n_categories,)
+    assert seen.motion in MOTIONS and 0 <= seen.object < len(CATEGORIES)
+    goal = Goal(CATEGORIES[0], "grasp")
+    route = plan(learnt, row, goal, utterances=episode.utterances[0], holding=True)
+    assert (route.steps[-1].object, route.steps[-1].motion) == (CATEGORIES[0], "grasp")
+    assert plan(learnt, None, goal).steps[0].motion == "pick_up"
 
 
 def test_planned_action_picks_the_concepts_object_or_does_its_motion(learnt):
     meanings = concept_meanings(learnt)
     desk = candidates()  # one toy of each category, in category order
-    for k in range(CONFIG.top.n_categories):
+    for k in range(learnt.config.top.n_categories):
         index, motion = planned_action(learnt, k, desk, holding=False)
         assert motion == MOTIONS.index("pick_up") and 0 <= index < len(desk)
         _, motion = planned_action(learnt, k, None, holding=True)
@@ -184,35 +233,12 @@ def test_planned_action_picks_the_concepts_object_or_does_its_motion(learnt):
         planned_action(learnt, 0, None, holding=False)
 
 
-def test_goal_concepts_mean_the_object_and_the_motion(learnt):
-    meanings = concept_meanings(learnt)
-    wanted = meanings.object_names[1]
-    for motion in MOTIONS:
-        goal = goal_concepts(learnt, wanted, motion)
-        assert goal
-        exact = [
-            k for k in goal if meanings.object_of(k) == wanted and meanings.motion_of(k) == motion
-        ]
-        assert exact == list(goal) or len(goal) == 1  # all exact, or the one most consistent
-    with pytest.raises(InputError, match="no category"):
-        goal_concepts(learnt, "no such toy", "grasp")
-
-
-@pytest.fixture(scope="module")
-def named(learnt) -> IntegratedModel:
-    """The learnt model with its object categories named (as the experiment names them)."""
-    truth = [t for seed in (1, 2, 3) for t in make_episode(40, seed)[1]]
-    names = concept_names(learnt, learnt.learnt_posteriors(), {"object": truth})
-    learnt.name_categories("object", names["object"])
-    return learnt
-
-
-def test_read_instruction_understands_the_object_and_the_motion(named):
-    instruction = read_instruction(named, "boru wo hure")
+def test_read_instruction_understands_the_object_and_the_motion(learnt):
+    instruction = read_instruction(learnt, "boru wo hure")
     assert instruction.read_as == {"hure": "huru"}
     assert instruction.words == ("boru", "wo", "huru")
-    assert instruction.object in CATEGORIES and instruction.motion in MOTIONS
-    assert instruction.goal and instruction.prior.shape == (CONFIG.top.n_categories,)
+    assert instruction.goal.object in CATEGORIES and instruction.goal.motion in MOTIONS
+    assert instruction.prior.shape == (learnt.config.top.n_categories,)
     np.testing.assert_allclose(instruction.prior.sum(), 1.0)
 
 
@@ -226,9 +252,9 @@ def test_read_instruction_understands_the_object_and_the_motion(named):
         ("xyzzy", "knows no word"),
     ],
 )
-def test_instructions_without_an_object_or_a_motion_are_input_errors(named, sentence, match):
+def test_instructions_without_an_object_or_a_motion_are_input_errors(learnt, sentence, match):
     with pytest.raises(InputError, match=match):
-        read_instruction(named, sentence)
+        read_instruction(learnt, sentence)
 
 
 # ---------------------------------------------------------------------------- verb forms

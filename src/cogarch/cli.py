@@ -267,36 +267,39 @@ def instruct(
     from cogarch.experiment.protocol import make_world
 
     env = make_world(config.seed, model.config)
+    goal = instruction.goal
     try:
         obs, _ = env.reset(seed=seed, options={"group": "test"})
-        target = (instruction.object, instruction.motion)
+        target = (goal.object, goal.motion)
         outcome, _ = follow(env, model, instruction, obs, target, max_steps=max_steps)
     finally:
         env.close()
     if as_json:
-        steps = [dataclasses.asdict(step) for step in outcome.steps]
         understood = {
-            "object": instruction.object,
-            "motion": instruction.motion,
+            "object": goal.object,
+            "motion": goal.motion,
             "words": list(instruction.words),
             "read_as": instruction.read_as,
             "unknown_words": list(instruction.unknown),
         }
-        out = {"sentence": sentence, "understood": understood, "goal": list(instruction.goal)}
-        out |= {"steps": steps, "reached": outcome.reached, "believed": outcome.believed}
+        out = {"sentence": sentence, "understood": understood}
+        out |= {"steps": [dataclasses.asdict(step) for step in outcome.steps]}
+        out |= {k: getattr(outcome, k) for k in ("reached", "believed", "no_plan")}
         typer.echo(json.dumps(out))
         return
     read = "".join(f", {w!r} read as {f!r}" for w, f in instruction.read_as.items())
     typer.echo(
-        f"understood: object {instruction.object}, motion {instruction.motion} "
-        f"(words: {' '.join(instruction.words)}{read}); goal concepts {list(instruction.goal)}"
+        f"understood: {goal.motion} the {goal.object} (words: {' '.join(instruction.words)}{read})"
     )
     for i, step in enumerate(outcome.steps, 1):
         said = "; ".join(step.utterances) or "nothing"
         typer.echo(
             f"{i}. plan: {' -> '.join(step.plan)}\n"
-            f"   did: {step.motion} {step.object_id} (reward {step.reward:+g}, partner: {said})"
+            f"   did: {step.motion} {step.object_id} (reward {step.reward:+g}, partner: {said}); "
+            f"recognised: {step.recognised[1]} the {step.recognised[0]}"
         )
+    if outcome.no_plan:
+        typer.echo(f"stopped: {outcome.no_plan}")
     verdict = "yes" if outcome.reached else "no"
     typer.echo(f"goal reached: {verdict} (by the world's ground truth)")
 

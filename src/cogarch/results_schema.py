@@ -381,8 +381,8 @@ class InstructionFollowing:
     understood: float
     """Share of the instructions whose object and motion were both understood right."""
     planner: FollowingScores
-    """Planning to the goal concept by Viterbi over the learnt transitions, re-planned after
-    every step (``cogarch instruct``)."""
+    """Planning by Viterbi over the learnt transitions between top concepts and the hand's
+    rules, re-planned after every step (``cogarch instruct``)."""
     baseline: FollowingScores
     """The policy alone: the next concept π(· | ẑ_t) times the instruction's top-concept
     posterior, acted on by Eqs. 1-2."""

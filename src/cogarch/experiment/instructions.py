@@ -1,16 +1,17 @@
 """Following instructions in the simulated world, and how well the robot does it (paper §6).
 
 :func:`follow` carries out an :class:`~cogarch.inference.instruct.Instruction` step by step:
-the robot plans from its current state to the goal (:func:`~cogarch.inference.plan_from`),
-does the plan's first step (Eqs. 1–2), recognises the state the step led to (Eq. 3) and plans
-again, until its state is a goal concept (it believes the goal reached) or ``max_steps`` steps
-are done. The baseline follows the instruction with the policy alone: the next concept is the
+the robot plans from its current state and hand to the goal
+(:func:`~cogarch.inference.plan_from`), does the plan's first step (Eqs. 1–2), recognises the
+step (its state, Eq. 3, and the object and motion it did, Fig. 5A) and plans again, until it
+recognises its step as the goal's (it believes the goal reached) or ``max_steps`` steps are
+done. The baseline follows the instruction with the policy alone: the next concept is the
 policy's ``π(· | ẑ_t)`` (Eq. 4) with the instruction's top-concept posterior as a prior,
 ``z̄ ∝ π(· | ẑ_t) ⊙ P(z | sentence)`` (the posterior itself before the first step), acted on
-by the model's own act (Fig. 5B). Whether the instruction was carried out is judged by the
-world's ground truth, not by the robot: some step did the asked motion on an object of the asked
-category (and a pick-up must take the toy from the desk; the pick-up while holding does not
-move).
+by the model's own act (Fig. 5B); it stops by the same rule. Whether the instruction was
+carried out is judged by the world's ground truth, not by the robot: some step did the asked
+motion on an object of the asked category (and a pick-up must take the toy from the desk; the
+pick-up while holding does not move).
 
 :func:`evaluate_instructions` gives every object category × motion instruction (16, with the
 imperative verb forms of :data:`IMPERATIVES`, which the partner never says) on the test toys,
@@ -30,7 +31,13 @@ import numpy as np
 from cogarch.agent import IntegratedModel
 from cogarch.errors import InputError
 from cogarch.inference.instruct import Instruction, read_instruction
-from cogarch.inference.plan import plan_from, planned_action
+from cogarch.inference.plan import (
+    Recognised,
+    concept_meanings,
+    plan_from,
+    planned_action,
+    recognise,
+)
 from cogarch.names import CATEGORIES, MOTIONS
 from cogarch.world import TabletopEnv
 from cogarch.world.lexicon import LEXICON
@@ -82,6 +89,8 @@ class StepRecord:
     """The step's true object category, motion and reward sign."""
     state: int
     """The top concept the robot recognised after the step (argmax of ``ẑ_t``)."""
+    recognised: tuple[str, str]
+    """The object category and the motion the robot recognised in its step (Fig. 5A)."""
 
 
 @dataclass(frozen=True)
@@ -92,7 +101,9 @@ class Outcome:
     reached: bool
     """Whether some step did what was asked, by the world's ground truth."""
     believed: bool
-    """Whether the robot stopped because it believed the goal reached."""
+    """Whether the robot stopped because it recognised its step as the goal's."""
+    no_plan: str | None = None
+    """Why the robot stopped early without a plan, if it did."""
 
 
 def _done(step: StepRecord, target: tuple[str, str]) -> bool:
@@ -110,30 +121,44 @@ def follow(
     *,
     planner: bool = True,
     max_steps: int = 6,
-    state: np.ndarray | None = None,
+    seen: Recognised | None = None,
 ) -> tuple[Outcome, dict[str, Any]]:
     """Carry out ``instruction`` from the world's observation ``obs`` (module docstring).
 
-    ``target`` is the ``(category, motion)`` the world judges by; ``state`` the robot's ``ẑ``
-    of the step before, if it made one. Returns the outcome and the world's last observation.
+    ``target`` is the ``(category, motion)`` the world judges by; ``seen`` the robot's
+    recognition of the step before, if it made one (it must have, if it holds a toy). Returns
+    the outcome and the world's last observation.
     """
+    goal = instruction.goal
+    names = concept_meanings(model).object_names
     steps: list[StepRecord] = []
-    believed = False
+    believed, no_plan = False, None
     for _ in range(max_steps):
         holding = bool(obs["holding"])
+        if holding and seen is None:
+            raise InputError("the robot holds a toy it has not seen; give the step that took it")
         candidates = None if holding else obs["candidates"][obs["mask"] == 1]
+        state = None if seen is None else seen.state
         planned: tuple[str, ...] = ()
         if planner:
-            route = plan_from(model, state, instruction.goal, holding=holding)
+            hand = seen.object if holding and seen is not None else None
+            try:
+                route = plan_from(model, state, goal, hand=hand)
+            except InputError as exc:  # nothing the robot knows leads there
+                no_plan = str(exc)
+                break
             planned = tuple(step.describe() for step in route.steps)
             action = planned_action(model, route.steps[0].concept, candidates, holding)
         else:
-            z_bar = instruction.prior
-            if state is not None:
-                z_bar = model.next_concept(state) * z_bar
+            z_bar = (
+                instruction.prior
+                if state is None
+                else model.next_concept(state) * instruction.prior
+            )
             action = model.act(z_bar / z_bar.sum(), candidates, holding)
         obs, reward, _, _, info = env.step(np.asarray(action, dtype=np.int64))
-        state = model.state(info["observations"], info["utterances"], previous=state)
+        seen = recognise(model, info["observations"], info["utterances"], previous=state)
+        recognised = (names[seen.object], seen.motion)
         steps.append(
             StepRecord(
                 planned,
@@ -143,19 +168,20 @@ def follow(
                 float(reward),
                 tuple(info["utterances"]),
                 dict(info["truth"]),
-                int(np.argmax(state)),
+                int(np.argmax(seen.state)),
+                recognised,
             )
         )
-        if steps[-1].state in instruction.goal:
+        if recognised == (goal.object, goal.motion):
             believed = True
             break
     reached = any(_done(step, target) for step in steps)
-    return Outcome(tuple(steps), reached, believed), obs
+    return Outcome(tuple(steps), reached, believed, no_plan), obs
 
 
 def _start(
     env: TabletopEnv, model: IntegratedModel, layout: int, start: str, avoid: str, turn: int
-) -> tuple[dict[str, Any], np.ndarray | None]:
+) -> tuple[dict[str, Any], Recognised | None]:
     """Lay out the test toys with ``layout``; for the ``holding`` start, pick up for the robot
     a toy whose category is not ``avoid`` (the ``turn``-th such on the desk) and let it
     recognise that step."""
@@ -165,7 +191,7 @@ def _start(
     others = [i for i, t in enumerate(info["candidate_ids"]) if toy(t).category != avoid]
     action = np.asarray([others[turn % len(others)], MOTIONS.index("pick_up")], dtype=np.int64)
     obs, _, _, _, info = env.step(action)
-    return obs, model.state(info["observations"], info["utterances"])
+    return obs, recognise(model, info["observations"], info["utterances"])
 
 
 def _row(
@@ -179,7 +205,8 @@ def _row(
     row: dict[str, Any] = {"sentence": sentence, "object": category, "motion": motion}
     row |= {method: float(np.mean(h)) for method, h in hits.items()}
     if instruction is not None:
-        row["understood"] = {"object": instruction.object, "motion": instruction.motion}
+        goal = instruction.goal
+        row["understood"] = {"object": goal.object, "motion": goal.motion}
     return row
 
 
@@ -212,7 +239,7 @@ def evaluate_instructions(
         for layout in layouts:
             for start in STARTS:
                 for method, planner in methods.items():
-                    obs, state = _start(env, model, layout, start, category, turn)
+                    obs, seen = _start(env, model, layout, start, category, turn)
                     outcome, _ = follow(
                         env,
                         model,
@@ -221,7 +248,7 @@ def evaluate_instructions(
                         (category, motion),
                         planner=planner,
                         max_steps=max_steps,
-                        state=state,
+                        seen=seen,
                     )
                     hits[method][start].append(outcome.reached)
                     row_hits[method].append(outcome.reached)

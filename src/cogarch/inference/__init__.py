@@ -3,18 +3,19 @@
 - :mod:`~cogarch.inference.act`: categorise and act (Fig. 5B; Eqs. 1–2);
 - :mod:`~cogarch.inference.understand`: understand a sentence (Fig. 5C);
 - :mod:`~cogarch.inference.describe`: describe an observation in a sentence (Fig. 5D);
-- :mod:`~cogarch.inference.plan`: plan toward a goal concept by Viterbi (§6);
+- :mod:`~cogarch.inference.plan`: plan toward a goal by Viterbi (§6);
 - :mod:`~cogarch.inference.instruct`: an instruction's object, motion and goal (§6).
 """
 
 from cogarch.inference.act import choose_object, motion_distribution
 from cogarch.inference.describe import Description, describe, word_bigram
-from cogarch.inference.instruct import Instruction, goal_concepts, read_instruction
-from cogarch.inference.plan import Plan, PlannedStep, plan, plan_from, planned_action
+from cogarch.inference.instruct import Instruction, read_instruction
+from cogarch.inference.plan import Goal, Plan, PlannedStep, plan, plan_from, planned_action
 from cogarch.inference.understand import Prediction, Understanding, category_names, understand
 
 __all__ = [
     "Description",
+    "Goal",
     "Instruction",
     "Plan",
     "PlannedStep",
@@ -23,7 +24,6 @@ __all__ = [
     "category_names",
     "choose_object",
     "describe",
-    "goal_concepts",
     "motion_distribution",
     "plan",
     "plan_from",

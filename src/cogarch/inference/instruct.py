@@ -15,10 +15,11 @@ name the motion ("tsukame" as much as "nigiru"); particles, "ii" and "sore" name
 sentence without a word for the object or for the motion is an
 :class:`~cogarch.errors.InputError`.
 
-The goal is the set of top concepts that mean what the sentence asks (:func:`goal_concepts`):
-those whose predicted object category and motion (Eq. 9, Eq. 1) are the understood ones, or,
-if no top concept means both, the one most consistent with them,
-``argmax_k P(z^O = ô | e_k) P(w^M = m̂ | e_k)``.
+The goal is the understood object category and motion (:class:`~cogarch.inference.plan.Goal`):
+the planner reaches it with a step of a top concept whose motion is the understood one, done
+on a toy of the understood category. (A top concept that means both need not exist: the 24 top
+concepts are fewer than the kinds of step, and a rare one, such as grasping a maraca, which the
+robot soon learns not to do, shares a concept with a commoner one.)
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cogarch.errors import InputError
-from cogarch.inference.plan import concept_meanings
+from cogarch.inference.plan import Goal
 from cogarch.language import tokenize
 from cogarch.language.coupling import word_information
 from cogarch.language.inflection import known_form
@@ -38,7 +39,7 @@ from cogarch.names import TOP
 if TYPE_CHECKING:
     from cogarch.agent import IntegratedModel
 
-__all__ = ["Instruction", "goal_concepts", "naming_words", "read_instruction"]
+__all__ = ["Instruction", "naming_words", "read_instruction"]
 
 
 @dataclass(frozen=True)
@@ -52,12 +53,8 @@ class Instruction:
     """Each unknown word that was read as a heard form of the same verb, and that form."""
     unknown: tuple[str, ...]
     """Words of the sentence the robot does not know (left out)."""
-    object: str
-    """The understood object category (its name)."""
-    motion: str
-    """The understood motion."""
-    goal: tuple[int, ...]
-    """The top concepts that mean the object and the motion, most consistent first."""
+    goal: Goal
+    """The understood object category and motion: what the robot is to do."""
     prior: np.ndarray
     """The sentence's top-concept posterior from its words (Fig. 5C): what the robot would
     expect next without a plan."""
@@ -75,29 +72,14 @@ def naming_words(model: IntegratedModel, concept: str) -> np.ndarray:
     return information >= model.config.language.link_threshold
 
 
-def goal_concepts(model: IntegratedModel, object_name: str, motion: str) -> tuple[int, ...]:
-    """The top concepts that mean ``object_name`` and ``motion`` (module docstring)."""
-    meanings = concept_meanings(model)
-    if object_name not in meanings.object_names or motion not in meanings.motion_names:
-        raise InputError(f"no category is named {object_name!r} or no motion {motion!r}")
-    objects = np.asarray(meanings.object_names)[meanings.objects.argmax(axis=1)]
-    motions = np.asarray(meanings.motion_names)[meanings.motions.argmax(axis=1)]
-    wanted_object = np.asarray(meanings.object_names) == object_name
-    score = (
-        meanings.objects[:, wanted_object].sum(axis=1)
-        * meanings.motions[:, meanings.motion_names.index(motion)]
-    )
-    order = np.argsort(-score, kind="stable")
-    both = [int(k) for k in order if objects[k] == object_name and motions[k] == motion]
-    return tuple(both) if both else (int(order[0]),)
-
-
 def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
     """Understand ``sentence`` as an instruction and set its goal (module docstring).
 
     :class:`~cogarch.errors.InputError` for an empty sentence, one without a known word, or
     one that names no object or no motion the robot knows.
     """
+    if model.config.word_modality is None:
+        raise InputError("this model learnt no words, so it cannot read an instruction")
     words = tokenize(sentence)
     if not words:
         raise InputError("the instruction is empty")
@@ -116,8 +98,6 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
             raise InputError(f"{sentence!r} names no {what} the robot knows{unheard}")
     text = " ".join(known)
     (understood,) = model.understand(text)
-    object_name = understood[action.object_concept].label
-    motion = understood[action.motion_concept].label
+    goal = Goal(understood[action.object_concept].label, understood[action.motion_concept].label)
     prior = model.sentence_posteriors([text])[TOP][0]
-    goal = goal_concepts(model, object_name, motion)
-    return Instruction(sentence, known, read_as, unknown, object_name, motion, goal, prior)
+    return Instruction(sentence, known, read_as, unknown, goal, prior)

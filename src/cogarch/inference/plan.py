@@ -1,11 +1,11 @@
-"""Planning an action sequence toward a goal concept by dynamic programming (paper §6).
+"""Planning an action sequence toward a goal by dynamic programming (paper §6).
 
 The paper's §6: with a temporal module over the robot's states, "the Viterbi algorithm makes it
 possible to plan long-term action sequences toward a specified goal state". The states are the
 top-level concepts; the temporal module (:class:`~cogarch.temporal.Transitions`) gives
 ``A_ij = P(z_{t+1} = j | z_t = i)``, and the policy (Eq. 4) ``π(j | e_i)``, the robot's own
 preference for the next concept. A plan from the current state is the path of concepts
-``z_0, z_1, …, z_h`` (``1 ≤ h ≤ horizon`` moves) that ends in a goal concept and maximises
+``z_0, z_1, …, z_h`` (``1 ≤ h ≤ horizon`` moves) that reaches the goal and maximises
 
     log ẑ_{t, z_0} + Σ_{l=1..h} ( log A_{z_{l−1} z_l} + w log π(z_l | e_{z_{l−1}}) ),
 
@@ -13,21 +13,25 @@ with ``ẑ_t`` the robot's recognised state (Eq. 3), ``z_0`` the state the path 
 ``w`` the configured ``policy_weight`` (0 by default: the transitions alone). The Viterbi
 recursion finds the best path for every number of moves, and the most probable one is kept;
 longer paths multiply more probabilities, so the shortest likely route wins. The transitions
-are the temporal module's posterior means (:class:`~cogarch.temporal.Transitions`), in which a
-move never seen is improbable but not impossible.
+are the temporal module's posterior means, in which a move never seen is improbable but not
+impossible.
 
-The hand constrains the path (Fig. 7B): with it empty the robot can only pick a toy up; a toy
-held stays in the hand, the same toy (``w^O_t = w^O_{t−1}``), until it is cleaned up. The
-recursion therefore runs over pairs (concept, category of the held toy or none), with the
-concept's meaning (its most probable object category and motion, Eq. 9) deciding the moves: a
-pick-up concept needs the hand empty (or, the idle pick-up, holding its object) and fills it
-with its object; any other concept needs its object in the hand; a clean-up concept empties
-it. The current hand is the state's (empty after a clean-up, else its object held), or what
-the caller knows (``holding``). A learnt transition that breaks these rules (a recognition
-error in training: grasping a toy, then "grasping" another) is thereby never planned. Where the
-rules leave no path (concepts too few to tell every object and motion apart, after a short
-learning), the transitions alone are planned with. Before any step is observed (no ``ẑ_t``)
-every state is taken as equally likely.
+**The hand.** A step's concept means an object category and a motion (the most probable of
+each it predicts, Eq. 9 and Eq. 1), and the hand constrains which steps can follow which
+(Fig. 7B): with the hand empty the robot can only pick a toy up, and it picks up the object
+its concept predicts; a toy held stays in the hand, the same toy (``w^O_t = w^O_{t−1}``),
+through grasps and shakes until a clean-up empties the hand. (The pick-up while holding, which
+does nothing, is never planned.) The recursion therefore runs over pairs (concept, category of
+the toy in the hand, or none). The motion concepts act on the held toy, whatever object they
+predict: the top concepts are too few for every object × motion (24 of them for some 28 kinds
+of step), so "grasp the ball" may have no concept of its own and is done by a grasping concept
+while a ball is held. A learnt transition that no hand can make (a recognition error in
+training: a pick-up of a spray can "followed" by the shake of a maraca) moves the hand nowhere
+it could not go.
+
+**The goal** (:class:`Goal`) is a motion on a toy of an object category: a path reaches it with
+a step whose concept's motion is the goal's, done on a toy of the goal's category (for a
+pick-up, picked from the desk).
 
 Each planned concept is an action by Eqs. 1–2 (:func:`planned_action`): with the hand empty, the
 candidate on the desk closest to the object the concept predicts is picked up (Eq. 2); holding,
@@ -44,21 +48,25 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cogarch.errors import InputError
+from cogarch.experience import Episode
 from cogarch.inference.act import choose_object
-from cogarch.names import MOTIONS
+from cogarch.names import MOTIONS, TOP
 
 if TYPE_CHECKING:
     from cogarch.agent import IntegratedModel
 
 __all__ = [
     "ConceptMeanings",
+    "Goal",
     "Plan",
     "PlannedStep",
+    "Recognised",
     "concept_meanings",
     "hand_moves",
     "plan",
     "plan_from",
     "planned_action",
+    "recognise",
     "viterbi",
 ]
 
@@ -67,12 +75,21 @@ _RELEASE = "clean_up"  # puts the held toy away: the hand is empty again
 
 
 @dataclass(frozen=True)
+class Goal:
+    """What the robot is asked to do: a motion on a toy of an object category (names)."""
+
+    object: str
+    motion: str
+
+
+@dataclass(frozen=True)
 class PlannedStep:
-    """One step of a plan: the top concept to reach, what it means, and its probability."""
+    """One step of a plan: the top concept to reach, what it does, and its probability."""
 
     concept: int
     object: str
-    """The name of the object category the concept predicts (Eq. 9)."""
+    """The category of the toy the step acts on: for a pick-up, the object the concept predicts
+    (Eq. 9); otherwise the toy in the hand."""
     motion: str
     """The motion the concept predicts most (Eq. 1)."""
     probability: float
@@ -86,14 +103,26 @@ class PlannedStep:
 
 @dataclass(frozen=True)
 class Plan:
-    """A path of top concepts from the current state to a goal (module docstring)."""
+    """A path of top concepts from the current state to the goal (module docstring)."""
 
     start: int
     """The current state the path starts from (the most probable, by Viterbi)."""
     steps: tuple[PlannedStep, ...]
-    goal: tuple[int, ...]
+    goal: Goal
     log_score: float
     """The path's score: its log-probability, plus the policy's term when it is weighed."""
+
+
+@dataclass(frozen=True)
+class Recognised:
+    """What the robot recognised of one step (Fig. 5A): its state and what it did."""
+
+    state: np.ndarray
+    """``ẑ_t``, the top-concept posterior (Eq. 3)."""
+    object: int
+    """The most probable object category of the step (the toy picked up or held)."""
+    motion: str
+    """The most probable motion of the step."""
 
 
 @dataclass(frozen=True)
@@ -118,6 +147,14 @@ class ConceptMeanings:
         return self.motion_names[int(np.argmax(self.motions[k]))]
 
 
+def _names(model: IntegratedModel, n_objects: int) -> tuple[tuple[str, ...], tuple[str, ...]]:
+    """The names of the object categories and of the motion modality's values."""
+    action = model.config.action
+    names = model.category_names_.get(action.object_concept)
+    objects = tuple(names) if names else tuple(f"category {i}" for i in range(n_objects))
+    return objects, tuple(model.config.labels.get(action.motion_modality, MOTIONS))
+
+
 def concept_meanings(model: IntegratedModel) -> ConceptMeanings:
     """Every top concept's predicted object category and motion (through the mMLDA's Eq. 9)."""
     action = model.config.action
@@ -126,10 +163,7 @@ def concept_meanings(model: IntegratedModel) -> ConceptMeanings:
     objects = concepts.predict_concept(action.object_concept, one_hot)
     predicted = concepts.predict_concept(action.motion_concept, one_hot)
     motions = concepts.predict_modality(action.motion_concept, action.motion_modality, predicted)
-    k_o = objects.shape[1]
-    names = model.category_names_.get(action.object_concept)
-    object_names = tuple(names) if names else tuple(f"category {i}" for i in range(k_o))
-    motion_names = tuple(model.config.labels.get(action.motion_modality, MOTIONS))
+    object_names, motion_names = _names(model, objects.shape[1])
     if len(motion_names) != motions.shape[1]:
         raise InputError(
             f"the {action.motion_modality} modality has {motions.shape[1]} values, "
@@ -182,45 +216,73 @@ def viterbi(
     return path[::-1], best_score
 
 
-def hand_moves(meanings: ConceptMeanings) -> tuple[np.ndarray, np.ndarray] | None:
-    """The moves the hand allows between (concept, held object) states (module docstring).
+def recognise(
+    model: IntegratedModel,
+    observation: Mapping[str, np.ndarray],
+    utterances: Sequence[str] = (),
+    previous: np.ndarray | None = None,
+) -> Recognised:
+    """The robot's recognition of one step (a row per sensor modality, what the partner said;
+    ``previous``, ``ẑ_{t−1}``, for the temporal prior): its state and what it did."""
+    rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
+    posterior = model.categorize(Episode(rows, [tuple(utterances)]), previous)
+    action = model.config.action
+    motion = model.concepts_.predict_modality(
+        action.motion_concept, action.motion_modality, posterior[action.motion_concept]
+    )[0]
+    objects = posterior[action.object_concept][0]
+    _, motion_names = _names(model, objects.shape[0])
+    return Recognised(
+        posterior[TOP][0], int(np.argmax(objects)), motion_names[int(np.argmax(motion))]
+    )
 
-    State ``(k, h)``: concept k was the last step and the hand holds an object of category h
-    (``h = K_O``: empty). Returns the ``(K, H, K, H)`` mask of allowed moves and, per concept,
-    the hand after it; ``None`` if the motions have no pick-up or no clean-up to reason with.
+
+def hand_moves(meanings: ConceptMeanings, goal: Goal) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The moves between (concept, hand) states that the hand allows, and the moves that do
+    the goal (module docstring).
+
+    Hand ``h`` is an object category, or ``K_O`` for the empty hand. Returns the ``(K, H, K,
+    H)`` mask of moves ``(i, h) → (j, h')``, the ``(H, K)`` mask of the concepts ``j`` whose
+    step from hand ``h`` does the goal, and each concept's most probable object category.
     """
     names = meanings.motion_names
-    if _PICK_UP not in names or _RELEASE not in names:
-        return None
+    for needed in (_PICK_UP, _RELEASE, goal.motion):
+        if needed not in names:
+            raise InputError(f"planning needs the motion {needed!r}; the motions are {names}")
+    wanted = np.asarray(meanings.object_names) == goal.object
+    if not wanted.any():
+        raise InputError(f"no object category is named {goal.object!r}")
     obj = meanings.objects.argmax(axis=1)
     motion = meanings.motions.argmax(axis=1)
     k, empty = obj.shape[0], meanings.objects.shape[1]
     picks = motion == names.index(_PICK_UP)
-    after = np.where(motion == names.index(_RELEASE), empty, obj)
-    hand = np.arange(empty + 1)[:, None]  # h, against each concept j
-    allowed = (hand == obj[None, :]) | (picks[None, :] & (hand == empty))  # (H, K)
-    arrive = np.arange(empty + 1)[None, :] == after[:, None]  # (K, H'): the hand after j
-    moves = allowed[None, :, :, None] & arrive[None, None, :, :]
-    return np.broadcast_to(moves, (k, empty + 1, k, empty + 1)), after
+    hand = np.arange(empty + 1)[:, None]  # (H, 1), against each concept j
+    legal = np.where(picks[None, :], hand == empty, hand != empty)  # (H, K)
+    acted = np.where(picks[None, :], obj[None, :], hand)  # the toy the step acts on
+    after = np.where(motion[None, :] == names.index(_RELEASE), empty, acted)
+    arrive = np.arange(empty + 1)[None, None, :] == after[:, :, None]  # (H, K, H')
+    moves = np.broadcast_to((legal[:, :, None] & arrive)[None], (k, empty + 1, k, empty + 1))
+    is_wanted = np.append(wanted, False)  # indexed by the toy acted on; the last: none
+    does = legal & (motion == names.index(goal.motion))[None, :] & is_wanted[acted]
+    return moves, does, obj
 
 
 def plan_from(
     model: IntegratedModel,
     state: np.ndarray | None,
-    goal: int | Sequence[int],
+    goal: Goal,
     *,
-    holding: bool | None = None,
+    hand: int | None = None,
     horizon: int | None = None,
     policy_weight: float | None = None,
 ) -> Plan:
-    """A plan from the current state ``ẑ_t`` (``None``: not known) to ``goal`` (one top
-    concept or several). ``holding`` says whether the hand holds a toy, when known; otherwise
-    the state tells (module docstring). ``horizon`` and ``policy_weight`` default to the
-    configuration's (:class:`~cogarch.agent_config.TemporalConfig`)."""
+    """A plan from the current state ``ẑ_t`` (``None``: not known) to ``goal``, with the toy of
+    object category ``hand`` in the hand (``None``: the hand empty). ``horizon`` and
+    ``policy_weight`` default to the configuration's
+    (:class:`~cogarch.agent_config.TemporalConfig`)."""
     settings = model.config.temporal
     horizon = settings.horizon if horizon is None else horizon
     weight = settings.policy_weight if policy_weight is None else policy_weight
-    goals = [goal] if isinstance(goal, int | np.integer) else list(goal)
     transition = model.transitions().transition_
     k = transition.shape[0]
     belief = np.full(k, 1.0 / k) if state is None else np.asarray(state, dtype=np.float64)
@@ -230,39 +292,42 @@ def plan_from(
     if weight > 0:
         log_step = log_step + weight * np.log(model.policy_.policy(np.eye(k)))
     meanings = concept_meanings(model)
+    moves, does, obj = hand_moves(meanings, goal)
+    h = moves.shape[1]
+    if hand is not None and not 0 <= hand < h - 1:
+        raise InputError(f"hand must be an object category among 0..{h - 2} or None, got {hand}")
+    # (concept, hand) states, then one goal state per concept: entered by a step that does the
+    # goal, and left by none
+    n = k * h
+    step = np.full((n + k, n + k), -np.inf)
+    step[:n, :n] = np.where(moves, log_step[:, None, :, None], -np.inf).reshape(n, n)
+    step[:n, n:] = np.where(does[None, :, :], log_step[:, None, :], -np.inf).reshape(n, k)
+    start = np.full((k, h), -np.inf)
     with np.errstate(divide="ignore"):
-        log_start = np.log(belief)
-    hands = hand_moves(meanings)
-    path: list[int] = []
-    if hands is not None:
-        moves, after = hands
-        h = moves.shape[1]
-        if holding is None:  # the state tells: empty after a clean-up, else its object held
-            held = after
-        elif holding:  # the object the state is about is held
-            held = meanings.objects.argmax(axis=1)
-        else:
-            held = np.full(k, h - 1)
-        start = np.where(np.arange(h)[None, :] == held[:, None], log_start[:, None], -np.inf)
-        step = np.where(moves, log_step[:, None, :, None], -np.inf)
-        wanted = [g * h + i for g in goals for i in range(h)]
-        path, score = viterbi(start.reshape(-1), step.reshape(k * h, k * h), wanted, horizon)
-        path = [state_index // h for state_index in path]
-    if not path:  # no hand rules, or concepts too coarse for them: the transitions alone
-        path, score = viterbi(log_start, log_step, goals, horizon)
+        start[:, h - 1 if hand is None else hand] = np.log(belief)
+    start = np.concatenate([start.reshape(-1), np.full(k, -np.inf)])
+    path, score = viterbi(start, step, list(range(n, n + k)), horizon)
     if not path:
-        raise InputError(f"no plan reaches the goal {goals} from this state")
-    steps = tuple(
-        PlannedStep(j, meanings.object_of(j), meanings.motion_of(j), float(transition[i, j]))
-        for i, j in itertools.pairwise(path)
-    )
-    return Plan(path[0], steps, tuple(int(g) for g in goals), score)
+        raise InputError(
+            f"no plan of at most {horizon} steps will {goal.motion} the {goal.object} from here"
+        )
+    concepts = [i // h for i in path[:-1]] + [path[-1] - n]
+    hands = [i % h for i in path[:-1]]
+    steps = []
+    for (i, j), held in zip(itertools.pairwise(concepts), hands, strict=True):
+        toy = obj[j] if meanings.motion_of(j) == _PICK_UP else held
+        steps.append(
+            PlannedStep(
+                j, meanings.object_names[toy], meanings.motion_of(j), float(transition[i, j])
+            )
+        )
+    return Plan(concepts[0], tuple(steps), goal, score)
 
 
 def plan(
     model: IntegratedModel,
     observation: Mapping[str, np.ndarray] | None,
-    goal: int | Sequence[int],
+    goal: Goal,
     *,
     utterances: Sequence[str] = (),
     previous: np.ndarray | None = None,
@@ -270,11 +335,14 @@ def plan(
     horizon: int | None = None,
 ) -> Plan:
     """Plan from one step's observation (a row per sensor modality, and what the partner said)
-    to ``goal``: the state ``ẑ_t`` is recognised (Eq. 3; ``previous``, ``ẑ_{t−1}``, for the
-    temporal prior), then :func:`plan_from`. ``observation`` ``None`` means nothing has been
-    observed yet."""
-    state = None if observation is None else model.state(observation, utterances, previous)
-    return plan_from(model, state, goal, holding=holding, horizon=horizon)
+    to ``goal``. The step is recognised (:func:`recognise`): its state ``ẑ_t`` and, unless it
+    was a clean-up or ``holding`` says otherwise, the toy in the hand. ``observation`` ``None``
+    means nothing has been done yet: the state is unknown and the hand empty."""
+    if observation is None:
+        return plan_from(model, None, goal, horizon=horizon)
+    seen = recognise(model, observation, utterances, previous)
+    held = seen.motion != _RELEASE if holding is None else holding
+    return plan_from(model, seen.state, goal, hand=seen.object if held else None, horizon=horizon)
 
 
 def planned_action(
