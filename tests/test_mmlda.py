@@ -359,7 +359,11 @@ def test_modules_declare_their_ports() -> None:
     assert lower.inputs["word_weights"].shape == (VOCABULARY,)
     assert lower.outputs["word_counts"].shape == (VOCABULARY, 4)
     top = TopConceptModule(mmlda.top_, {"object": 4, "motion": 4})
-    assert set(top.inputs) == set(top.outputs) == {"object", "motion"}
+    assert set(top.inputs) == {"object", "motion", "prior"} and not top.inputs["prior"].required
+    assert set(top.outputs) == {"object", "motion", "posterior"}
+    assert top.inputs["prior"].shape == top.outputs["posterior"].shape == (None, mmlda.n_top)
+    with pytest.raises(ValueError, match="may not be called 'prior'"):
+        TopConceptModule(mmlda.top_, {"object": 4, "prior": 4})
     with pytest.raises(ValueError, match="no task staged"):
         top.update({})
     with pytest.raises(ValueError, match="no data staged"):

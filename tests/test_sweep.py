@@ -30,6 +30,10 @@ pytest_plugins = ["experiment_fixtures"]
 
 GRID = """
 [conditions.model1]
+instruction_layouts = 0
+
+[conditions.model2]
+instruction_layouts = 0
 
 [conditions.model2.agent.language]
 enabled = false

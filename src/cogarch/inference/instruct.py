@@ -80,7 +80,7 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
     """
     if model.config.word_modality is None:
         raise InputError("this model learnt no words, so it cannot read an instruction")
-    words = tokenize(sentence)
+    words = tokenize(sentence, model.vocabulary.words)
     if not words:
         raise InputError("the instruction is empty")
     vocabulary = model.vocabulary

@@ -112,6 +112,14 @@ METRICS: Final[tuple[Metric, ...]] = (
         for concept in ("object", "motion")
     ),
     Metric("generation.grammatical", "generation, grammatical", _path("generation", "grammatical")),
+    *(
+        Metric(
+            f"instructions.{m}",
+            f"instructions followed, {label}",
+            _path("instructions", m, "success"),
+        )
+        for m, label in (("planner", "planner"), ("baseline", "policy alone"))
+    ),
     Metric("time.total_s", "run time (s)", _path("timing", "total_s")),
 )
 """The metrics of ``sweep.json`` and ``sweep.html``, in the order shown."""
