@@ -21,6 +21,7 @@ from cogarch.experiment.instructions import (
     IMPERATIVES,
     evaluate_instructions,
     follow,
+    hand_over,
     instruction_sentences,
 )
 from cogarch.experiment.protocol import make_world
@@ -29,6 +30,7 @@ from cogarch.inference.instruct import naming_words, read_instruction
 from cogarch.inference.plan import plan_from
 from cogarch.names import CATEGORIES, MOTIONS
 from cogarch.results_schema import validate_results
+from cogarch.world.objects import group_toys
 from test_cli import assert_one_line_error, cogarch
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
@@ -98,14 +100,20 @@ def test_instruct_plans_acts_and_is_judged_by_the_world(small_run, readable):
         assert out["steps"][-1]["recognised"] == [understood["object"], understood["motion"]]
     else:
         assert len(out["steps"]) == 4 or out["no_plan"]  # out of steps, or of plans
-    # the same in words: the plan and the deed of every step, then the verdict
-    text = cogarch("instruct", small_run.out, sentence, "--max-steps", "1")
+    # in words, a toy of another category in the hand: the plan and the deed of every step,
+    # then the verdict
+    other = next(t.id for t in group_toys("test") if t.category != understood["object"])
+    text = cogarch("instruct", small_run.out, sentence, "--max-steps", "1", "--holding", other)
     assert text.returncode == 0, text.stderr
     lines = text.stdout.splitlines()
-    motion, category = understood["motion"], understood["object"]
-    assert lines[0].startswith(f"understood: {motion} the {category} (words: ")
-    assert lines[1].startswith("1. plan: ") and lines[2].startswith("   did: ")
-    assert lines[-1].startswith("goal reached: ") and len(lines) == 4
+    asked = f"{understood['motion']} the {understood['object']}".replace("_", " ")
+    assert lines[0].startswith(f"understood: {asked} (words: ")
+    assert lines[1].startswith(f"0. handed {other}; recognised: holding the ")
+    assert lines[-1].startswith("goal reached: ")
+    if len(lines) == 5:  # it had a plan from there
+        assert lines[2].startswith("1. plan: ") and lines[3].startswith("   did: ")
+    else:
+        assert len(lines) == 4 and lines[2].startswith("stopped: no plan")
 
 
 def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
@@ -125,6 +133,15 @@ def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
 
 def test_instruct_without_a_run_is_a_one_line_error(tmp_path):
     assert_one_line_error(cogarch("instruct", tmp_path / "none", "boru wo hure"), "not a dir")
+
+
+def test_a_toy_handed_over_must_be_on_the_desk(model, world):
+    obs, info = world.reset(seed=0, options={"group": "test"})
+    with pytest.raises(InputError, match="'ball_1' is not on the desk; the toys there: ball_"):
+        hand_over(world, model, "ball_1", info["candidate_ids"])  # a toy of data1
+    toy_id = info["candidate_ids"][0]
+    obs, seen = hand_over(world, model, toy_id, info["candidate_ids"])
+    assert obs["holding"] and 0 <= seen.object < len(CATEGORIES)
 
 
 def test_follow_with_the_planner_and_the_baseline_from_an_empty_hand(model, readable, world):

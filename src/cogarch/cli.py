@@ -9,7 +9,8 @@
 - ``cogarch sweep-report DIR`` rebuilds ``sweep.json`` and ``sweep.html`` from the runs
 - ``cogarch teach --out RUN [--web | --terminal] [--resume] [--voice]``; ``cogarch teach
   --export RUN DIR``
-- ``cogarch instruct DIR "sentence" [--seed N] [--json]`` → plan and follow an instruction
+- ``cogarch instruct DIR "sentence" [--seed N] [--holding TOY] [--json]`` → plan and follow
+  an instruction
 - ``cogarch --version``; ``python -m cogarch`` is the same command.
 
 Errors a user can cause (a :class:`~cogarch.errors.CogarchError`, or a usage error of the
@@ -254,6 +255,9 @@ def instruct(
     seed: Annotated[int, typer.Option(help="desk layout of the test toys")] = 0,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     max_steps: Annotated[int, typer.Option(min=1, help="steps before giving up")] = 6,
+    holding: Annotated[
+        str | None, typer.Option(help="start with this test toy in the hand, e.g. maraca_5")
+    ] = None,
 ) -> None:
     """Understand an instruction, plan toward it and carry it out in the simulated world
     (paper §6); whether it was done is judged by the world."""
@@ -263,15 +267,19 @@ def instruct(
     instruction = read_instruction(model, sentence)
     _import_world()
     config = _run_config(run_dir)
-    from cogarch.experiment.instructions import follow
+    from cogarch.experiment.instructions import follow, hand_over
     from cogarch.experiment.protocol import make_world
+    from cogarch.inference.plan import concept_meanings
 
     env = make_world(config.seed, model.config)
     goal = instruction.goal
     try:
-        obs, _ = env.reset(seed=seed, options={"group": "test"})
+        obs, info = env.reset(seed=seed, options={"group": "test"})
+        seen = None
+        if holding is not None:
+            obs, seen = hand_over(env, model, holding, info["candidate_ids"])
         target = (goal.object, goal.motion)
-        outcome, _ = follow(env, model, instruction, obs, target, max_steps=max_steps)
+        outcome, _ = follow(env, model, instruction, obs, target, max_steps=max_steps, seen=seen)
     finally:
         env.close()
     if as_json:
@@ -287,16 +295,23 @@ def instruct(
         out |= {k: getattr(outcome, k) for k in ("reached", "believed", "no_plan")}
         typer.echo(json.dumps(out))
         return
+
+    def said(motion: str, category: str) -> str:
+        return f"{motion} the {category}".replace("_", " ")
+
     read = "".join(f", {w!r} read as {f!r}" for w, f in instruction.read_as.items())
-    typer.echo(
-        f"understood: {goal.motion} the {goal.object} (words: {' '.join(instruction.words)}{read})"
-    )
+    words = " ".join(instruction.words)
+    typer.echo(f"understood: {said(goal.motion, goal.object)} (words: {words}{read})")
+    if seen is not None:
+        held = concept_meanings(model).object_names[seen.object].replace("_", " ")
+        typer.echo(f"0. handed {holding}; recognised: holding the {held}")
     for i, step in enumerate(outcome.steps, 1):
-        said = "; ".join(step.utterances) or "nothing"
+        heard = "; ".join(step.utterances) or "nothing"
+        did = f"{step.motion.replace('_', ' ')} {step.object_id}"
         typer.echo(
             f"{i}. plan: {' -> '.join(step.plan)}\n"
-            f"   did: {step.motion} {step.object_id} (reward {step.reward:+g}, partner: {said}); "
-            f"recognised: {step.recognised[1]} the {step.recognised[0]}"
+            f"   did: {did} (reward {step.reward:+g}, partner: {heard}); "
+            f"recognised: {said(step.recognised[1], step.recognised[0])}"
         )
     if outcome.no_plan:
         typer.echo(f"stopped: {outcome.no_plan}")

@@ -49,6 +49,7 @@ __all__ = [
     "StepRecord",
     "evaluate_instructions",
     "follow",
+    "hand_over",
     "instruction_sentences",
 ]
 
@@ -179,19 +180,31 @@ def follow(
     return Outcome(tuple(steps), reached, believed, no_plan), obs
 
 
+def hand_over(
+    env: TabletopEnv, model: IntegratedModel, toy_id: str, candidate_ids: Sequence[str]
+) -> tuple[dict[str, Any], Recognised]:
+    """Pick ``toy_id`` up from the desk for the robot (the empty hand; ``candidate_ids``: the
+    toy under each candidate, as the world reports them) and let it recognise that step."""
+    if toy_id not in candidate_ids:
+        on_desk = ", ".join(sorted(candidate_ids))
+        raise InputError(f"{toy_id!r} is not on the desk; the toys there: {on_desk}")
+    index = list(candidate_ids).index(toy_id)
+    action = np.asarray([index, MOTIONS.index("pick_up")], dtype=np.int64)
+    obs, _, _, _, info = env.step(action)
+    return obs, recognise(model, info["observations"], info["utterances"])
+
+
 def _start(
     env: TabletopEnv, model: IntegratedModel, layout: int, start: str, avoid: str, turn: int
 ) -> tuple[dict[str, Any], Recognised | None]:
-    """Lay out the test toys with ``layout``; for the ``holding`` start, pick up for the robot
-    a toy whose category is not ``avoid`` (the ``turn``-th such on the desk) and let it
-    recognise that step."""
+    """Lay out the test toys with ``layout``; for the ``holding`` start, hand the robot a toy
+    whose category is not ``avoid`` (the ``turn``-th such on the desk)."""
     obs, info = env.reset(seed=layout, options={"group": "test"})
     if start == "empty":
         return obs, None
-    others = [i for i, t in enumerate(info["candidate_ids"]) if toy(t).category != avoid]
-    action = np.asarray([others[turn % len(others)], MOTIONS.index("pick_up")], dtype=np.int64)
-    obs, _, _, _, info = env.step(action)
-    return obs, recognise(model, info["observations"], info["utterances"])
+    ids = info["candidate_ids"]
+    others = [t for t in ids if toy(t).category != avoid]
+    return hand_over(env, model, others[turn % len(others)], ids)
 
 
 def _row(
