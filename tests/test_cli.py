@@ -206,7 +206,8 @@ def test_experiment_writes_a_run(tmp_path):
     partner.write_text("word_error_rate = 0.3\n[speech.desk_pick_up]\nnaming = 0\n")
     # --resume with nothing to resume: one note, then a fresh run
     result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
-                     "--agent", overrides, "--partner", partner, "--resume", "--instructions", "0")  # fmt: skip
+                     "--agent", overrides, "--partner", partner, "--resume",
+                     "--instructions", "0")  # fmt: skip
     assert result.returncode == 0, result.stderr
     assert notes(result) == [f"note: no checkpoint in {out} to resume from; starting from scratch"]
     lines = result.stdout.splitlines()
@@ -226,7 +227,8 @@ def test_experiment_writes_a_run(tmp_path):
         assert (out / name).exists(), name
     # a finished run resumes to the same results (but for timings)
     again = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
-                    "--agent", overrides, "--partner", partner, "--resume", "--instructions", "0")  # fmt: skip
+                    "--agent", overrides, "--partner", partner, "--resume",
+                    "--instructions", "0")  # fmt: skip
     assert again.returncode == 0, again.stderr
     assert notes(again) == [] and "Traceback" not in again.stderr
     resumed = json.loads((out / "results.json").read_text())

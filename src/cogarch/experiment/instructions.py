@@ -64,9 +64,10 @@ STARTS: Final = ("empty", "holding")
 
 
 def instruction_sentences() -> list[tuple[str, str, str]]:
-    """Every object category × motion instruction: ``(sentence, category, motion)``."""
+    """Every object category × motion instruction: ``(sentence, category, motion)``, each with
+    the category's first noun (the paper's Table 2 word)."""
     return [
-        (f"{LEXICON.objects[c]} wo {IMPERATIVES[m]}", c, m) for c in CATEGORIES for m in MOTIONS
+        (f"{LEXICON.objects[c][0]} wo {IMPERATIVES[m]}", c, m) for c in CATEGORIES for m in MOTIONS
     ]
 
 
