@@ -128,7 +128,7 @@ class IntegratedModel:
             init_scale=c.policy.init_scale,
             random_state=policy_rng,
         )
-        self.temporal_ = self._temporal(Transitions(c.top.n_categories, gamma=c.temporal.gamma))
+        self.temporal_ = self._temporal(Transitions(c.top.n_slots, gamma=c.temporal.gamma))
         self.episodes_: list[Episode] = []
         self.category_names_: dict[str, tuple[str, ...]] = {}
 
@@ -246,7 +246,7 @@ class IntegratedModel:
         if self.temporal_ is not None:
             return self.temporal_.transitions
         c = self.config
-        counted = Transitions(c.top.n_categories, gamma=c.temporal.gamma)
+        counted = Transitions(c.top.n_slots, gamma=c.temporal.gamma)
         return counted.fit(self.concepts_.posteriors()[TOP], [len(e) for e in self.episodes_])
 
     def _update_policy(self) -> None:

@@ -159,7 +159,7 @@ def concept_meanings(model: IntegratedModel) -> ConceptMeanings:
     """Every top concept's predicted object category and motion (through the mMLDA's Eq. 9)."""
     action = model.config.action
     concepts = model.concepts_
-    one_hot = np.eye(model.config.top.n_categories)
+    one_hot = np.eye(model.config.top.n_slots)
     objects = concepts.predict_concept(action.object_concept, one_hot)
     predicted = concepts.predict_concept(action.motion_concept, one_hot)
     motions = concepts.predict_modality(action.motion_concept, action.motion_modality, predicted)
@@ -353,7 +353,7 @@ def planned_action(
     Holding: the concept's most probable motion (Eq. 1). Not holding: the candidate whose
     features are closest to the concept's predicted object (Eq. 2), picked up.
     """
-    target = np.eye(model.config.top.n_categories)[concept]
+    target = np.eye(model.config.top.n_slots)[concept]
     if holding:
         return 0, int(np.argmax(concept_meanings(model).motions[concept]))
     if candidates is None or len(candidates) == 0:
