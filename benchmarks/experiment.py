@@ -2,8 +2,9 @@
 
 Runs ``cogarch experiment`` with the paper's protocol (10 episodes × 50 steps, the test
 episode, models 1 and 2 offline, every evaluation and the report) in a fresh directory and
-prints the total wall time, the median decision time and the peak resident memory, with the
-paper's headline results beside the targets.
+prints the total wall time (and, within it, the instruction-following evaluation of §6, which
+is beyond the paper), the median decision time and the peak resident memory, with the paper's
+headline results beside the targets.
 
     python benchmarks/experiment.py [--seed 0] [--out DIR] [--json]
 """
@@ -35,6 +36,7 @@ def main() -> None:
         wall = time.perf_counter() - start
     figures = {
         "total_s": wall,
+        "instructions_s": results["timing"]["instructions_s"],
         "decision_ms_median": results["timing"]["decision_ms_median"],
         "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         "learn_s_per_episode": results["timing"]["learn_s_per_episode"],

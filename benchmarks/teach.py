@@ -29,8 +29,8 @@ from cogarch.world.objects import toy
 
 def says(state: dict) -> tuple[int, list[str]]:
     """The scripted person's reward and utterances for a step."""
-    noun = LEXICON.objects[toy(state["object_id"]).category]
-    forms = LEXICON.verbs[state["motion"]]
+    noun = LEXICON.objects[toy(state["object_id"]).category][0]
+    forms = LEXICON.verbs[state["motion"]][0]
     said = [f"{noun} da yo"] if state["question"] else []
     reward = 1 if state["motion"] in ("grasp", "shake") else 0
     return reward, [*said, f"{noun} wo {forms.get('past', forms.get('dictionary'))} ne"]

@@ -134,6 +134,7 @@ def test_results_json_has_every_key_of_the_contract(small_run):
     assert len(t["learn_s_per_episode"]) == cfg.episodes
     assert all(v > 0 for v in t["learn_s_per_episode"])
     assert 0 <= t["decision_ms_median"] < t["total_s"] * 1e3
+    assert 0 <= t["instructions_s"] < t["total_s"]
 
 
 def test_results_hold_the_data_of_figs_9_and_13(small_run):

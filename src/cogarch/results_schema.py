@@ -312,6 +312,8 @@ class ExperimentTiming:
     """Seconds of online learning (Algorithm 1) after each training episode."""
     decision_ms_median: float
     """Median milliseconds per action choice and state update (Fig. 7B), over all steps."""
+    instructions_s: float
+    """Seconds of the instruction-following evaluation (0 when it is skipped), within total_s."""
 
 
 @dataclass(frozen=True)

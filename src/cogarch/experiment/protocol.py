@@ -272,12 +272,14 @@ class Experiment:
         obs, _ = env.reset(options={"group": "test"})
         test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
         results, offline = self._evaluate(model, logs, test_log, progress)
+        instructions_start = time.perf_counter()
         if cfg.instruction_layouts:  # after _evaluate, which names the object categories
             progress("phase", name="instructions")
             layouts = range(cfg.instruction_layouts)
             results["instructions"] = evaluate_instructions(
                 env, model, layouts, cfg.instruction_steps
             )
+        instructions_s = time.perf_counter() - instructions_start
         env.close()
         results["timing"] = {
             "total_s": time.perf_counter() - t0,
@@ -285,6 +287,7 @@ class Experiment:
             "decision_ms_median": float(
                 np.median([d for log in [*logs, test_log] for d in log.decision_ms])
             ),
+            "instructions_s": instructions_s,
         }
         self._write(model, offline, test_log, results)
         return results

@@ -92,7 +92,7 @@ def _flatten(config: Mapping[str, Any], prefix: str = "") -> list[tuple[str, str
 
 
 def _timing(timing: Mapping[str, Any]) -> Table:
-    """The run's timing: total, learning per episode, median decision time."""
+    """The run's timing: total, learning per episode, median decision time, instructions."""
     rows = []
     if "total_s" in timing:
         rows.append([Cell("whole run"), Cell(f"{timing['total_s']:.1f} s", "num")])
@@ -104,6 +104,9 @@ def _timing(timing: Mapping[str, Any]) -> Table:
     if "decision_ms_median" in timing:
         median = f"{timing['decision_ms_median']:.2f} ms"
         rows.append([Cell("decision (median)"), Cell(median, "num")])
+    if timing.get("instructions_s"):
+        text = f"{timing['instructions_s']:.1f} s (within the whole run)"
+        rows.append([Cell("instruction following (§6)"), Cell(text, "num")])
     return Table(["timing", "value"], rows)
 
 
