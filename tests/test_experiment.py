@@ -45,11 +45,16 @@ def _results(run) -> dict[str, Any]:
     return run.results
 
 
-def _training_episodes(run) -> list:
-    """The training episodes of a run, as its last checkpoint recorded them."""
+def _logs(run) -> list[EpisodeLog]:
+    """The training episodes' logs of a run, as its last checkpoint recorded them."""
     last = sorted((run.out / "checkpoints").iterdir())[-1]
     meta, arrays = load_directory(last, "Checkpoint")
-    return [EpisodeLog.from_state(m, arrays, f"e{i}_").episode for i, m in enumerate(meta["logs"])]
+    return [EpisodeLog.from_state(m, arrays, f"e{i}_") for i, m in enumerate(meta["logs"])]
+
+
+def _training_episodes(run) -> list:
+    """The training episodes of a run, as its last checkpoint recorded them."""
+    return [log.episode for log in _logs(run)]
 
 
 def _fraction(value: Any) -> bool:
@@ -70,6 +75,14 @@ def test_results_json_has_every_key_of_the_contract(small_run):
     for split in ("train", "test"):
         for concept in CONCEPTS:
             assert _fraction(r["concept_accuracy"][split][concept]), (split, concept)
+
+    # Table 1's object column once per pick-up and from vision alone
+    extra = r["object_accuracy"]
+    for split in ("train", "test"):
+        assert _fraction(extra["per_pickup"][split]) and _fraction(extra["vision_only"][split])
+    holdings = sum(not h for log in _logs(small_run) for h in log.was_holding)
+    assert extra["per_pickup"]["n_train"] in (holdings, holdings + 1)
+    assert 1 <= extra["per_pickup"]["n_test"] <= cfg.steps
 
     # Fig. 8
     assert len(r["episode_rewards"]) == cfg.episodes
@@ -473,6 +486,25 @@ def test_pca3_shapes():
 def test_prediction_by_label_sums_categories_of_the_same_name():
     prediction = Prediction("ball", 0.5, np.array([0.5, 0.3, 0.2]), ("ball", "maraca", "ball"))
     assert prediction.by_label() == pytest.approx({"ball": 0.7, "maraca": 0.3})
+
+
+def test_per_pickup_accuracy_counts_each_toy_held_once():
+    # holding 1: a ball picked up and shaken for four steps, its steps split 3 : 2 between
+    # categories 1 and 0; holding 2: a maraca held two steps, category 0. Per step the ball's
+    # wrong steps weigh twice as much as the whole maraca.
+    truth = ["ball"] * 5 + ["maraca"] * 2
+    was_holding = [False, True, True, True, True, False, True]
+    onehot = np.eye(2)
+    posterior = onehot[[1, 0, 1, 0, 1, 0, 0]] * 0.8 + 0.1
+    names = ["maraca", "ball"]
+    np.testing.assert_array_equal(evaluate.holdings(was_holding), [1, 1, 1, 1, 1, 2, 2])
+    assert evaluate.per_pickup_accuracy(truth, posterior, was_holding, names) == (1.0, 2)
+    # a toy held from before the first step is a holding of its own
+    assert evaluate.holdings([True, False, True]).tolist() == [0, 1, 1]
+    accuracy, n = evaluate.per_pickup_accuracy(
+        ["ball", "maraca", "maraca"], onehot[[0, 0, 0]], [True, False, True], names
+    )
+    assert (accuracy, n) == (0.5, 2)
 
 
 def test_evaluations_on_the_learnt_model(small_run):

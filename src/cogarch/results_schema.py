@@ -67,6 +67,42 @@ class ConceptAccuracy:
 
 
 @dataclass(frozen=True)
+class PickupScores:
+    """Table 1's object column with each toy held counted once (beyond the paper)."""
+
+    train: float
+    """Share of the training episodes' holdings (a pick-up from an empty hand up to the toy's
+    clean-up) whose object category, the argmax of the mean posterior of its steps, is true."""
+    test: float
+    """The same for the test episode, with the names of the training steps."""
+    n_train: int
+    """Number of holdings in the training episodes."""
+    n_test: int
+    """Number of holdings in the test episode."""
+
+
+@dataclass(frozen=True)
+class SplitScores:
+    """One accuracy on the training steps and one on the test episode."""
+
+    train: float
+    """Share of the training steps scored right."""
+    test: float
+    """Share of the test episode's steps scored right (names of the training steps)."""
+
+
+@dataclass(frozen=True)
+class ObjectAccuracy:
+    """The object concept of Table 1 counted in two more ways (beyond the paper)."""
+
+    per_pickup: PickupScores
+    """Each toy held counts once, however many steps the robot held it."""
+    vision_only: SplitScores
+    """The online model's object category of each step from vision alone (no words): what the
+    robot knows of a toy by looking at it."""
+
+
+@dataclass(frozen=True)
 class Labels:
     """A label per lower concept: an object, a motion and a reward sign (canonical names)."""
 
@@ -422,6 +458,9 @@ class ExperimentResults:
     """Paper Fig. 9: model 1's BHMM states, their words and transitions."""
     timing: ExperimentTiming
     """Wall-clock times of the run."""
+    object_accuracy: ObjectAccuracy | None = None
+    """Table 1's object concept per pick-up and from vision alone; absent when the agent has no
+    ``object`` concept, and from files written before it was added."""
     n_categories_in_use: dict[str, int] | None = None
     """Per lower concept and ``top``, the online model's categories in use (the most probable
     category of at least one step learnt): at most K, or at most ``max_categories`` for a

@@ -1,6 +1,8 @@
 """The paper's evaluations (paper §4), each a function of models and records.
 
 - :func:`matched_accuracy` — Table 1: Hungarian-matched accuracy of a concept's categories;
+- :func:`object_accuracy` — Table 1's object column counted once per pick-up, and from vision
+  alone (beyond the paper);
 - :func:`understanding` — Table 2 / Fig. 12: the 24 sentences → object, motion, reward;
 - :func:`generation` — Fig. 10: sentences from observations, judged by the partner's grammar;
 - :func:`concept_space` — Fig. 13: PCA to 3-D of the sentences' top-concept posteriors;
@@ -9,7 +11,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Collection, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -70,6 +72,58 @@ def table1(
             test_truth[concept], test[concept].argmax(axis=1), names[concept]
         )
     return result, names
+
+
+def holdings(was_holding: Sequence[bool]) -> np.ndarray:
+    """The holding each step belongs to: a new one starts with every pick-up from an empty hand
+    (Fig. 7B) and lasts while the toy is held, up to its clean-up. Steps before the first
+    pick-up (a toy held from before) form holding 0 too."""
+    return np.cumsum(~np.asarray(was_holding, dtype=bool))
+
+
+def per_pickup_accuracy(
+    truth: Sequence[str], posterior: np.ndarray, was_holding: Sequence[bool], names: Sequence[str]
+) -> tuple[float, int]:
+    """Table 1 with each toy held counted once, not once per step (a toy the robot shakes for
+    forty steps would count forty times): a holding's category is the argmax of the mean
+    posterior of its steps. Returns the accuracy and the number of holdings."""
+    group = holdings(was_holding)
+    ids = np.unique(group)
+    mean = np.stack([posterior[group == g].mean(axis=0) for g in ids])
+    labels = [truth[int(np.flatnonzero(group == g)[0])] for g in ids]
+    return matched_accuracy(labels, mean.argmax(axis=1), names), len(ids)
+
+
+def sensed_posterior(model: IntegratedModel, episode: Episode, concept: str) -> np.ndarray:
+    """``P(z | step)`` of ``concept`` from its own sensors alone (Fig. 5A without the words and
+    the other concepts' modalities): what the robot knows of a toy by looking at it."""
+    spec = model.config.concepts[concept]
+    rows = {
+        m: block
+        for m, block in episode.observations.items()
+        if m in spec.modalities and m != spec.word_modality
+    }
+    return model.categorize(Episode(rows))[concept]
+
+
+def object_accuracy(
+    model: IntegratedModel,
+    splits: Mapping[str, tuple[Sequence[Episode], np.ndarray, Sequence[str], Sequence[bool]]],
+    names: Sequence[str],
+) -> dict[str, dict[str, float]]:
+    """The object concept of Table 1 counted once per pick-up, and from vision alone.
+
+    ``splits`` maps ``train`` / ``test`` to the split's episodes in order, their object
+    posteriors (learnt, or recognised for the test), the true categories and whether the robot
+    held a toy before each step. Categories keep the names of the training steps (Table 1's)."""
+    result: dict[str, dict[str, float]] = {"per_pickup": {}, "vision_only": {}}
+    for split, (episodes, posterior, truth, was_holding) in splits.items():
+        accuracy, n = per_pickup_accuracy(truth, posterior, was_holding, names)
+        result["per_pickup"][split] = accuracy
+        result["per_pickup"][f"n_{split}"] = n
+        sensed = np.concatenate([sensed_posterior(model, e, "object") for e in episodes])
+        result["vision_only"][split] = matched_accuracy(truth, sensed.argmax(axis=1), names)
+    return result
 
 
 def name_unlabelled(model: IntegratedModel, names: dict[str, list[str]]) -> None:

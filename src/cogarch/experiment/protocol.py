@@ -87,10 +87,16 @@ class EpisodeLog:
     actions: list[tuple[int, int]]
     truth: dict[str, list[str]]  # the true category of each concept at each step
     decision_ms: list[float]
+    was_holding: list[bool]  # whether a toy was in the hand before each step (Fig. 7B)
 
     def to_state(self, prefix: str) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         meta, arrays = self.episode.to_state(prefix)
-        meta = {**meta, "truth": self.truth, "decision_ms": self.decision_ms}
+        meta = {
+            **meta,
+            "truth": self.truth,
+            "decision_ms": self.decision_ms,
+            "was_holding": self.was_holding,
+        }
         arrays[f"{prefix}actions"] = np.asarray(self.actions, dtype=np.int64).reshape(-1, 2)
         return meta, arrays
 
@@ -99,7 +105,8 @@ class EpisodeLog:
         episode = Episode.from_state(meta, arrays, prefix)
         actions = [tuple(int(v) for v in a) for a in arrays[f"{prefix}actions"]]
         truth = {c: list(v) for c, v in meta["truth"].items()}
-        return cls(episode, actions, truth, list(meta["decision_ms"]))
+        was_holding = [bool(h) for h in meta["was_holding"]]
+        return cls(episode, actions, truth, list(meta["decision_ms"]), was_holding)
 
 
 def make_world(
@@ -159,6 +166,7 @@ def run_episode(
     truth: dict[str, list[str]] = {}
     actions: list[tuple[int, int]] = []
     decision_ms: list[float] = []
+    was_holding: list[bool] = []
     z_bar = model.next_concept(None)
     z_hat: np.ndarray | None = None  # ẑ_{t−1}, the temporal module's context
     for _ in range(steps):
@@ -173,12 +181,13 @@ def run_episode(
         for concept, label in info["truth"].items():
             truth.setdefault(concept, []).append(label)
         actions.append((int(action[0]), int(action[1])))
+        was_holding.append(bool(info["was_holding"]))
         start = time.perf_counter()
         z_hat, z_bar = observe_step(model, info["observations"], info["utterances"], z_hat)
         decision_ms[-1] += (time.perf_counter() - start) * 1e3
         progress("step")
     episode = Episode({m: np.stack(r) for m, r in rows.items()}, utterances, rewards)
-    return EpisodeLog(episode, actions, truth, decision_ms), obs
+    return EpisodeLog(episode, actions, truth, decision_ms, was_holding), obs
 
 
 def _replay(env: TabletopEnv, logs: list[EpisodeLog]) -> dict[str, Any]:
@@ -308,6 +317,23 @@ class Experiment:
             model, model.learnt_posteriors(), train_truth, test_post, test_truth
         )
         evaluate.name_unlabelled(model, names)
+        object_accuracy = None
+        if "object" in names:
+            splits = {
+                "train": (
+                    [log.episode for log in logs],
+                    model.learnt_posteriors()["object"],
+                    train_truth["object"],
+                    [h for log in logs for h in log.was_holding],
+                ),
+                "test": (
+                    [test_log.episode],
+                    test_post["object"],
+                    test_truth["object"],
+                    test_log.was_holding,
+                ),
+            }
+            object_accuracy = evaluate.object_accuracy(model, splits, names["object"])
         sentences = table2_sentences()
         heard = {u for log in logs for step in log.episode.utterances for u in step}
         offline = {}
@@ -327,6 +353,7 @@ class Experiment:
             "seed": cfg.seed,
             "config": cfg.to_dict(),
             "concept_accuracy": table1,
+            **({"object_accuracy": object_accuracy} if object_accuracy else {}),
             "n_categories_in_use": model.concepts_.n_categories_in_use_,
             "episode_rewards": [float(log.episode.reward.sum()) for log in logs],
             "test_episode_reward": float(test_log.episode.reward.sum()),

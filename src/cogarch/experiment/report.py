@@ -119,7 +119,8 @@ def _config(config: Mapping[str, Any]) -> Table:
 
 
 def _table1(results: Results) -> Table | None:
-    """Table 1: concept accuracy on the training data and the test episode, paper beside."""
+    """Table 1: concept accuracy on the training data and the test episode, paper beside; the
+    object concept also once per pick-up and from vision alone (beyond the paper)."""
     if "concept_accuracy" not in results:
         return None
     ours = results["concept_accuracy"]
@@ -131,6 +132,14 @@ def _table1(results: Results) -> Table | None:
             row.append(Cell("—" if value is None else _number(value), "num"))
             row.append(Cell(_number(TABLE1[split][concept].value), "num"))
         rows.append(row)
+    extra = results.get("object_accuracy")
+    if extra:
+        for label, scores in (
+            ("object, once per pick-up", extra["per_pickup"]),
+            ("object, from vision alone", extra["vision_only"]),
+        ):
+            cells = [Cell(_number(scores[split]), "num") for split in ("train", "test")]
+            rows.append([Cell(label), cells[0], Cell("—", "num"), cells[1], Cell("—", "num")])
     header = ["concept", "Data 1, 2 (ours)", "Data 1, 2 (paper)", "test (ours)", "test (paper)"]
     return Table(header, rows)
 

@@ -89,6 +89,15 @@ METRICS: Final[tuple[Metric, ...]] = (
         for split in ("train", "test")
         for concept in CONCEPTS
     ),
+    *(
+        Metric(
+            f"accuracy.{kind}.{split}.object",
+            f"object accuracy, {split}, {label}",
+            _path("object_accuracy", kind, split),
+        )
+        for kind, label in (("per_pickup", "once per pick-up"), ("vision_only", "vision alone"))
+        for split in ("train", "test")
+    ),
     Metric("reward.first_two", "reward, episodes 1–2 (mean)", _mean_rewards(1, 2)),
     Metric("reward.last_three", "reward, last 3 episodes (mean)", _late_rewards),
     Metric("reward.test", "reward, test episode", _path("test_episode_reward")),
