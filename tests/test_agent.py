@@ -24,6 +24,7 @@ import pytest
 
 from cogarch.agent import IntegratedModel
 from cogarch.agent_config import AgentConfig, LanguageConfig, SamplerConfig, TopConfig
+from cogarch.config import load_mapping
 from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
 from cogarch.inference import choose_object, motion_distribution
@@ -642,3 +643,25 @@ def test_overrides_merge_into_the_concepts_key_by_key():
     assert config.concepts["object"].modalities == {"vision": 100.0, "words": 50.0, "touch": 50.0}
     assert set(config.concepts) == {"object", "motion", "reward"}
     assert config.concepts["motion"] == AgentConfig().concepts["motion"]
+
+
+def test_a_zero_mass_leaves_a_modality_out(tmp_path):
+    path = tmp_path / "vision_only.toml"
+    path.write_text("[concepts.object.modalities]\nwords = 0\n", encoding="utf-8")
+    config = AgentConfig().with_changes(load_mapping(path))
+    assert config.concepts["object"].modalities == {"vision": 100.0}
+    assert config.concepts["object"].word_modality is None
+    assert config.concepts["motion"].word_modality == "words"
+    # the robot learns with it: its object concept never reads the words
+    model = IntegratedModel(VOCABULARY, config, random_state=0)
+    rows = {
+        "vision": np.eye(4)[[0, 1, 2, 3] * 2] * 5.0,
+        "motion": np.eye(4)[[1, 2] * 4],
+        "reward": np.eye(3)[[0, 1] * 4],
+    }
+    model.fit([Episode(rows, [("boru wo huru",)] * 8, np.zeros(8))])
+    assert set(model.concepts_.concept_specs_["object"].modalities) == {"vision"}
+    with pytest.raises(ConfigError, match="a concept needs at least one modality"):
+        AgentConfig().with_changes(
+            {"concepts": {"object": {"modalities": {"vision": 0, "words": 0}}}}
+        )

@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from cogarch.errors import ConfigError
 from cogarch.experiment.protocol import ExperimentConfig
 from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.world.lexicon import (
     LEXICON,
     SLOTS,
@@ -453,3 +454,19 @@ def test_judge_accepts_an_attribute_before_an_object_but_not_after() -> None:
     )
     assert not parse("marakasu karui wo huru no ha ii desu ne").grammatical
     assert not parse("karui wo huru no ha ii desu ne").grammatical
+
+
+def test_the_robustness_grid_halves_the_sentences_naming_the_object():
+    grid = Path(__file__).resolve().parent.parent / "examples" / "robustness_grid.toml"
+    plan = SweepPlan.make((0,), ExperimentConfig(), load_grid(grid))
+    nouns = {w for names in LEXICON.objects.values() for n in names for w in n.split()}
+
+    def naming_per_step(config: PartnerConfig) -> float:
+        said = [f.spoken for _, f in spoken(11, 3000, config)]
+        return sum(bool(set(u.split()) & nouns) for step in said for u in step) / len(said)
+
+    default = naming_per_step(plan.config("default", 0).partner)
+    fewer = naming_per_step(plan.config("fewer_nouns", 0).partner)
+    assert default > 0.6
+    assert 0.45 <= fewer / default <= 0.57, (default, fewer)
+    assert plan.config("wer30", 0).partner.word_error_rate == 0.3

@@ -43,8 +43,10 @@ class ConceptConfig:
     """A lower concept: categories, modalities with their token mass ω, and its model.
 
     ``modalities`` maps each modality to ω: a row of that modality is normalised and scaled to
-    ω tokens (Eq. 8's input; docs/tuning.md for the values). ``word_modality`` names the one
-    that holds the words (re-weighted by Eq. 11), or is ``None``. ``model`` names a registered
+    ω tokens (Eq. 8's input; docs/tuning.md for the values); ω = 0 leaves the modality out (so
+    an override file can remove one, e.g. the words of the object concept for a vision-only
+    ablation). ``word_modality`` names the one that holds the words (re-weighted by Eq. 11),
+    or is ``None``, as it becomes when the words are left out. ``model`` names a registered
     concept model (:func:`cogarch.concepts.register_concept_model`; ``"mlda"`` by default).
     ``n_categories = "auto"`` lets the model find how many categories the data need, at most
     ``max_categories`` (the MLDA by a weak-limit HDP prior, :mod:`cogarch.concepts.weights`;
@@ -52,13 +54,17 @@ class ConceptConfig:
     """
 
     n_categories: int | Literal["auto"] = bounded(4, low=1)
-    modalities: dict[str, float] = bounded({}, low=0.0, strict=True)
+    modalities: dict[str, float] = bounded({}, low=0.0)
     word_modality: str | None = "words"
     model: str = "mlda"
     max_categories: int = bounded(20, low=1)
 
     def __post_init__(self) -> None:
         check(self)
+        given = self.modalities
+        object.__setattr__(self, "modalities", {m: w for m, w in given.items() if w > 0})
+        if self.word_modality in given and self.word_modality not in self.modalities:
+            object.__setattr__(self, "word_modality", None)  # the words left out by ω = 0
         if not self.modalities:
             raise ConfigError("modalities: a concept needs at least one modality")
         if self.word_modality is not None and self.word_modality not in self.modalities:
