@@ -148,9 +148,15 @@ def test_sweep_report_rebuilds_the_summary_from_the_run_directories(sweep):
     before = (out / "sweep.json").read_text()
     (out / "sweep.json").unlink()
     (out / "sweep.html").unlink()
-    result = cogarch("sweep-report", out)
+    result = cogarch("sweep-report", out, "--markdown")
     assert result.returncode == 0, result.stderr
     assert (out / "sweep.json").read_text() == before and (out / "sweep.html").is_file()
+    summary = json.loads(before)
+    table = [line for line in result.stdout.splitlines() if line.startswith("|")]
+    assert table[0] == "| metric | paper | " + " | ".join(summary["conditions"]) + " |"
+    rows = {line.split(" | ")[0].lstrip("| "): line for line in table[2:]}
+    stats = next(iter(summary["conditions"].values()))["metrics"]["reward.test"]
+    assert f"{stats['mean']:.1f}" in rows["reward, test episode"]
 
 
 # ---------------------------------------------------------------------------- errors, no Ray

@@ -415,16 +415,21 @@ def sweep(
 @app.command("sweep-report")
 def sweep_report(
     out: Annotated[Path, typer.Argument(help="a sweep directory")],
+    markdown: Annotated[
+        bool, typer.Option("--markdown", help="also print the table as Markdown")
+    ] = False,
 ) -> None:
     """Rebuild sweep.json and sweep.html from a sweep's run directories."""
     _import_world()
     from cogarch.sweep.aggregate import write_summary
-    from cogarch.sweep.report import write_html
+    from cogarch.sweep.report import render_markdown, write_html
     from cogarch.sweep.runner import Sweep
 
     directory = Sweep(out)
     summary = write_summary(directory)
     write_html(directory, summary)
+    if markdown:
+        typer.echo(render_markdown(summary), nl=False)
     typer.echo(f"summary: {out / 'sweep.json'}, {out / 'sweep.html'}")
 
 

@@ -20,7 +20,7 @@ from cogarch.persistence import write_atomically
 from cogarch.sweep.runner import Sweep
 from cogarch.templates import template
 
-__all__ = ["render_html", "write_html"]
+__all__ = ["render_html", "render_markdown", "write_html"]
 
 PAGE_FILE: Final = "sweep.html"
 PLOT_COLUMNS: Final = 4
@@ -56,6 +56,20 @@ def _table(summary: Summary) -> list[dict[str, Any]]:
             }
         )
     return rows
+
+
+def render_markdown(summary: Summary) -> str:
+    """The table of ``sweep.html`` as a Markdown table (for a README or a paper's draft)."""
+    names = list(summary["conditions"])
+    lines = [
+        "| metric | paper | " + " | ".join(names) + " |",
+        "|---|---|" + "---|" * len(names),
+    ]
+    for row in _table(summary):
+        lines.append(
+            f"| {row['label']} | {row['paper'] or '–'} | " + " | ".join(row["cells"]) + " |"
+        )
+    return "\n".join(lines) + "\n"
 
 
 def strip_plots(summary: Summary) -> bytes:
