@@ -7,12 +7,28 @@ minus the mean-reward baseline:
 
     λ ← λ + η Σ_e Σ_t (R_t − b̄) ∇_λ log π(k_t | ẑ_{t−1}),   k_t = argmax ẑ_t,
 
-with the closed-form gradient ``∇_Λ log π(k | ẑ) = (e_k − π(· | ẑ)) ẑᵀ``.
+with the closed-form gradient ``∇_Λ log π(k | ẑ) = (e_k − π(· | ẑ)) ẑᵀ``. The robot takes this
+step after every episode, on the transitions of all episodes so far.
+
+Every departure from the printed rule is a parameter whose default is the paper's; docs/tuning.md
+measures them:
+
+- ``action_likelihood`` (:meth:`Reinforce.update`): the credit of the action the robot actually
+  sampled. The policy's ``z̄`` is not sampled (Eq. 5); what is sampled is the motion, from
+  ``P(w^M | z̄) = Σ_k z̄_k P(w^M | k)`` (Eq. 1). Given ``L_tk = P(a_t | k)`` of the action done,
+  ``∇_Λ log P(a_t | z̄) = (ρ_t − π) ẑᵀ`` with the responsibilities ``ρ_tk ∝ π_k L_tk``: Eq. 7
+  with ``e_{k_t}`` replaced by ``ρ_t``, the exact likelihood-ratio gradient (Williams 1992).
+- :class:`Averaging`: the sum over episodes of Eq. 7, or its mean.
+- :class:`Start`: each step from the previous λ, or from λ's initial value (Algorithm 1 sets λ
+  to a random value before its one update).
+- ``entropy_weight`` β: ``β Σ_t ∇_λ H(π(· | ẑ_{t−1}))`` added to Eq. 7, the entropy bonus of
+  Williams & Peng (1991), which keeps the softmax away from determinism.
 """
 
 from __future__ import annotations
 
 import os
+from enum import StrEnum
 
 import numpy as np
 
@@ -26,6 +42,20 @@ from cogarch.persistence import (
 )
 
 _KIND = "Reinforce"
+
+
+class Averaging(StrEnum):
+    """How Eq. 6's sum over the episodes learnt so far is scaled."""
+
+    SUM = "sum"  #: the sum, as printed in Eq. 6
+    EPISODES = "episodes"  #: the sum divided by the number of episodes (the Monte Carlo mean)
+
+
+class Start(StrEnum):
+    """Where each episode's step of Eq. 6 starts from."""
+
+    PREVIOUS = "previous"  #: λ after the previous episode (steps accumulate)
+    INITIAL = "initial"  #: λ's random initial value (Algorithm 1 sets it before the update)
 
 
 def _softmax(logits: np.ndarray) -> np.ndarray:
@@ -43,9 +73,15 @@ class Reinforce:
         K, the number of top-level concepts (24 in the paper).
     learning_rate:
         η of Eq. 6 (the paper does not give it; :class:`~cogarch.agent_config.PolicyConfig`
-        takes 1.0, measured in docs/tuning.md).
+        takes 2.0, measured in docs/tuning.md).
     init_scale:
         Standard deviation of λ's random initialisation (Algorithm 1 initialises λ at random).
+    averaging:
+        :class:`Averaging` of the sum over episodes in Eq. 7.
+    start:
+        :class:`Start` of each step of Eq. 6.
+    entropy_weight:
+        β of the entropy bonus (0: Eq. 7 as printed).
     random_state:
         Seed or generator.
     """
@@ -56,18 +92,27 @@ class Reinforce:
         *,
         learning_rate: float = 0.1,
         init_scale: float = 0.01,
+        averaging: Averaging | str = Averaging.SUM,
+        start: Start | str = Start.PREVIOUS,
+        entropy_weight: float = 0.0,
         random_state: int | np.random.Generator | None = None,
     ) -> None:
         if n_states < 1:
             raise InputError(f"n_states must be >= 1, got {n_states}")
         if not learning_rate > 0:
             raise InputError(f"learning_rate must be > 0, got {learning_rate}")
+        if not entropy_weight >= 0:
+            raise InputError(f"entropy_weight must be >= 0, got {entropy_weight}")
         self.n_states = n_states
         self.learning_rate = learning_rate
         self.init_scale = init_scale
+        self.averaging = Averaging(averaging)
+        self.start = Start(start)
+        self.entropy_weight = entropy_weight
         self.random_state = random_state
         rng = as_generator(random_state)
         self.weights_ = rng.normal(0.0, init_scale, size=(n_states, n_states))
+        self.initial_weights_ = self.weights_.copy()
         self._rng = rng
 
     def _check_states(self, states: np.ndarray, name: str) -> np.ndarray:
@@ -85,13 +130,25 @@ class Reinforce:
         out = _softmax(batch @ self.weights_.T)
         return out.reshape(arr.shape)
 
-    def update(self, states: np.ndarray, next_states: np.ndarray, rewards: np.ndarray) -> Reinforce:
-        """One REINFORCE step (Eqs. 6–7) on a batch of transitions.
+    def update(
+        self,
+        states: np.ndarray,
+        next_states: np.ndarray,
+        rewards: np.ndarray,
+        n_episodes: int = 1,
+        action_likelihood: np.ndarray | None = None,
+    ) -> Reinforce:
+        """One REINFORCE step (Eqs. 6–7) on a batch of transitions from ``n_episodes`` episodes.
 
         ``states[i]`` is ``ẑ_{t−1}``, ``next_states[i]`` is ``ẑ_t`` (its argmax is the action
         ``k_t``), ``rewards[i]`` is the immediate reward ``R_t``. The baseline ``b̄`` is the mean
-        reward of the batch (Eq. 6).
+        reward of the batch (Eq. 6). ``action_likelihood[i, k]``, when given, is the probability
+        of the action done at that step under top concept ``k`` (Eq. 1's ``P(w^M | k)`` of the
+        motion done); the step then credits it through the responsibilities ``ρ`` instead of
+        ``k_t`` (the module docstring).
         """
+        if n_episodes < 1:
+            raise InputError(f"n_episodes must be >= 1, got {n_episodes}")
         prev = self._check_states(states, "states")
         nxt = self._check_states(next_states, "next_states")
         r = np.asarray(rewards, dtype=np.float64)
@@ -103,13 +160,33 @@ class Reinforce:
             raise InputError("update needs at least one transition")
         if not np.all(np.isfinite(r)):
             raise InputError("rewards must be finite")
-        advantage = r - r.mean()
-        actions = nxt.argmax(axis=1)
-        pi = _softmax(prev @ self.weights_.T)
-        onehot = np.eye(self.n_states)[actions]
-        grad = ((onehot - pi) * advantage[:, None]).T @ prev
-        self.weights_ = self.weights_ + self.learning_rate * grad
+        base = self.weights_ if self.start is Start.PREVIOUS else self.initial_weights_
+        pi = _softmax(prev @ base.T)
+        target = self._credit(pi, nxt, action_likelihood)
+        grad = ((target - pi) * (r - r.mean())[:, None]).T @ prev
+        if self.entropy_weight:
+            log_pi = np.log(np.maximum(pi, np.finfo(float).tiny))
+            entropy = -(pi * log_pi).sum(axis=1, keepdims=True)
+            grad += self.entropy_weight * (-pi * (log_pi + entropy)).T @ prev
+        if self.averaging is Averaging.EPISODES:
+            grad /= n_episodes
+        self.weights_ = base + self.learning_rate * grad
         return self
+
+    def _credit(
+        self, pi: np.ndarray, next_states: np.ndarray, likelihood: np.ndarray | None
+    ) -> np.ndarray:
+        """What ``∇ log`` of the action is taken of: ``e_{k_t}`` (Eq. 7), or ``ρ ∝ π ⊙ L``."""
+        if likelihood is None:
+            return np.eye(self.n_states)[next_states.argmax(axis=1)]
+        likelihood = self._check_states(likelihood, "action_likelihood")
+        if likelihood.shape != pi.shape:
+            raise InputError(f"action_likelihood {likelihood.shape} and states {pi.shape} disagree")
+        joint = pi * likelihood
+        total = joint.sum(axis=1, keepdims=True)
+        if np.any(total <= 0):
+            raise InputError("action_likelihood gives an action done probability 0 everywhere")
+        return joint / total
 
     def save(self, path: str | os.PathLike[str]) -> None:
         """Save as a model directory (``model.json`` + ``arrays.npz``), atomically."""
@@ -118,10 +195,14 @@ class Reinforce:
                 "n_states": self.n_states,
                 "learning_rate": self.learning_rate,
                 "init_scale": self.init_scale,
+                "averaging": self.averaging.value,
+                "start": self.start.value,
+                "entropy_weight": self.entropy_weight,
             },
             "rng": generator_state(self._rng),
         }
-        save_directory(path, _KIND, meta, {"weights": self.weights_})
+        arrays = {"weights": self.weights_, "initial_weights": self.initial_weights_}
+        save_directory(path, _KIND, meta, arrays)
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Reinforce:
@@ -132,9 +213,10 @@ class Reinforce:
             # after the constructor, which draws the initial weights from its generator
             model._rng = model.random_state = generator_from_state(meta["rng"])
             weights = np.asarray(arrays["weights"], dtype=np.float64)
+            initial = np.asarray(arrays["initial_weights"], dtype=np.float64)
         except (KeyError, TypeError) as exc:
             raise ModelFileError(f"{path}: corrupt Reinforce model ({exc})") from exc
-        if weights.shape != (model.n_states, model.n_states):
-            raise ModelFileError(f"{path}: weights have shape {weights.shape}")
-        model.weights_ = weights
+        if weights.shape != (model.n_states, model.n_states) or initial.shape != weights.shape:
+            raise ModelFileError(f"{path}: weights have shape {weights.shape}, {initial.shape}")
+        model.weights_, model.initial_weights_ = weights, initial
         return model
