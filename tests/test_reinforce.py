@@ -173,6 +173,10 @@ def test_same_seed_same_parameters_and_save_load_round_trip(tmp_path) -> None:
     again = Reinforce.load(tmp_path / "other")
     assert (again.averaging, again.start, again.entropy_weight) == ("episodes", "initial", 0.5)
     np.testing.assert_array_equal(again.initial_weights_, other.initial_weights_)
+    # a policy saved before the initial weights were kept (it stepped from the previous λ)
+    arrays = np.load(tmp_path / "policy" / "arrays.npz")
+    np.savez(tmp_path / "policy" / "arrays.npz", weights=arrays["weights"])
+    np.testing.assert_array_equal(Reinforce.load(tmp_path / "policy").weights_, a.weights_)
 
 
 def test_averaging_over_episodes_keeps_the_step_as_episodes_accumulate() -> None:

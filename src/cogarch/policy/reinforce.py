@@ -213,7 +213,12 @@ class Reinforce:
             # after the constructor, which draws the initial weights from its generator
             model._rng = model.random_state = generator_from_state(meta["rng"])
             weights = np.asarray(arrays["weights"], dtype=np.float64)
-            initial = np.asarray(arrays["initial_weights"], dtype=np.float64)
+            if "initial_weights" in arrays:
+                initial = np.asarray(arrays["initial_weights"], dtype=np.float64)
+            elif model.start is Start.PREVIOUS:  # saved before Start existed; never read
+                initial = weights.copy()
+            else:
+                raise KeyError("initial_weights")
         except (KeyError, TypeError) as exc:
             raise ModelFileError(f"{path}: corrupt Reinforce model ({exc})") from exc
         if weights.shape != (model.n_states, model.n_states) or initial.shape != weights.shape:
