@@ -167,6 +167,27 @@ def test_learn_episode_keeps_earlier_documents_fixed(episodes):
     assert not np.allclose(model.policy_.weights_, weights), "REINFORCE took no step"
 
 
+def test_motion_credit_gives_reinforce_eq1_likelihood_of_the_motion_done(episodes, monkeypatch):
+    """``policy.credit = "motion"`` (the default): each transition's action likelihood is
+    ``P(w^M | k)`` of Eq. 1 from every top concept, at the motion the step did."""
+    model = new_model()
+    assert model.config.policy.credit == "motion"
+    (first, _), (second, _) = episodes
+    model.learn_episode(first)
+    seen: dict = {}
+    update = model.policy_.update
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        return update(*args, **kwargs)
+
+    monkeypatch.setattr(model.policy_, "update", spy)
+    model.learn_episode(second)
+    table = motion_distribution(model.concepts_, np.eye(N_TOP), model.config.action)
+    done = np.concatenate([e.observations["motion"][1:].argmax(axis=1) for e in (first, second)])
+    np.testing.assert_allclose(seen["action_likelihood"], table[:, done].T)
+
+
 def test_same_seed_same_top_concepts(episodes, learnt):
     again = new_model()
     for episode, _ in episodes:
@@ -286,10 +307,17 @@ def test_act_holding_returns_a_motion(learnt, episodes):
 
 def test_eq1_motion_distribution(learnt):
     rng = np.random.default_rng(3)
-    for z_bar in [*np.eye(N_TOP), *rng.dirichlet(np.ones(N_TOP), size=5)]:
+    z_bars = np.concatenate([np.eye(N_TOP), rng.dirichlet(np.ones(N_TOP), size=5)])
+    batch = motion_distribution(learnt.concepts_, z_bars, learnt.config.action)
+    for z_bar, row in zip(z_bars, batch, strict=True):
         p = motion_distribution(learnt.concepts_, z_bar, learnt.config.action)
         assert p.shape == (len(MOTIONS),)
         assert np.all(p >= 0) and np.isclose(p.sum(), 1.0)
+        np.testing.assert_allclose(row, p)
+    # ε-greedy exploration mixes Eq. 1 with the uniform distribution over the motions
+    explore = dataclasses.replace(learnt.config.action, motion_exploration=0.4)
+    mixed = motion_distribution(learnt.concepts_, z_bars, explore)
+    np.testing.assert_allclose(mixed, 0.6 * batch + 0.4 / len(MOTIONS))
     # act() samples from Eq. 1: a strongly predicted motion is the most frequent one.
     top = learnt.concepts_.top_
     k = int(

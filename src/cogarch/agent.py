@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.agent_config import AgentConfig
+from cogarch.agent_config import AgentConfig, Credit
 from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA, concept_model_class
 from cogarch.errors import InputError, ModelFileError, NotFittedError
 from cogarch.experience import Episode
@@ -126,6 +126,9 @@ class IntegratedModel:
             c.top.n_slots,
             learning_rate=c.policy.learning_rate,
             init_scale=c.policy.init_scale,
+            averaging=c.policy.averaging,
+            start=c.policy.start,
+            entropy_weight=c.policy.entropy_weight,
             random_state=policy_rng,
         )
         self.temporal_ = self._temporal(Transitions(c.top.n_slots, gamma=c.temporal.gamma))
@@ -268,9 +271,27 @@ class IntegratedModel:
                 f"{start} steps recorded but the top concept holds {theta.shape[0]}"
             )
         if sum(len(r) for r in rewards):
+            likelihood = None
+            if self.config.policy.credit is Credit.MOTION:
+                likelihood = self._motion_likelihood()
             self.policy_.update(
-                np.concatenate(states), np.concatenate(nexts), np.concatenate(rewards)
+                np.concatenate(states),
+                np.concatenate(nexts),
+                np.concatenate(rewards),
+                n_episodes=len(self.episodes_),
+                action_likelihood=likelihood,
             )
+
+    def _motion_likelihood(self) -> np.ndarray:
+        """``P(w^M_t | z = k)`` of the motion done at every step after an episode's first, from
+        every top concept (Eq. 1), ``(n, K)``: what :attr:`Credit.MOTION` credits.
+
+        Eq. 1 is linear in ``z̄``, so ``P(w^M_t | z̄) = Σ_k z̄_k P(w^M_t | k)``; the motion
+        modality's row is the one-hot motion done (a histogram is read as its mixture)."""
+        action = self.config.action
+        table = motion_distribution(self.concepts_, np.eye(self.config.top.n_categories), action)
+        done = np.concatenate([e.observations[action.motion_modality][1:] for e in self.episodes_])
+        return (done / done.sum(axis=1, keepdims=True)) @ table.T
 
     # ------------------------------------------------------------------ Fig. 5A / 5B
     def categorize(

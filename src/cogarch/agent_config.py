@@ -17,18 +17,21 @@ naming the key. Example (``examples/tabletop_dataset/agent.toml`` has a whole on
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 from pathlib import Path
 from typing import Any, Literal
 
 from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
 from cogarch.names import AUTO, MOTIONS, REWARD_SIGNS, TOP
+from cogarch.policy.reinforce import Averaging, Start
 
 __all__ = [
     "PAPER_CONCEPTS",
     "ActionConfig",
     "AgentConfig",
     "ConceptConfig",
+    "Credit",
     "GenerationConfig",
     "LanguageConfig",
     "PolicyConfig",
@@ -175,12 +178,30 @@ class GenerationConfig:
         check(self)
 
 
+class Credit(StrEnum):
+    """Which action of a step REINFORCE's gradient credits (Eq. 7)."""
+
+    CONCEPT = "concept"  #: the top concept the step fell in, ``k_t = argmax ẑ_t`` (Eq. 7)
+    MOTION = "motion"  #: the motion Eq. 1 sampled, by each top concept's likelihood of it
+
+
 @dataclass(frozen=True)
 class PolicyConfig:
-    """REINFORCE (Eqs. 4–7): the step η and the scale of λ's random initialisation."""
+    """REINFORCE (Eqs. 4–7): the step η, the scale of λ's random initialisation, and the
+    departures from Eq. 7 that docs/tuning.md measures.
 
-    learning_rate: float = bounded(1.0, low=0.0, strict=True)
+    ``credit`` is :attr:`Credit.MOTION`: the gradient is REINFORCE's on the motion the robot
+    sampled (Eq. 1), not on the top concept the step fell in. ``credit = "concept"`` with
+    ``learning_rate = 1.0`` is Eq. 7 as printed. ``averaging``, ``start`` and
+    ``entropy_weight`` (:class:`~cogarch.policy.Reinforce`) keep the paper's rule by default.
+    """
+
+    learning_rate: float = bounded(2.0, low=0.0, strict=True)
     init_scale: float = bounded(0.01, low=0.0)
+    averaging: Averaging = Averaging.SUM
+    start: Start = Start.PREVIOUS
+    entropy_weight: float = bounded(0.0, low=0.0)
+    credit: Credit = Credit.MOTION
 
     def __post_init__(self) -> None:
         check(self)
@@ -223,6 +244,7 @@ class ActionConfig:
     motion_modality: str = "motion"
     object_concept: str = "object"
     object_modality: str = "vision"
+    motion_exploration: float = bounded(0.0, low=0.0, high=1.0)
 
     def __post_init__(self) -> None:
         check(self)

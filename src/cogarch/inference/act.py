@@ -20,10 +20,13 @@ __all__ = ["choose_object", "motion_distribution"]
 def motion_distribution(
     concepts: MultilayerMLDA, z_bar: np.ndarray, action: ActionConfig
 ) -> np.ndarray:
-    """Eq. 1: ``P(w^M | z̄) = Σ_{z^M} P(w^M | z^M) P(z^M | z̄)``, one value per motion."""
+    """Eq. 1: ``P(w^M | z̄) = Σ_{z^M} P(w^M | z^M) P(z^M | z̄)``, one value per motion, for a
+    ``z̄`` of shape ``(K,)`` or a batch ``(n, K)``; mixed with the uniform distribution by
+    ``action.motion_exploration`` (ε-greedy exploration; 0, the default, is Eq. 1)."""
     predicted = concepts.predict_concept(action.motion_concept, z_bar)
     p = concepts.predict_modality(action.motion_concept, action.motion_modality, predicted)
-    return p / p.sum()
+    p = p / p.sum(axis=-1, keepdims=True)
+    return (1 - action.motion_exploration) * p + action.motion_exploration / p.shape[-1]
 
 
 def choose_object(
