@@ -289,7 +289,7 @@ class IntegratedModel:
         Eq. 1 is linear in ``z̄``, so ``P(w^M_t | z̄) = Σ_k z̄_k P(w^M_t | k)``; the motion
         modality's row is the one-hot motion done (a histogram is read as its mixture)."""
         action = self.config.action
-        table = motion_distribution(self.concepts_, np.eye(self.config.top.n_categories), action)
+        table = motion_distribution(self.concepts_, np.eye(self.config.top.n_slots), action)
         done = np.concatenate([e.observations[action.motion_modality][1:] for e in self.episodes_])
         return (done / done.sum(axis=1, keepdims=True)) @ table.T
 
