@@ -23,13 +23,22 @@ import numpy as np
 import pytest
 
 from cogarch.agent import IntegratedModel
-from cogarch.agent_config import AgentConfig, LanguageConfig, SamplerConfig, TopConfig
+from cogarch.agent_config import (
+    AgentConfig,
+    Credit,
+    LanguageConfig,
+    PolicyConfig,
+    SamplerConfig,
+    TopConfig,
+)
 from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
+from cogarch.experiment.protocol import ExperimentConfig
 from cogarch.inference import choose_object, motion_distribution
 from cogarch.language import UnknownWordsWarning
 from cogarch.matching import hungarian_accuracy
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.world.lexicon import LEXICON
 from cogarch.world.partner import Partner, PartnerConfig
 from cogarch.world.recognizer import VOCABULARY
@@ -37,6 +46,7 @@ from cogarch.world.recognizer import VOCABULARY
 DIM = 40
 BLOCK = DIM // len(CATEGORIES)
 N_TOP = 8
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 CONFIG = AgentConfig(
     top=TopConfig(N_TOP),
     language=LanguageConfig(n_states=12, n_iter=10),
@@ -186,6 +196,20 @@ def test_motion_credit_gives_reinforce_eq1_likelihood_of_the_motion_done(episode
     table = motion_distribution(model.concepts_, np.eye(N_TOP), model.config.action)
     done = np.concatenate([e.observations["motion"][1:].argmax(axis=1) for e in (first, second)])
     np.testing.assert_allclose(seen["action_likelihood"], table[:, done].T)
+
+
+@pytest.mark.parametrize("grid", ["policy_credit_grid.toml", "policy_candidates_grid.toml"])
+def test_the_policy_grids_of_the_tuning_notes_load(grid):
+    """The grid files docs/tuning.md measures REINFORCE's credit with make valid sweeps; in
+    the credit grid, ``motion`` is the default policy and ``paper`` is Eq. 7 with η = 1."""
+    plan = SweepPlan.make((0,), ExperimentConfig(), load_grid(EXAMPLES / grid))
+    policies = {name: plan.config(name, 0).agent.policy for name in plan.conditions}
+    assert all(plan.config(name, 0).instruction_layouts == 0 for name in plan.conditions)
+    if grid == "policy_credit_grid.toml":
+        assert policies["motion"] == AgentConfig().policy
+        assert policies["paper"] == PolicyConfig(credit=Credit.CONCEPT, learning_rate=1.0)
+    else:
+        assert all(p.credit is Credit.CONCEPT for p in policies.values())
 
 
 def test_same_seed_same_top_concepts(episodes, learnt):
