@@ -23,14 +23,23 @@ import numpy as np
 import pytest
 
 from cogarch.agent import IntegratedModel
-from cogarch.agent_config import AgentConfig, LanguageConfig, SamplerConfig, TopConfig
+from cogarch.agent_config import (
+    AgentConfig,
+    Credit,
+    LanguageConfig,
+    PolicyConfig,
+    SamplerConfig,
+    TopConfig,
+)
 from cogarch.config import load_mapping
 from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
+from cogarch.experiment.protocol import ExperimentConfig
 from cogarch.inference import choose_object, motion_distribution
 from cogarch.language import UnknownWordsWarning
 from cogarch.matching import hungarian_accuracy
 from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.world.lexicon import LEXICON
 from cogarch.world.partner import Partner, PartnerConfig
 from cogarch.world.recognizer import VOCABULARY
@@ -38,6 +47,7 @@ from cogarch.world.recognizer import VOCABULARY
 DIM = 40
 BLOCK = DIM // len(CATEGORIES)
 N_TOP = 8
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 CONFIG = AgentConfig(
     top=TopConfig(N_TOP),
     language=LanguageConfig(n_states=12, n_iter=10),
@@ -168,6 +178,41 @@ def test_learn_episode_keeps_earlier_documents_fixed(episodes):
     assert not np.allclose(model.policy_.weights_, weights), "REINFORCE took no step"
 
 
+def test_motion_credit_gives_reinforce_eq1_likelihood_of_the_motion_done(episodes, monkeypatch):
+    """``policy.credit = "motion"`` (the default): each transition's action likelihood is
+    ``P(w^M | k)`` of Eq. 1 from every top concept, at the motion the step did."""
+    model = new_model()
+    assert model.config.policy.credit == "motion"
+    (first, _), (second, _) = episodes
+    model.learn_episode(first)
+    seen: dict = {}
+    update = model.policy_.update
+
+    def spy(*args, **kwargs):
+        seen.update(kwargs)
+        return update(*args, **kwargs)
+
+    monkeypatch.setattr(model.policy_, "update", spy)
+    model.learn_episode(second)
+    table = motion_distribution(model.concepts_, np.eye(N_TOP), model.config.action)
+    done = np.concatenate([e.observations["motion"][1:].argmax(axis=1) for e in (first, second)])
+    np.testing.assert_allclose(seen["action_likelihood"], table[:, done].T)
+
+
+@pytest.mark.parametrize("grid", ["policy_credit_grid.toml", "policy_candidates_grid.toml"])
+def test_the_policy_grids_of_the_tuning_notes_load(grid):
+    """The grid files docs/tuning.md measures REINFORCE's credit with make valid sweeps; in
+    the credit grid, ``motion`` is the default policy and ``paper`` is Eq. 7 with η = 1."""
+    plan = SweepPlan.make((0,), ExperimentConfig(), load_grid(EXAMPLES / grid))
+    policies = {name: plan.config(name, 0).agent.policy for name in plan.conditions}
+    assert all(plan.config(name, 0).instruction_layouts == 0 for name in plan.conditions)
+    if grid == "policy_credit_grid.toml":
+        assert policies["motion"] == AgentConfig().policy
+        assert policies["paper"] == PolicyConfig(credit=Credit.CONCEPT, learning_rate=1.0)
+    else:
+        assert all(p.credit is Credit.CONCEPT for p in policies.values())
+
+
 def test_same_seed_same_top_concepts(episodes, learnt):
     again = new_model()
     for episode, _ in episodes:
@@ -287,10 +332,17 @@ def test_act_holding_returns_a_motion(learnt, episodes):
 
 def test_eq1_motion_distribution(learnt):
     rng = np.random.default_rng(3)
-    for z_bar in [*np.eye(N_TOP), *rng.dirichlet(np.ones(N_TOP), size=5)]:
+    z_bars = np.concatenate([np.eye(N_TOP), rng.dirichlet(np.ones(N_TOP), size=5)])
+    batch = motion_distribution(learnt.concepts_, z_bars, learnt.config.action)
+    for z_bar, row in zip(z_bars, batch, strict=True):
         p = motion_distribution(learnt.concepts_, z_bar, learnt.config.action)
         assert p.shape == (len(MOTIONS),)
         assert np.all(p >= 0) and np.isclose(p.sum(), 1.0)
+        np.testing.assert_allclose(row, p)
+    # ε-greedy exploration mixes Eq. 1 with the uniform distribution over the motions
+    explore = dataclasses.replace(learnt.config.action, motion_exploration=0.4)
+    mixed = motion_distribution(learnt.concepts_, z_bars, explore)
+    np.testing.assert_allclose(mixed, 0.6 * batch + 0.4 / len(MOTIONS))
     # act() samples from Eq. 1: a strongly predicted motion is the most frequent one.
     top = learnt.concepts_.top_
     k = int(
