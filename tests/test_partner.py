@@ -465,7 +465,7 @@ def test_the_robustness_grid_halves_the_sentences_naming_the_object():
         said = [f.spoken for _, f in spoken(11, 3000, config)]
         return sum(bool(set(u.split()) & nouns) for step in said for u in step) / len(said)
 
-    default = naming_per_step(plan.config("default", 0).partner)
+    default = naming_per_step(ExperimentConfig().partner)
     fewer = naming_per_step(plan.config("fewer_nouns", 0).partner)
     assert default > 0.6
     assert 0.45 <= fewer / default <= 0.57, (default, fewer)
