@@ -343,7 +343,8 @@ class IntegratedModel:
         if holding:
             if not self.is_fitted:
                 return 0, int(self._rng.integers(len(MOTIONS)))
-            p = motion_distribution(self.concepts_, z_bar, action)
+            repertoire = self.config.label_rows.get(action.motion_modality)
+            p = motion_distribution(self.concepts_, z_bar, action, repertoire)
             return 0, int(self._rng.choice(len(p), p=p))
         if candidates is None or len(candidates) == 0:
             raise InputError("not holding and no candidate object on the desk")
@@ -359,7 +360,12 @@ class IntegratedModel:
         self._check_fitted()
         batch = [sentences] if isinstance(sentences, str) else list(sentences)
         return understand_sentences(
-            self.concepts_, self.language_, batch, self.category_names_, self.config.labels
+            self.concepts_,
+            self.language_,
+            batch,
+            self.category_names_,
+            self.config.labels,
+            self.config.label_rows,
         )
 
     def sentence_posteriors(self, sentences: Sequence[str]) -> dict[str, np.ndarray]:

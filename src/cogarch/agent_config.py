@@ -232,9 +232,12 @@ class ActionConfig:
 class AgentConfig:
     """Everything the architecture needs: the concepts and the settings of every module.
 
-    ``labels`` names the values of modalities whose dimensions mean something (a one-hot
-    motion or reward sign): understanding (Fig. 5C) reads a concept's meaning as the predicted
-    value of such a modality, and a concept without one by its category names.
+    ``labels`` names the values of labelled modalities (the motion done, the reward's sign):
+    acting (Eq. 1) and understanding (Fig. 5C) read a concept's meaning as the predicted value
+    of such a modality, and a concept without one by its category names. A labelled modality is
+    a one-hot of its values unless ``label_rows`` gives, for each value in ``labels`` order, the
+    noise-free row it produces (a motion sensed as a histogram of joint angles: the robot's
+    motor repertoire; :func:`cogarch.inference.label_distribution`).
     """
 
     concepts: dict[str, ConceptConfig] = bounded(PAPER_CONCEPTS)
@@ -246,6 +249,7 @@ class AgentConfig:
     temporal: TemporalConfig = bounded(TemporalConfig())
     action: ActionConfig = bounded(ActionConfig())
     labels: dict[str, tuple[str, ...]] = bounded({"motion": MOTIONS, "reward": REWARD_SIGNS})
+    label_rows: dict[str, tuple[tuple[float, ...], ...]] = bounded({})
 
     def __post_init__(self) -> None:
         check(self)
@@ -264,6 +268,8 @@ class AgentConfig:
         for modality, names in self.labels.items():
             if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
                 raise ConfigError(f"labels.{modality}: must be distinct strings")
+        for modality, rows in self.label_rows.items():
+            _check_label_rows(modality, rows, self.labels.get(modality))
 
     @property
     def word_modality(self) -> str | None:
@@ -306,3 +312,19 @@ class AgentConfig:
         object concept and keeps everything else (a whole configuration file, as ``cogarch
         learn`` reads, declares the concepts instead)."""
         return AgentConfig.from_dict(merge_mapping(self.to_dict(), overrides))
+
+
+def _check_label_rows(
+    modality: str, rows: tuple[tuple[float, ...], ...], labels: tuple[str, ...] | None
+) -> None:
+    """``label_rows.<modality>``: one non-negative, non-zero row per label, of equal lengths."""
+    path = f"label_rows.{modality}"
+    if labels is None:
+        raise ConfigError(f"{path}: {modality!r} has no labels (add labels.{modality})")
+    if len(rows) != len(labels):
+        raise ConfigError(f"{path}: needs one row per label ({len(labels)}), got {len(rows)}")
+    if len({len(r) for r in rows}) != 1 or not rows[0]:
+        raise ConfigError(f"{path}: the rows must be non-empty and of one length")
+    for label, row in zip(labels, rows, strict=True):
+        if min(row) < 0.0 or sum(row) <= 0.0:
+            raise ConfigError(f"{path}: the row of {label!r} must be non-negative and not all 0")

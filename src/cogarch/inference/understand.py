@@ -5,8 +5,10 @@ message, sent by the :class:`~cogarch.language.coupling.Language` module before 
 models update), and the mMLDA recognises the concepts from the words alone by message passing
 with frozen parameters. The sentence's meaning is read off per lower concept: for a concept with
 a labelled sensor modality (the motion, the reward sign), the prediction of that unobserved
-modality, ``P(w^M | words) = Σ_k φ^M_k P(z^M = k | words)``; for any other (the object), the
-category posterior, under the categories' names.
+modality's value, ``P(l | words) = Σ_k P(l | z^M = k) P(z^M = k | words)``
+(:func:`~cogarch.inference.act.label_distribution`; for a one-hot modality ``P(w^M | words) =
+Σ_k φ^M_k P(z^M = k | words)``); for any other (the object), the category posterior, under the
+categories' names.
 """
 
 from __future__ import annotations
@@ -15,9 +17,11 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from cogarch.concepts import MultilayerMLDA
 from cogarch.errors import InputError
+from cogarch.inference.act import label_distribution
 from cogarch.language.coupling import Language
 from cogarch.language.vocabulary import Sentence
 
@@ -105,24 +109,29 @@ def understand(
     sentences: Sequence[Sentence],
     category_names: Mapping[str, Sequence[str]] | None = None,
     labels: Mapping[str, Sequence[str]] | None = None,
+    label_rows: Mapping[str, ArrayLike] | None = None,
 ) -> list[Understanding]:
     """Understand each sentence: a prediction for every lower concept (Fig. 5C).
 
     ``language`` is the module the model learnt with (model 1 weights the words by Eq. 11, model
     2 does not). ``labels`` names the values of labelled modalities (``{"motion": MOTIONS,
-    "reward": REWARD_SIGNS}``, the index order of w^M and w^R); ``category_names`` names the
-    categories of the other concepts (e.g. from :func:`category_names`), which are otherwise
-    called ``"category k"``. Unknown words are left out with a warning and reported; a sentence
+    "reward": REWARD_SIGNS}``, the index order of w^M and w^R); ``label_rows`` gives the
+    noise-free row of each label of a modality that is not a one-hot of them (the robot's motor
+    repertoire); ``category_names`` names the categories of the other concepts (e.g. from
+    :func:`category_names`), which are otherwise called ``"category k"``. Unknown words are left out with a warning and reported; a sentence
     without any known word is an InputError.
     """
     labels = {} if labels is None else labels
+    rows = {} if label_rows is None else label_rows
     names = {} if category_names is None else category_names
     posterior, encoded = sentence_posteriors(model, language, sentences)
     predictions: dict[str, list[Prediction]] = {}
     for concept, spec in model.concept_specs_.items():
         modality = labelled_modality(model, concept, labels)
         if modality is not None:
-            values = model.predict_modality(concept, modality, posterior[concept])
+            values = label_distribution(
+                model, concept, modality, posterior[concept], rows.get(modality)
+            )
             if values.shape[1] != len(labels[modality]):
                 raise InputError(
                     f"the {modality} modality has {values.shape[1]} values, "
