@@ -118,8 +118,8 @@ def understand(
     "reward": REWARD_SIGNS}``, the index order of w^M and w^R); ``label_rows`` gives the
     noise-free row of each label of a modality that is not a one-hot of them (the robot's motor
     repertoire); ``category_names`` names the categories of the other concepts (e.g. from
-    :func:`category_names`), which are otherwise called ``"category k"``. Unknown words are left out with a warning and reported; a sentence
-    without any known word is an InputError.
+    :func:`category_names`), which are otherwise called ``"category k"``. Unknown words are
+    left out with a warning and reported; a sentence without any known word is an InputError.
     """
     labels = {} if labels is None else labels
     rows = {} if label_rows is None else label_rows
