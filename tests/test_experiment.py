@@ -220,7 +220,9 @@ def test_report_is_self_contained_with_every_figure(small_run):
 def test_model_directory_loads_with_canonical_object_names(small_run):
     cfg = small_run.config
     model = IntegratedModel.load(small_run.out / "model")
-    assert model.config == cfg.agent
+    # the run's configuration, plus the arm's motor repertoire the world gave it
+    assert {**model.config.to_dict(), "label_rows": {}} == cfg.agent.to_dict()
+    assert len(model.config.label_rows["motion"]) == len(MOTIONS)
     assert len(model.episodes_) == cfg.episodes
     assert sum(len(e) for e in model.episodes_) == cfg.episodes * cfg.steps
     assert set(model.category_names_) == {"object"}  # motion and reward are read off w^M, w^R
@@ -494,12 +496,21 @@ def test_evaluations_on_the_learnt_model(small_run):
         assert example["sentence"].strip()
         assert example["observation"]["object"] in CATEGORIES
 
-    # the world's truth of motion and reward is what the robot's motion and reward rows record
+    # the world's truth of motion and reward is what the robot's motion and reward rows record:
+    # the motion as the joint histogram of what the arm did (none when it did nothing), nearest
+    # to the executed motion's nominal histogram in the robot's repertoire
     observations = log.episode.observations
-    assert log.truth["motion"] == [MOTIONS[m] for m in observations["motion"].argmax(axis=1)]
+    nominal = np.asarray(model.config.label_rows["motion"]) + 0.5
+    for row, truth in zip(observations["motion"], log.truth["motion"], strict=True):
+        if row.any():
+            assert (
+                MOTIONS[int(np.argmax(np.log(nominal / nominal.sum(1, keepdims=True)) @ row))]
+                == truth
+            )
+        else:
+            assert truth == "pick_up"  # pick-up while holding: the arm did not move
     assert log.truth["reward"] == [REWARD_SIGNS[r] for r in observations["reward"].argmax(axis=1)]
     assert log.truth["reward"] == [reward_sign(r) for r in log.episode.reward]
-    np.testing.assert_array_equal(observations["motion"].sum(axis=1), 1.0)
     np.testing.assert_array_equal(observations["reward"].sum(axis=1), 1.0)
 
     space = evaluate.concept_space(model, sentences)

@@ -4,12 +4,12 @@ import cv2
 import numpy as np
 import pytest
 
-from cogarch.names import CATEGORIES
 from cogarch.world.dataset import LabelledCrops, render_crops
 from cogarch.world.env import fit_default_extractor
 from cogarch.world.features import BovwColourExtractor, FeatureExtractor, dense_sift, kmeans
 from cogarch.world.perception import TabletopSegmenter
 from cogarch.world.scene import Scene
+from cogarch.world.separability import distance_ratio, nearest_centroid_accuracy
 
 
 @pytest.fixture(scope="module")
@@ -26,29 +26,21 @@ def crops(scene: Scene, segmenter: TabletopSegmenter) -> dict[str, LabelledCrops
     }
 
 
-def nearest_centroid_accuracy(
-    extractor: FeatureExtractor, train: LabelledCrops, test: LabelledCrops
-) -> float:
-    """Nearest category centroid of row-normalized histograms (what the MLDA sees)."""
-
-    def rows(x: np.ndarray) -> np.ndarray:
-        return x / x.sum(axis=1, keepdims=True)
-
-    a, b = rows(extractor.transform(train.crops)), rows(extractor.transform(test.crops))
-    ya, yb = (np.array([CATEGORIES.index(c) for c in s.categories]) for s in (train, test))
-    centroids = np.stack([a[ya == k].mean(axis=0) for k in range(len(CATEGORIES))])
-    pred = np.argmin(((b[:, None, :] - centroids[None]) ** 2).sum(axis=-1), axis=1)
-    return float((pred == yb).mean())
-
-
 def test_features_separate_the_categories(
     extractor: BovwColourExtractor, crops: dict[str, LabelledCrops], record_property
 ) -> None:
-    assert len(crops["train"].crops) == 64 and len(crops["test"].crops) == 40
-    accuracy = nearest_centroid_accuracy(extractor, crops["train"], crops["test"])
+    train, test = crops["train"], crops["test"]
+    assert len(train.crops) == 64 and len(test.crops) == 40
+    xa, xb = extractor.transform(train.crops), extractor.transform(test.crops)
+    accuracy = nearest_centroid_accuracy(xa, train.categories, xb, test.categories)
+    ratio = distance_ratio(np.vstack([xa, xb]), train.categories + test.categories)
     record_property("nearest_centroid_accuracy", accuracy)
-    print(f"nearest-centroid accuracy on test crops: {accuracy:.3f}")
-    assert accuracy >= 0.9
+    record_property("distance_ratio", ratio)
+    print(f"nearest-centroid accuracy on test crops: {accuracy:.3f}, within/between {ratio:.3f}")
+    # Three base shapes per category, jittered views and partial occlusion: 0.825 for seed 0
+    # (the single-shape world of before reached 0.95); chance is 0.25.
+    assert accuracy >= 0.75
+    assert ratio < 0.75
 
 
 def test_features_are_count_histograms(

@@ -1,10 +1,16 @@
-"""Segmentation from depth finds every toy on the desk (checked against the simulator's mask)."""
+"""Segmentation from depth finds every toy on the desk, one candidate each, also where one hides
+part of another (checked against the simulator's mask)."""
 
 import numpy as np
 import pytest
 
 from cogarch.names import GROUPS
-from cogarch.world.perception import SegmenterConfig, TabletopSegmenter, fit_plane
+from cogarch.world.perception import (
+    SegmenterConfig,
+    TabletopSegmenter,
+    euclidean_clusters,
+    fit_plane,
+)
 from cogarch.world.scene import Scene
 
 
@@ -13,8 +19,10 @@ from cogarch.world.scene import Scene
 def test_segmentation_matches_the_simulator_mask(
     scene: Scene, segmenter: TabletopSegmenter, group: str, seed: int
 ) -> None:
-    scene.lay_out(group, np.random.default_rng(seed))
-    frame = scene.render(segmentation=True)
+    """Seed 0's data1 layout has two toys overlapping in the image; renders are jittered."""
+    rng = np.random.default_rng(seed)
+    scene.lay_out(group, rng)
+    frame = scene.render(segmentation=True, rng=rng)
     assert frame.segmentation is not None
     candidates = segmenter.segment(frame)
     assert len(candidates) == 8
@@ -77,3 +85,20 @@ def test_segmenter_config_is_validated() -> None:
         SegmenterConfig(min_height=0.5, max_height=0.1)
     with pytest.raises(ValueError, match="crop_size"):
         SegmenterConfig(crop_size=4)
+
+
+def test_clusters_split_at_depth_gaps_not_within_a_surface() -> None:
+    """Two image regions that touch: one surface if their points are close, two objects if one
+    stands 10 cm behind the other (an occlusion)."""
+    h, w = 20, 30
+    cols, rows = np.meshgrid(np.arange(w) * 0.003, np.arange(h) * 0.003)
+    points = np.stack([cols, rows, np.zeros_like(cols)], axis=-1).astype(np.float32)
+    mask = np.zeros((h, w), dtype=bool)
+    mask[5:15, 5:25] = True
+    one = euclidean_clusters(mask, points, 0.05)
+    assert set(np.unique(one)) == {0, 1}
+    points[:, 15:, 2] += 0.10  # the right half is 10 cm further away
+    two = euclidean_clusters(mask, points, 0.05)
+    assert set(np.unique(two)) == {0, 1, 2}
+    assert len(set(two[5:15, 5:15].ravel())) == 1 and len(set(two[5:15, 15:25].ravel())) == 1
+    assert (two == 0).sum() == (~mask).sum()

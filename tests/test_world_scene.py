@@ -1,11 +1,16 @@
-"""The scene renders, lays toys out reproducibly and fully visible, and the arm handles them."""
+"""The scene renders (jittered on demand), lays toys out reproducibly, resting, visible and at
+most partly hidden, and the arm handles them."""
 
+import itertools
+
+import cv2
 import numpy as np
+import pybullet as p
 import pytest
 
-from cogarch.names import CATEGORIES, GROUPS
+from cogarch.names import CATEGORIES, GROUPS, MOTIONS
 from cogarch.world.camera import CameraConfig
-from cogarch.world.objects import toy
+from cogarch.world.objects import outline, support, toy
 from cogarch.world.scene import TABLE_TOP, Scene
 
 
@@ -121,3 +126,84 @@ def test_camera_config_is_validated() -> None:
         CameraConfig(width=8)
     with pytest.raises(ValueError, match="near < far"):
         CameraConfig(near=2.0, far=1.0)
+
+
+def _silhouettes(scene: Scene) -> dict[str, np.ndarray]:
+    """Convex image hull of every toy on the desk, from its pose and outline."""
+    out = {}
+    for i in scene.on_desk():
+        position, orientation = scene.pose(i)
+        turn = np.asarray(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        uv = scene.camera.project(outline(i) @ turn.T + position).astype(np.float32)
+        out[i] = cv2.convexHull(uv).reshape(-1, 2)
+    return out
+
+
+@pytest.mark.parametrize("group", GROUPS)
+def test_toys_rest_on_the_table_tilted_a_little(scene: Scene, group: str) -> None:
+    scene.lay_out(group, np.random.default_rng(21))
+    tilts = []
+    for object_id in scene.on_desk():
+        position, orientation = scene.pose(object_id)
+        roll, pitch, _ = p.getEulerFromQuaternion(orientation)
+        tilts += [abs(roll), abs(pitch)]
+        turn = np.asarray(p.getMatrixFromQuaternion(orientation)).reshape(3, 3)
+        lowest = position[2] - support(object_id, -turn[2])  # the toy's lowest point
+        assert lowest == pytest.approx(TABLE_TOP, abs=1e-9), object_id
+    assert max(tilts) <= np.radians(5.0) + 1e-9 and np.mean(tilts) > np.radians(0.5)
+
+
+def test_neighbours_may_hide_part_of_each_other(scene: Scene, segmenter) -> None:
+    """Seed 0's data1 layout has a pair whose silhouettes overlap; the occluded toy stays most of
+    it visible and perception still tells the two apart."""
+    scene.lay_out("data1", np.random.default_rng(0))
+    hulls = _silhouettes(scene)
+    pairs = [
+        (a, b, cv2.intersectConvexConvex(hulls[a], hulls[b])[0])
+        for a, b in itertools.combinations(hulls, 2)
+    ]
+    overlapping = [(a, b, area) for a, b, area in pairs if area > 0.0]
+    assert overlapping
+    for a, b, area in overlapping:
+        assert area <= 0.25 * min(cv2.contourArea(hulls[a]), cv2.contourArea(hulls[b]))
+    candidates = segmenter.segment(scene.render())
+    assert sorted(scene.nearest_on_desk(c.centroid) for c in candidates) == sorted(hulls)
+
+
+def test_jittered_renders_are_reproducible_and_differ(scene: Scene) -> None:
+    scene.lay_out("data2", np.random.default_rng(3))
+    nominal = scene.render()
+    a = scene.render(rng=np.random.default_rng(1))
+    b = scene.render(rng=np.random.default_rng(1))
+    c = scene.render(rng=np.random.default_rng(2))
+    assert np.array_equal(a.rgb, b.rgb) and np.array_equal(a.depth, b.depth)
+    assert not np.array_equal(a.rgb, nominal.rgb) and not np.array_equal(a.rgb, c.rgb)
+    assert np.array_equal(scene.render().rgb, nominal.rgb)  # no generator, no jitter
+
+
+def test_motor_programs_leave_the_arm_where_it_was(scene: Scene) -> None:
+    scene.lay_out("test", np.random.default_rng(4))
+    before = scene.arm.configuration
+    desk = {i: scene.pose(i)[0].tolist() for i in scene.on_desk()}
+    paths = scene.motor_programs()
+    assert list(paths) == list(MOTIONS)
+    assert np.array_equal(scene.arm.configuration, before) and scene.held is None
+    assert {i: scene.pose(i)[0].tolist() for i in scene.on_desk()} == desk
+    for motion, path in paths.items():  # from home back home, the joints (not the fingers)
+        assert np.allclose(path[0][:-1], before[:-1]), motion
+        assert np.allclose(path[-1][:-1], before[:-1], atol=1e-6), motion
+    grip = {m: paths[m][-1][-1] for m in MOTIONS}  # holding after pick-up, open after clean-up
+    assert grip["pick_up"] == grip["grasp"] == grip["shake"] < grip["clean_up"]
+    again = scene.motor_programs()
+    assert all(np.array_equal(np.asarray(paths[m]), np.asarray(again[m])) for m in MOTIONS)
+
+
+def test_pick_up_turns_the_wrist_the_short_way(scene: Scene) -> None:
+    """Two fingers grip a toy turned by half a turn the same: the wrist never turns further."""
+    scene.lay_out("data1", np.random.default_rng(5))
+    for object_id in scene.on_desk():
+        with scene.arm.recording() as path:
+            scene.pick_up(object_id)
+        wrist = np.asarray(path)[:, 6]
+        assert np.abs(wrist - wrist[0]).max() < np.pi / 2 + 0.5, object_id
+        scene.clean_up()

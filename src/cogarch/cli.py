@@ -241,7 +241,10 @@ def describe(
     reward = float(reward_for(category, motion, was_holding, done))
     try:
         features = env.observe_object(object_id)
-        observation = env.sense(StepFacts(object_id, motion, reward, features, was_holding))
+        trajectory = env.repertoire[motion]  # the motion as designed, without noise
+        observation = env.sense(
+            StepFacts(object_id, motion, reward, features, was_holding, trajectory)
+        )
     finally:
         env.close()
     description = model.describe(observation)

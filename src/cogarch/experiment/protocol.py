@@ -25,7 +25,7 @@ import numpy as np
 
 from cogarch.agent import AgentConfig, IntegratedModel
 from cogarch.config import bounded, check, from_mapping, to_mapping
-from cogarch.errors import InputError, ModelFileError
+from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.experiment import evaluate
 from cogarch.experiment.instructions import evaluate_instructions
@@ -146,6 +146,22 @@ def predict_next(
     return observe_step(model, observations, utterances)[1]
 
 
+def sensed_config(config: AgentConfig, env: TabletopEnv) -> AgentConfig:
+    """``config`` with the noise-free rows of the world's labelled sensors: for the motion, the
+    joint histogram of each of the arm's motor programs (the robot knows its own repertoire),
+    with which the agent reads a motion off a predicted histogram (Eq. 1,
+    :func:`cogarch.inference.label_distribution`)."""
+    rows = {}
+    for modality, (labels, values) in env.label_rows().items():
+        if tuple(config.labels.get(modality, ())) != labels:
+            raise ConfigError(
+                f"labels.{modality}: the world's {modality} sensor stands for "
+                f"{', '.join(labels)}, in that order"
+            )
+        rows[modality] = values.tolist()
+    return config.with_changes({"label_rows": rows}) if rows else config
+
+
 def run_episode(
     env: TabletopEnv,
     model: IntegratedModel,
@@ -251,9 +267,10 @@ class Experiment:
         state = self._latest_checkpoint() if resume else None
         progress("phase", name="world")
         env = make_world(cfg.seed, cfg.agent, cfg.partner)
+        agent = sensed_config(cfg.agent, env)
         obs, _ = env.reset(seed=cfg.seed)
         if state is None:
-            model = IntegratedModel(VOCABULARY, cfg.agent, random_state=cfg.seed)
+            model = IntegratedModel(VOCABULARY, agent, random_state=cfg.seed)
             logs: list[EpisodeLog] = []
             learn_s: list[float] = []
         else:
@@ -271,7 +288,7 @@ class Experiment:
         progress("phase", name="test episode")
         obs, _ = env.reset(options={"group": "test"})
         test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
-        results, offline = self._evaluate(model, logs, test_log, progress)
+        results, offline = self._evaluate(model, agent, logs, test_log, progress)
         if cfg.instruction_layouts:  # after _evaluate, which names the object categories
             progress("phase", name="instructions")
             layouts = range(cfg.instruction_layouts)
@@ -292,11 +309,13 @@ class Experiment:
     def _evaluate(
         self,
         model: IntegratedModel,
+        agent: AgentConfig,
         logs: list[EpisodeLog],
         test_log: EpisodeLog,
         progress: Progress,
     ) -> tuple[dict[str, Any], dict[str, IntegratedModel]]:
-        """Every evaluation of the paper; also returns the offline models 1 and 2."""
+        """Every evaluation of the paper; also returns the offline models 1 and 2 (``agent``:
+        the robot's configuration, with and without the BHMM)."""
         cfg = self.config
         train_truth = {c: [label for log in logs for label in log.truth[c]] for c in logs[0].truth}
         test_truth = test_log.truth
@@ -310,8 +329,8 @@ class Experiment:
         offline = {}
         for key, language in (("model1", True), ("model2", False)):
             progress("phase", name=f"offline {key}")
-            agent = cfg.agent.with_changes({"language": {"enabled": language}})
-            m = IntegratedModel(VOCABULARY, agent, random_state=cfg.seed + 1)
+            offline_agent = agent.with_changes({"language": {"enabled": language}})
+            m = IntegratedModel(VOCABULARY, offline_agent, random_state=cfg.seed + 1)
             m.fit([log.episode for log in logs])
             posts = m.learnt_posteriors()
             evaluate.name_unlabelled(m, evaluate.concept_names(m, posts, train_truth))

@@ -21,7 +21,7 @@ from cogarch.agent_config import ActionConfig
 from cogarch.concepts import MultilayerMLDA
 from cogarch.errors import InputError
 
-__all__ = ["choose_object", "label_distribution", "motion_distribution"]
+__all__ = ["choose_object", "label_distribution", "mixture_shares", "motion_distribution"]
 
 
 def label_distribution(
@@ -31,24 +31,25 @@ def label_distribution(
     posterior: np.ndarray,
     rows: ArrayLike | None = None,
 ) -> np.ndarray:
-    """``P(l | ·) = Σ_k P(z^C = k | ·) P(l | z^C = k)``: from a posterior over the categories
-    of ``concept`` to a distribution over the values ``l`` of its labelled ``modality``.
+    """``P(l | ·) = Σ_k P(z^C = k | ·) π_kl``: from a posterior over the categories of
+    ``concept`` to a distribution over the values ``l`` of its labelled ``modality``.
 
-    ``rows`` (L, dim) holds the noise-free row ``n_l`` of each value ``l`` (for the motion: the
-    histogram each of the robot's motor programs gives when executed without noise). Which
-    value a category stands for is the posterior over the values given that the category
-    generated the observation, with a uniform prior on the values:
+    ``π_kl`` is the share of value ``l`` in category ``k``, Eq. 1's ``P(w^M = l | z^M = k)``
+    when the modality is a one-hot of the values. When it is not (a motion sensed as a
+    histogram of joint angles), ``rows`` (L, dim) holds the noise-free row ``n_l`` of each
+    value (the histogram each of the robot's motor programs gives), and a category is read as a
+    mixture of them: the category emits a bin by choosing a value ``l`` with probability
+    ``π_kl`` and a bin from ``q_l = n_l / Σ_b n_lb``, and ``π_k`` is the mixture that explains
+    the category's distribution over the bins ``φ_k = P(w^C | z^C = k)`` best,
 
-        P(l | z^C = k) ∝ P(n_l | φ_k) ∝ Π_b φ_kb^{n_lb},
+        π_k = argmax_π  Σ_b φ_kb log Σ_l π_l q_lb     (= argmin KL(φ_k ‖ Σ_l π_l q_l)),
 
-    the multinomial likelihood of value ``l``'s own row under the category's distribution over
-    the modality's bins, ``φ_k = P(w^C | z^C = k)``. The outer sum keeps Eq. 1's mixture over
-    ``z^C``: exploration comes from ``P(z^C | z̄)``, as in the paper.
-
-    ``rows=None`` means the modality is a one-hot of its values (the paper's ``w^M``, ``w^R``):
-    then ``n_l = e_l``, ``P(l | k) = φ_kl`` and the result is ``Σ_k P(k | ·) φ_kl``, Eq. 1 as
-    the paper writes it. The rows' total counts set how sharply a category is read as one value
-    (a one-hot is one count); rows of equal totals give no value an advantage for its length.
+    found by EM for mixture proportions with the components fixed (bins that no value's row
+    covers are left out). A category made of one motor program's executions gets that program;
+    one that mixes several gets their shares, so Eq. 1's sampling still explores as it does
+    over a one-hot. ``rows=None`` means the modality is a one-hot of its values (the paper's
+    ``w^M``, ``w^R``): then the components are disjoint, EM stops at ``π_k = φ_k`` after one
+    step, and the result is ``Σ_k P(k | ·) φ_kl``, Eq. 1 as the paper writes it.
 
     ``posterior`` is ``(K,)`` or ``(n, K)``; the result ``(L,)`` or ``(n, L)``.
     """
@@ -60,11 +61,35 @@ def label_distribution(
             f"the {modality} modality has {phi.shape[1]} values per row, but its nominal rows "
             f"have shape {nominal.shape}"
         )
-    log_likelihood = np.log(phi) @ nominal.T  # (K, L): log P(n_l | φ_k) up to a constant
-    given_category = np.exp(log_likelihood - log_likelihood.max(axis=1, keepdims=True))
-    given_category /= given_category.sum(axis=1, keepdims=True)
-    p = np.asarray(posterior, dtype=np.float64) @ given_category
+    p = np.asarray(posterior, dtype=np.float64) @ mixture_shares(phi, nominal)
     return p / p.sum(axis=-1, keepdims=True)
+
+
+def mixture_shares(
+    phi: np.ndarray, rows: np.ndarray, max_iter: int = 1000, tol: float = 1e-7
+) -> np.ndarray:
+    """``π`` (K, L): for every distribution ``φ_k`` (row of ``phi``, (K, dim)), the
+    maximum-likelihood proportions of the fixed components ``q_l = rows_l / Σ rows_l`` in it,
+    by EM until no share moves by more than ``tol``.
+
+    ``φ_k`` is restricted to the bins some component covers (and renormalised if that drops
+    any). The update ``π_l ← π_l Σ_b φ_b q_lb / Σ_l' π_l' q_l'b`` does not depend on the scale
+    of ``π``, so it starts from ones: for disjoint one-hot components the first step gives
+    ``π = φ`` exactly and the second confirms it.
+    """
+    q = rows / rows.sum(axis=1, keepdims=True)  # (L, dim)
+    covered = q.sum(axis=0) > 0.0
+    q, target = q[:, covered], phi[:, covered]
+    if not covered.all():
+        target = target / target.sum(axis=1, keepdims=True)
+    shares = np.ones((len(phi), len(q)))
+    for _ in range(max_iter):
+        updated = shares * ((target / (shares @ q)) @ q.T)  # E and M steps in one
+        done = np.abs(updated - shares).max() <= tol
+        shares = updated
+        if done:
+            break
+    return shares
 
 
 def motion_distribution(

@@ -6,17 +6,24 @@ set directly (``resetJointState``) along a few linearly interpolated configurati
 waypoints. No physics is simulated, so a whole motion costs milliseconds. A held object follows
 the gripper: after every joint update its pose is the tool pose composed with the grasp offset
 recorded when it was attached.
+
+What the robot senses of its own motion is the executed trajectory (:func:`execute`): the
+commanded path (:meth:`Arm.recording`) timed at the arm's speeds and recorded by the joint
+encoders at a fixed rate, with the execution noise of a real arm (:class:`Execution`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 import numpy as np
 import pybullet as p
 
-__all__ = ["REST", "Arm", "Pose"]
+from cogarch.errors import InputError
+
+__all__ = ["CONFIGURATION_RANGE", "REST", "Arm", "Execution", "Pose", "execute"]
 
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]
@@ -32,6 +39,92 @@ _LOWER = (-2.96, -2.09, -2.96, -2.09, -2.96, -2.09, -3.05)
 _UPPER = (2.96, 2.09, 2.96, 2.09, 2.96, 2.09, 3.05)
 #: Rest configuration (elbow up, wrist over the desk in front): the IK null-space target.
 REST = (0.0, 0.6, 0.0, -1.4, 0.0, 1.1, 0.0)
+#: Lowest and highest value of every entry of :attr:`Arm.configuration` (radians): the seven
+#: joints' limits and the gripper's opening, closed to open.
+CONFIGURATION_RANGE: tuple[tuple[float, ...], tuple[float, ...]] = (
+    (*_LOWER, _FINGER_SQUEEZE),
+    (*_UPPER, _FINGER_OPEN),
+)
+
+
+@dataclass(frozen=True)
+class Execution:
+    """How the arm executes a commanded path and how its joint encoders record it (rad, s).
+
+    A segment between consecutive commanded configurations lasts as long as its slowest entry
+    needs at the nominal speeds (``joint_speed`` for the arm joints, ``gripper_speed`` for the
+    fingers); the configuration is recorded ``rate`` times a second while the arm moves. A step
+    in which the arm does not move (a pick-up while holding does nothing) records nothing.
+
+    Execution noise, drawn anew for every execution: each segment's duration is scaled by
+    ``exp(N(0, speed_jitter²))``, and every entry deviates from the commanded path by a smooth
+    tracking error, a stationary Gauss-Markov process (AR(1) at the recording rate) with
+    correlation time ``correlation`` and standard deviation ``noise`` for the arm joints
+    (scaled by ``gripper_speed / joint_speed`` for the fingers). ``noise = speed_jitter = 0``
+    records the nominal trajectory.
+    """
+
+    rate: float = 20.0
+    joint_speed: float = 1.0
+    gripper_speed: float = 0.1
+    noise: float = 0.02
+    speed_jitter: float = 0.15
+    correlation: float = 0.5
+
+    def __post_init__(self) -> None:
+        positive = ("rate", "joint_speed", "gripper_speed", "correlation")
+        for name in positive:
+            if not getattr(self, name) > 0.0:
+                raise InputError(f"Execution.{name} must be positive, got {getattr(self, name)}")
+        for name in ("noise", "speed_jitter"):
+            if not getattr(self, name) >= 0.0:
+                raise InputError(f"Execution.{name} must be >= 0, got {getattr(self, name)}")
+
+    @property
+    def speeds(self) -> np.ndarray:
+        """The nominal speed of every entry of :attr:`Arm.configuration` (8,)."""
+        return np.array([self.joint_speed] * _N_ARM + [self.gripper_speed])
+
+
+def execute(
+    path: Sequence[np.ndarray] | np.ndarray,
+    execution: Execution,
+    rng: np.random.Generator | None = None,
+) -> np.ndarray:
+    """The recorded trajectory (n, 8) of the commanded ``path`` (m, 8) of configurations:
+    samples ``1 / execution.rate`` s apart, the first at the start and the last at the end;
+    ``(0, 8)`` if the path does not move.
+
+    ``rng`` draws the execution noise (:class:`Execution`); ``None`` records the nominal
+    trajectory, the same on every call.
+    """
+    q = np.asarray(path, dtype=np.float64)
+    if q.ndim != 2 or q.shape[1] != _N_ARM + 1 or len(q) < 1:
+        raise InputError(f"a path is (m, {_N_ARM + 1}) configurations, got shape {q.shape}")
+    speeds = execution.speeds
+    durations = np.max(np.abs(np.diff(q, axis=0)) / speeds, axis=1)
+    if not np.any(durations > 0.0):
+        return np.zeros((0, q.shape[1]))
+    noisy = rng is not None
+    if noisy and execution.speed_jitter > 0.0:
+        durations = durations * np.exp(rng.normal(0.0, execution.speed_jitter, len(durations)))
+    moving = durations > 0.0  # repeated configurations take no time
+    q, durations = q[np.append(True, moving)], durations[moving]
+    knots = np.concatenate([[0.0], np.cumsum(durations)])
+    dt = 1.0 / execution.rate
+    t = np.append(np.arange(0.0, knots[-1], dt), knots[-1])
+    samples = np.column_stack([np.interp(t, knots, q[:, j]) for j in range(q.shape[1])])
+    if noisy and execution.noise > 0.0:
+        rho = float(np.exp(-dt / execution.correlation))
+        scale = execution.noise * speeds / execution.joint_speed
+        shocks = rng.normal(0.0, 1.0, samples.shape)
+        error = np.empty_like(samples)
+        error[0] = shocks[0]
+        for i in range(1, len(samples)):
+            error[i] = rho * error[i - 1] + np.sqrt(1.0 - rho**2) * shocks[i]
+        low, high = (np.asarray(r) for r in CONFIGURATION_RANGE)
+        samples = np.clip(samples + error * scale, low, high)
+    return samples
 
 
 @dataclass(frozen=True)
@@ -64,6 +157,8 @@ class Arm:
             if p.getJointInfo(self.body, j, physicsClientId=client)[2] != p.JOINT_FIXED
         ]
         self._held: tuple[int, Vec3, Quat] | None = None  # body, its pose relative to the tool
+        self._gripper = _FINGER_OPEN
+        self._path: list[np.ndarray] | None = None  # configurations set while recording
         self.set_joints(np.asarray(REST))
         self.set_gripper(_FINGER_OPEN)
 
@@ -75,11 +170,17 @@ class Arm:
         states = p.getJointStates(self.body, range(_N_ARM), physicsClientId=self.client)
         return np.array([s[0] for s in states])
 
+    @property
+    def configuration(self) -> np.ndarray:
+        """The arm's joint angles and the gripper's opening angle (8,)."""
+        return np.append(self.joints, self._gripper)
+
     def set_joints(self, q: np.ndarray) -> None:
         """Set the arm joints and carry the held bodies along."""
         for j in range(_N_ARM):
             p.resetJointState(self.body, j, float(q[j]), physicsClientId=self.client)
         self._carry()
+        self._record()
 
     def set_gripper(self, angle: float) -> None:
         """Open (``0.3``) or close (``0``) the fingers kinematically."""
@@ -88,6 +189,24 @@ class Arm:
         p.resetJointState(self.body, _RIGHT_FINGER, angle, physicsClientId=c)
         p.resetJointState(self.body, _LEFT_TIP, 0.0, physicsClientId=c)
         p.resetJointState(self.body, _RIGHT_TIP, 0.0, physicsClientId=c)
+        self._gripper = float(angle)
+        self._record()
+
+    @contextmanager
+    def recording(self) -> Iterator[list[np.ndarray]]:
+        """Collect the commanded path: the configuration (:attr:`configuration`) at the start
+        and after every joint or gripper command inside the block, in order."""
+        if self._path is not None:
+            raise RuntimeError("the arm is already recording")
+        self._path = [self.configuration]
+        try:
+            yield self._path
+        finally:
+            self._path = None
+
+    def _record(self) -> None:
+        if self._path is not None:
+            self._path.append(self.configuration)
 
     def tool_pose(self) -> tuple[np.ndarray, Quat]:
         """World position of the tool point (between the finger tips) and flange orientation."""
@@ -109,6 +228,10 @@ class Arm:
         pos, rot = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
         rel_pos, rel_orn = p.multiplyTransforms(inv_pos, inv_orn, pos, rot)
         self._held = (body, rel_pos, rel_orn)
+        self.grip()
+
+    def grip(self) -> None:
+        """Close the fingers to the holding width (on a toy, or on nothing)."""
         self.set_gripper(_FINGER_HOLD)
 
     def release(self) -> None:

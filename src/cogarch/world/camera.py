@@ -5,6 +5,11 @@ and deterministically. :meth:`Camera.render` returns a :class:`Frame` with the c
 metric depth along the optical axis and, for tests only, the simulator's segmentation mask;
 :meth:`Camera.back_project` turns a depth image into world-frame points (the "point cloud of the
 RGB-D sensor installed on the head", paper §4.1).
+
+Given a random generator, a render is jittered as a real head camera's are: the head's pose
+wobbles by a centimetre or so (the robot still back-projects with its nominal pose, as a robot
+does with its calibration), and the light's direction and brightness change from render to
+render.
 """
 
 from __future__ import annotations
@@ -23,7 +28,11 @@ __all__ = ["Camera", "CameraConfig", "Frame"]
 class CameraConfig:
     """Camera placement and optics (metres, degrees).
 
-    The default looks over the robot's base at the desk, like Baxter's head camera.
+    The default looks over the robot's base at the desk, like Baxter's head camera. The light
+    comes from ``light_azimuth`` / ``light_elevation``; a jittered render (:meth:`Camera.render`
+    with a generator) moves the eye and the target by ``pose_jitter`` (standard deviation per
+    axis), the light's azimuth by ``light_jitter`` and its elevation by half of it, and scales
+    the ambient and diffuse light by ``exp(N(0, brightness_jitter²))``.
     """
 
     width: int = 320
@@ -33,6 +42,11 @@ class CameraConfig:
     target: tuple[float, float, float] = (0.0, -0.05, 0.625)
     near: float = 0.1
     far: float = 3.0
+    light_azimuth: float = -60.0
+    light_elevation: float = 60.0
+    pose_jitter: float = 0.008
+    light_jitter: float = 30.0
+    brightness_jitter: float = 0.1
 
     def __post_init__(self) -> None:
         if self.width < 32 or self.height < 32:
@@ -41,6 +55,8 @@ class CameraConfig:
             raise InputError(f"camera fov must be in (0, 170) degrees, got {self.fov}")
         if not 0.0 < self.near < self.far:
             raise InputError(f"need 0 < near < far, got near={self.near}, far={self.far}")
+        if min(self.pose_jitter, self.light_jitter, self.brightness_jitter) < 0.0:
+            raise InputError("pose_jitter, light_jitter and brightness_jitter must be >= 0")
 
 
 @dataclass(frozen=True)
@@ -81,18 +97,36 @@ class Camera:
         self._rays = (rays / (rays @ axis)[..., None]).astype(np.float32)
         self._eye = eye.astype(np.float32)
 
-    def render(self, segmentation: bool = False) -> Frame:
-        """Render the scene; ``segmentation=True`` also returns the simulator's mask (tests)."""
+    def render(self, segmentation: bool = False, rng: np.random.Generator | None = None) -> Frame:
+        """Render the scene; ``segmentation=True`` also returns the simulator's mask (tests).
+
+        With ``rng``, the head's pose and the light are jittered (:class:`CameraConfig`); without
+        it, the render is the nominal one.
+        """
         c = self.config
         flags = 0 if segmentation else p.ER_NO_SEGMENTATION_MASK
+        view, azimuth, elevation, brightness = self._view, c.light_azimuth, c.light_elevation, 1.0
+        if rng is not None:
+            eye = np.asarray(c.eye) + rng.normal(0.0, c.pose_jitter, 3)
+            target = np.asarray(c.target) + rng.normal(0.0, c.pose_jitter, 3)
+            view = p.computeViewMatrix(eye.tolist(), target.tolist(), (0.0, 0.0, 1.0))
+            azimuth += float(rng.normal(0.0, c.light_jitter))
+            elevation = float(np.clip(elevation + rng.normal(0.0, c.light_jitter / 2), 20, 90))
+            brightness = float(np.exp(rng.normal(0.0, c.brightness_jitter)))
+        a, e = np.radians(azimuth), np.radians(elevation)
+        light = (np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e))
         _, _, rgba, zbuf, seg = p.getCameraImage(
             c.width,
             c.height,
-            self._view,
+            view,
             self._proj,
             renderer=p.ER_TINY_RENDERER,
             flags=flags,
             shadow=0,
+            lightDirection=light,
+            lightAmbientCoeff=0.6 * brightness,
+            lightDiffuseCoeff=0.35 * brightness,
+            lightSpecularCoeff=0.05,
             physicsClientId=self.client,
         )
         rgb = np.asarray(rgba, dtype=np.uint8).reshape(c.height, c.width, 4)[:, :, :3].copy()

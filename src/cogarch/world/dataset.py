@@ -1,8 +1,9 @@
 """Labelled crops rendered from the scene: training data for the feature codebook and for tests.
 
 Each group is laid out ``n_layouts`` times at random; every layout is rendered by the head camera
-and segmented from depth, and each candidate is labelled with the toy nearest to its centroid
-(ground truth kept for fitting and evaluation only).
+(its pose and the light jittered from the same generator) and segmented from depth, and each
+candidate is labelled with the toy nearest to its centroid (ground truth kept for fitting and
+evaluation only).
 """
 
 from __future__ import annotations
@@ -51,7 +52,7 @@ def render_crops(
     for group in groups:
         for _ in range(n_layouts):
             scene.lay_out(group, rng)
-            for cand in segmenter.segment(scene.render()):
+            for cand in segmenter.segment(scene.render(rng=rng)):
                 crops.append(cand.crop)
                 ids.append(scene.nearest_on_desk(cand.centroid))
     return LabelledCrops(tuple(crops), tuple(ids))

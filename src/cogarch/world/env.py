@@ -45,6 +45,7 @@ from gymnasium import spaces
 
 from cogarch.errors import InputError
 from cogarch.names import GROUPS, MOTIONS, reward_sign
+from cogarch.world.arm import Execution, execute
 from cogarch.world.camera import CameraConfig, Frame
 from cogarch.world.dataset import render_crops
 from cogarch.world.features import BovwColourExtractor, FeatureExtractor
@@ -54,7 +55,7 @@ from cogarch.world.partner import Feedback, Partner
 from cogarch.world.partner_config import PartnerConfig
 from cogarch.world.perception import Candidate, SegmenterConfig, TabletopSegmenter
 from cogarch.world.scene import Scene
-from cogarch.world.sensors import DEFAULT_SENSORS, StepFacts, make_sensor
+from cogarch.world.sensors import DEFAULT_SENSORS, LabelledSensor, StepFacts, make_sensor
 
 __all__ = ["TabletopEnv", "fit_default_extractor"]
 
@@ -94,6 +95,8 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         render_mode: ``None`` or ``"rgb_array"`` (the head camera's last image).
         sensors: the modalities the robot records each step (:mod:`cogarch.world.sensors`);
             their rows are ``info["observations"]``.
+        execution: how the arm executes its motions and records them, with the execution
+            noise drawn from ``np_random`` (:class:`~cogarch.world.arm.Execution`).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
@@ -108,6 +111,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         partner: PartnerConfig | None = None,
         render_mode: str | None = None,
         sensors: tuple[str, ...] = DEFAULT_SENSORS,
+        execution: Execution | None = None,
     ) -> None:
         if max_candidates < 8:
             raise InputError(
@@ -143,6 +147,11 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self._features = np.zeros((0, d), dtype=np.int64)
         self._held_features = np.zeros(d, dtype=np.int64)
         self._motions_done: list[str] = []
+        self.execution = Execution() if execution is None else execution
+        #: The nominal recorded trajectory of each motion (the robot's motor repertoire).
+        self.repertoire = {
+            m: execute(path, self.execution) for m, path in self.scene.motor_programs().items()
+        }
         self.sensors = {name: make_sensor(name, self) for name in sensors}
 
     # -- Gymnasium API -----------------------------------------------------------------------
@@ -182,7 +191,8 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             motion = "pick_up"
             object_id = self.scene.nearest_on_desk(self._candidates[index].centroid)
             feedback = self._react(object_id, motion, was_holding)
-            self.scene.pick_up(object_id)
+            with self.scene.arm.recording() as path:
+                self.scene.pick_up(object_id)
             self._held_features = self._features[index].copy()
             seen = self._held_features.copy()
             self._motions_done = []
@@ -191,16 +201,20 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             object_id = self.scene.held
             assert object_id is not None
             feedback = self._react(object_id, motion, was_holding)
+            with self.scene.arm.recording() as path:  # pick-up while holding: no motion
+                if motion in ("grasp", "shake"):
+                    getattr(self.scene, motion)()
+                elif motion == "clean_up":
+                    self.scene.clean_up()
             if motion in ("grasp", "shake"):
-                getattr(self.scene, motion)()
                 self._motions_done.append(motion)
             elif motion == "clean_up":
-                self.scene.clean_up()
                 self._held_features = np.zeros(self.feature_dim, dtype=np.int64)
                 self._motions_done = []
                 if not self.scene.on_desk():
                     self._lay_out(_NEXT_GROUP[self._group])
                     laid_out = True
+        trajectory = execute(path, self.execution, self.np_random)
         if not laid_out:
             self._observe()
         info = {
@@ -219,7 +233,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
                 "reward": reward_sign(feedback.reward),
             },
             "observations": self.sense(
-                StepFacts(object_id, motion, float(feedback.reward), seen, was_holding)
+                StepFacts(object_id, motion, float(feedback.reward), seen, was_holding, trajectory)
             ),
         }
         return self._observation(), float(feedback.reward), False, False, info
@@ -255,6 +269,17 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
     def sense(self, facts: StepFacts) -> dict[str, np.ndarray]:
         """Every sensor's row for a step (``info["observations"]``)."""
         return {name: sensor.read(facts) for name, sensor in self.sensors.items()}
+
+    def label_rows(self) -> dict[str, tuple[tuple[str, ...], np.ndarray]]:
+        """For every sensor whose rows stand for named values without being one-hots of them
+        (the motion's joint histogram), the names and the noise-free row of each value
+        (:class:`~cogarch.world.sensors.LabelledSensor`): what the agent needs to read a
+        motion off a predicted histogram (``AgentConfig.label_rows``)."""
+        return {
+            name: (sensor.labels, sensor.label_rows)
+            for name, sensor in self.sensors.items()
+            if isinstance(sensor, LabelledSensor)
+        }
 
     def observe_object(self, object_id: str, yaw: float = 0.0) -> np.ndarray:
         """Features (feature_dim,) int64 of ``object_id`` rendered alone on the desk.
@@ -299,7 +324,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
 
     def _observe(self) -> None:
         """Look at the desk: render, segment, compute every candidate's features."""
-        self._frame = self.scene.render()
+        self._frame = self.scene.render(rng=self.np_random)
         self._candidates = self.segmenter.segment(self._frame)
         if len(self._candidates) > self.max_candidates:
             raise RuntimeError(

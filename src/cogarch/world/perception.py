@@ -3,10 +3,12 @@
 The classic tabletop pipeline: back-project the depth image to a point cloud, fit the table plane
 (RANSAC on a pixel subsample, then least squares on the inliers), keep the points that lie above
 the plane and over the table (inside the convex hull of the plane inliers, a "polygonal prism"),
-and take the connected image regions of those points as object candidates. Tiny regions are
-dropped, and so are regions cut by the image border (partial views). Each candidate yields a
-square crop of the colour image, of the height map and of the region mask, resized to a fixed
-size. Nothing here looks at the simulator's segmentation mask.
+and cluster them into object candidates: neighbouring pixels belong to one object when their
+points are closer than a tolerance (PCL's Euclidean cluster extraction on the organised cloud),
+so a toy that hides part of a neighbour stays apart from it. Tiny clusters are dropped, and so
+are clusters cut by the image border (partial views). Each candidate yields a square crop of the
+colour image, of the height map and of the region mask, resized to a fixed size. Nothing here
+looks at the simulator's segmentation mask.
 """
 
 from __future__ import annotations
@@ -15,11 +17,20 @@ from dataclasses import dataclass
 
 import cv2
 import numpy as np
+from scipy import ndimage, sparse
+from scipy.sparse import csgraph
 
 from cogarch.errors import InputError
 from cogarch.world.camera import Camera, Frame
 
-__all__ = ["Candidate", "Crop", "SegmenterConfig", "TabletopSegmenter", "fit_plane"]
+__all__ = [
+    "Candidate",
+    "Crop",
+    "SegmenterConfig",
+    "TabletopSegmenter",
+    "euclidean_clusters",
+    "fit_plane",
+]
 
 _BACKGROUND = 128  # grey written over the pixels of a crop that are not the object
 
@@ -53,8 +64,10 @@ class SegmenterConfig:
 
     ``min_height`` / ``max_height`` bound the height above the plane of object points,
     ``plane_tolerance`` is the RANSAC inlier distance, ``ransac_iterations`` and ``subsample``
-    (pixel stride) set the plane fit's effort, ``min_area`` drops smaller regions, ``crop_size``
-    is the side of the resized crops and ``crop_margin`` the relative margin around the region.
+    (pixel stride) set the plane fit's effort, ``cluster_tolerance`` is the largest distance
+    between the points of neighbouring pixels of one object, ``min_area`` drops smaller regions,
+    ``crop_size`` is the side of the resized crops and ``crop_margin`` the relative margin
+    around the region.
     """
 
     min_height: float = 0.004
@@ -62,6 +75,7 @@ class SegmenterConfig:
     plane_tolerance: float = 0.003
     ransac_iterations: int = 40
     subsample: int = 4
+    cluster_tolerance: float = 0.05
     min_area: int = 40
     crop_size: int = 64
     crop_margin: float = 0.15
@@ -71,8 +85,11 @@ class SegmenterConfig:
             raise InputError(
                 f"need 0 < min_height < max_height, got {self.min_height}, {self.max_height}"
             )
-        if self.plane_tolerance <= 0.0:
-            raise InputError(f"plane_tolerance must be positive, got {self.plane_tolerance}")
+        if self.plane_tolerance <= 0.0 or self.cluster_tolerance <= 0.0:
+            raise InputError(
+                "plane_tolerance and cluster_tolerance must be positive, got "
+                f"{self.plane_tolerance}, {self.cluster_tolerance}"
+            )
         if self.ransac_iterations < 1 or self.subsample < 1 or self.min_area < 1:
             raise InputError("ransac_iterations, subsample and min_area must be at least 1")
         if self.crop_size < 16:
@@ -133,18 +150,24 @@ class TabletopSegmenter:
         table = sample[np.abs(_times(sample, normal) + offset) < cfg.plane_tolerance]
         above[above] = _over_hull(points[above], table, normal)
         mask = cv2.morphologyEx(above.astype(np.uint8), cv2.MORPH_OPEN, np.ones((3, 3), np.uint8))
-        _, labels, stats, centroids = cv2.connectedComponentsWithStats(mask, connectivity=8)
+        labels = euclidean_clusters(mask.astype(bool), points, cfg.cluster_tolerance)
         h, w = mask.shape
+        windows = ndimage.find_objects(labels)
+        area = np.bincount(labels.ravel(), minlength=len(windows) + 1)[1:]
+        cols = np.broadcast_to(np.arange(w), (h, w)).ravel()
+        column = np.bincount(labels.ravel(), weights=cols, minlength=len(windows) + 1)[1:]
         out = []
-        for k in np.argsort(centroids[1:, 0]) + 1:
-            x, y, bw, bh, area = (int(v) for v in stats[k])
-            if area < cfg.min_area or x == 0 or y == 0 or x + bw == w or y + bh == h:
+        for k in np.argsort(column / np.maximum(area, 1)) + 1:
+            window = windows[k - 1]
+            if window is None:
                 continue
-            window = (slice(y, y + bh), slice(x, x + bw))
+            (y, y1), (x, x1) = ((sl.start, sl.stop) for sl in window)
+            if area[k - 1] < cfg.min_area or x == 0 or y == 0 or x1 == w or y1 == h:
+                continue
             local = labels[window] == k
             region = np.zeros((h, w), dtype=bool)
             region[window] = local
-            bbox = (y, x, y + bh, x + bw)
+            bbox = (y, x, y1, x1)
             crop = self._crop(frame.rgb, height, region, bbox)
             out.append(Candidate(region, bbox, points[window][local].mean(axis=0), crop))
         return out
@@ -170,6 +193,33 @@ class TabletopSegmenter:
             cv2.resize(relief.astype(np.float32), size, interpolation=cv2.INTER_AREA),
             cv2.resize(m.astype(np.uint8), size, interpolation=cv2.INTER_NEAREST).astype(bool),
         )
+
+
+def euclidean_clusters(mask: np.ndarray, points: np.ndarray, tolerance: float) -> np.ndarray:
+    """Labels (H, W) int32 of the clusters of the ``mask``'s pixels, 0 off the mask.
+
+    Two 8-neighbouring pixels of the mask are joined when their ``points`` (H, W, 3) are less
+    than ``tolerance`` apart; a cluster is a connected set of joined pixels (Euclidean cluster
+    extraction on an organised point cloud, as in PCL's tabletop pipeline).
+    """
+    h, w = mask.shape
+    ids = np.full((h, w), -1, dtype=np.int64)
+    ids[mask] = np.arange(int(mask.sum()))
+    first, second = [], []
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        a = (slice(0, h - dy), slice(max(0, -dx), w - max(0, dx)))
+        b = (slice(dy, h), slice(max(0, dx), w - max(0, -dx)))
+        gap = points[a] - points[b]
+        joined = mask[a] & mask[b] & (np.einsum("ijk,ijk->ij", gap, gap) < tolerance**2)
+        first.append(ids[a][joined])
+        second.append(ids[b][joined])
+    n = int(mask.sum())
+    edges = np.concatenate(first), np.concatenate(second)
+    graph = sparse.coo_matrix((np.ones(len(edges[0]), dtype=np.int8), edges), shape=(n, n))
+    _, cluster = csgraph.connected_components(graph, directed=False)
+    labels = np.zeros((h, w), dtype=np.int32)
+    labels[mask] = cluster + 1
+    return labels
 
 
 def _window(img: np.ndarray, top: int, left: int, side: int) -> np.ndarray:

@@ -1,0 +1,154 @@
+"""Reading a motion off a predicted motion modality (Eq. 1): one-hot rows as in the paper, and
+histogram rows through the robot's motor repertoire (``AgentConfig.label_rows``)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cogarch.agent import IntegratedModel
+from cogarch.agent_config import AgentConfig
+from cogarch.errors import ConfigError, InputError
+from cogarch.experience import Episode
+from cogarch.inference import label_distribution, motion_distribution
+from cogarch.inference.act import mixture_shares
+from cogarch.matching import hungarian_accuracy
+from cogarch.names import MOTIONS, REWARD_SIGNS
+
+N_BINS = 24
+
+
+def repertoire() -> np.ndarray:
+    """Nominal rows of four motor programs: a shared part (home, the way out and back) and a
+    part of their own, 40 counts each."""
+    rows = np.zeros((len(MOTIONS), N_BINS))
+    rows[:, :4] = 5.0  # shared by every motion
+    for m in range(len(MOTIONS)):
+        rows[m, 4 + 5 * m : 9 + 5 * m] = 4.0
+    return rows
+
+
+def episode(seed: int, n: int = 60, histogram: bool = True) -> tuple[Episode, np.ndarray]:
+    """Steps with a random motion each; the motion row is a noisy execution of its program (or
+    the paper's one-hot); vision and reward carry no information."""
+    rng = np.random.default_rng(seed)
+    motions = rng.integers(len(MOTIONS), size=n)
+    rows = repertoire()
+    noisy = rows[motions] + rng.uniform(0.0, 1.0, (n, N_BINS))  # execution noise
+    draws = np.stack([rng.multinomial(40, noisy[i] / noisy[i].sum()) for i in range(n)])
+    motion = np.asarray(
+        [draws[i] if histogram else np.eye(len(MOTIONS))[motions[i]] for i in range(n)],
+        dtype=np.float64,
+    )
+    observations = {
+        "vision": rng.multinomial(20, np.full(8, 1 / 8), size=n).astype(np.float64),
+        "motion": motion,
+        "reward": np.eye(len(REWARD_SIGNS))[np.ones(n, dtype=int)],
+    }
+    return Episode(observations, [()] * n, np.zeros(n)), motions
+
+
+def model(histogram: bool, seed: int = 0) -> tuple[IntegratedModel, np.ndarray]:
+    """A small model without words that learnt one episode; ``histogram``: the motion modality
+    is a histogram and the configuration holds the repertoire."""
+    concept = {"n_categories": 4, "word_modality": None}
+    config = AgentConfig.from_dict(
+        {
+            "concepts": {
+                "object": {**concept, "modalities": {"vision": 100.0}},
+                "motion": {**concept, "modalities": {"motion": 100.0}},
+                "reward": {**concept, "n_categories": 3, "modalities": {"reward": 100.0}},
+            },
+            "top": {"n_categories": 6},
+            "language": {"enabled": False},
+            "sampler": {"n_iter": 30, "n_rounds": 2, "n_init": 2},
+            "label_rows": {"motion": repertoire().tolist()} if histogram else {},
+        }
+    )
+    m = IntegratedModel(["dummy"], config, random_state=seed)
+    data, motions = episode(seed + 1, histogram=histogram)
+    m.learn_episode(data)
+    return m, motions
+
+
+@pytest.fixture(scope="module")
+def histogram_model() -> tuple[IntegratedModel, np.ndarray]:
+    return model(histogram=True)
+
+
+def test_mixture_shares_recover_the_proportions() -> None:
+    rng = np.random.default_rng(0)
+    components = rng.uniform(0.0, 1.0, (3, 10)) * (rng.uniform(size=(3, 10)) < 0.6)
+    q = components / components.sum(axis=1, keepdims=True)
+    shares = np.array([[0.7, 0.2, 0.1], [0.0, 0.5, 0.5], [1.0, 0.0, 0.0]])
+    found = mixture_shares(shares @ q, components)
+    np.testing.assert_allclose(found, shares, atol=2e-3)  # EM creeps to the boundary
+    np.testing.assert_allclose(found.sum(axis=1), 1.0)
+
+
+def test_one_hot_components_give_the_distribution_itself_exactly() -> None:
+    """With the paper's one-hot motion, π_k = φ_k bit for bit: Eq. 1 as before."""
+    rng = np.random.default_rng(1)
+    phi = rng.dirichlet(np.ones(4), size=5)
+    assert np.array_equal(mixture_shares(phi, np.eye(4)), phi)
+    phi3 = rng.dirichlet(np.ones(3), size=2)  # three values: 1/3 is not exact, ones are
+    assert np.array_equal(mixture_shares(phi3, np.eye(3)), phi3)
+
+
+def test_one_hot_motion_reads_as_before() -> None:
+    """``rows=None`` (a one-hot modality) gives Σ_k P(k | z̄) φ_k normalised, as the paper's
+    Eq. 1, to the last bit."""
+    m, _ = model(histogram=False)
+    concepts, action = m.concepts_, m.config.action
+    z_bar = np.random.default_rng(2).dirichlet(np.ones(6))
+    predicted = concepts.predict_concept("motion", z_bar)
+    old = concepts.predict_modality("motion", "motion", predicted)
+    assert np.array_equal(motion_distribution(concepts, z_bar, action), old / old.sum())
+
+
+def test_histogram_categories_read_as_their_motor_programs(histogram_model) -> None:
+    m, motions = histogram_model
+    concepts = m.concepts_
+    rows = np.asarray(m.config.label_rows["motion"])
+    per_category = label_distribution(concepts, "motion", "motion", np.eye(4), rows)
+    assert per_category.shape == (4, len(MOTIONS))
+    np.testing.assert_allclose(per_category.sum(axis=1), 1.0)
+    learnt = m.learnt_posteriors()["motion"].argmax(axis=1)
+    assert hungarian_accuracy(motions, learnt) >= 0.95  # the planted programs are found
+    # Each category reads as the program whose executions it holds (the noise, spread over
+    # every bin, reads as a little of every program).
+    for k in range(4):
+        held = np.bincount(motions[learnt == k], minlength=4)
+        assert per_category[k].argmax() == held.argmax() and per_category[k].max() > 0.7
+    # Eq. 1 through the repertoire: a distribution over the four motions.
+    p = motion_distribution(concepts, np.full(6, 1 / 6), m.config.action, rows)
+    assert p.shape == (len(MOTIONS),) and p.sum() == pytest.approx(1.0)
+
+
+def test_the_agent_acts_through_its_repertoire(histogram_model) -> None:
+    """Holding, the agent draws its motion from Eq. 1 read through ``label_rows``."""
+    m, _ = histogram_model
+    z_bar = np.random.default_rng(3).dirichlet(np.ones(6))
+    rows = np.asarray(m.config.label_rows["motion"])
+    expected = motion_distribution(m.concepts_, z_bar, m.config.action, rows)
+    drawn = [m.act(z_bar, None, holding=True) for _ in range(400)]
+    assert {index for index, _ in drawn} == {0}
+    counts = np.bincount([motion for _, motion in drawn], minlength=len(MOTIONS))
+    np.testing.assert_allclose(counts / 400, expected, atol=0.08)
+    with pytest.raises(InputError, match="nominal rows"):
+        label_distribution(m.concepts_, "motion", "motion", np.eye(4), np.eye(4))
+
+
+def test_label_rows_round_trip_and_are_validated() -> None:
+    rows = repertoire().tolist()
+    config = AgentConfig().with_changes({"label_rows": {"motion": rows}})
+    again = AgentConfig.from_dict(config.to_dict())
+    assert again == config and np.array_equal(np.asarray(again.label_rows["motion"]), rows)
+    with pytest.raises(ConfigError, match=r"label_rows.motion: needs one row per label \(4\)"):
+        AgentConfig().with_changes({"label_rows": {"motion": rows[:3]}})
+    with pytest.raises(ConfigError, match="non-negative"):
+        AgentConfig().with_changes({"label_rows": {"motion": [[-1.0] * 4] * 4}})
+    with pytest.raises(ConfigError, match="one length"):
+        AgentConfig().with_changes({"label_rows": {"motion": [[1.0], [1.0, 2.0], [1.0], [1.0]]}})
+    with pytest.raises(ConfigError, match="has no labels"):
+        AgentConfig().with_changes({"label_rows": {"touch": [[1.0]]}})
