@@ -1,9 +1,11 @@
 """Cost of one world step (docs/world.md): perception + partner, and the arm's motions.
 
-``step_ms`` is what the robot pays per step besides moving: render the head camera, segment the
-desk from depth, compute the features of every candidate and let the partner react, measured on
-a full desk (8 candidates, the worst case). ``motion_ms`` is the mean cost of executing one motion
-(pick-up, grasp, shake, clean-up) kinematically. Medians over ``--repeats`` runs.
+``step_ms`` is what the robot pays per step besides moving: render the head camera (jittered),
+segment the desk from depth, compute the features of every candidate and let the partner react,
+measured on a full desk (8 candidates, the worst case). ``motion_ms`` is the mean cost of
+executing one motion (pick-up, grasp, shake, clean-up) kinematically, and of sensing it: timing
+the commanded path with execution noise and its joint histogram. Medians over ``--repeats``
+runs.
 
     python benchmarks/world_step.py [--repeats 30] [--json]
 """
@@ -20,6 +22,7 @@ import numpy as np
 
 from cogarch.names import MOTIONS
 from cogarch.world import Partner, TabletopEnv, toy
+from cogarch.world.arm import execute
 
 
 def median_ms(fn: Callable[[], object], repeats: int) -> float:
@@ -44,32 +47,37 @@ def main() -> None:
     partner = Partner(random_state=0)
     category = toy(scene.on_desk()[0]).category
 
+    jitter = np.random.default_rng(1)
+
     def perceive_and_react() -> None:
-        found = segmenter.segment(scene.render())
+        found = segmenter.segment(scene.render(rng=jitter))
         extractor.transform([c.crop for c in found])
         partner.react(category, "grasp", True, ())
 
     parts = {
-        "render": median_ms(scene.render, args.repeats),
-        "segment": median_ms(lambda: segmenter.segment(scene.render()), args.repeats),
+        "render": median_ms(lambda: scene.render(rng=jitter), args.repeats),
+        "segment": median_ms(lambda: segmenter.segment(scene.render(rng=jitter)), args.repeats),
     }
     parts["segment"] -= parts["render"]
-    crops = [c.crop for c in segmenter.segment(scene.render())]
+    crops = [c.crop for c in segmenter.segment(scene.render(rng=jitter))]
     parts["features"] = median_ms(lambda: extractor.transform(crops), args.repeats)
     parts["partner"] = median_ms(lambda: partner.react(category, "grasp", True, ()), args.repeats)
     step_ms = median_ms(perceive_and_react, args.repeats)
 
     motion_times: dict[str, list[float]] = {m: [] for m in MOTIONS}
+    sensor = env.sensors["motion"]
     rng = np.random.default_rng(0)
     while len(motion_times["pick_up"]) < args.repeats:
         if not scene.on_desk():
             scene.lay_out("data1", rng)
         for motion in MOTIONS:
             start = time.perf_counter()
-            if motion == "pick_up":
-                scene.pick_up(scene.on_desk()[0])
-            else:
-                getattr(scene, motion)()
+            with scene.arm.recording() as path:
+                if motion == "pick_up":
+                    scene.pick_up(scene.on_desk()[0])
+                else:
+                    getattr(scene, motion)()
+            sensor.histogram(execute(path, env.execution, rng))
             motion_times[motion].append(1000.0 * (time.perf_counter() - start))
     per_motion = {m: statistics.median(t) for m, t in motion_times.items()}
     motion_ms = statistics.mean(per_motion.values())
@@ -89,7 +97,7 @@ def main() -> None:
         return
     print(f"world step without motion (full desk, 8 candidates): {step_ms:.1f} ms (target <= 50)")
     print("  " + ", ".join(f"{k} {v:.1f} ms" for k, v in parts.items()))
-    print(f"motion execution: {motion_ms:.1f} ms mean")
+    print(f"motion execution and sensing: {motion_ms:.1f} ms mean")
     print("  " + ", ".join(f"{k} {v:.1f} ms" for k, v in per_motion.items()))
     print(f"env.step with motion, median over {len(full)} steps: {statistics.median(full):.1f} ms")
 

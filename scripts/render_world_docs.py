@@ -1,13 +1,19 @@
-"""Render the world's documentation figures and measure the features' accuracy.
+"""Render the world's documentation figures and measure how far apart its categories are.
 
 Writes ``docs/world_scene.png`` (the room seen from the side, the head camera's colour image
 with the detected candidates, and their height map above the fitted table plane) and
 ``docs/world_crops.png`` (a crop of every toy, colour and relief, by category), and prints, as
-JSON, for a few seeds: the nearest-centroid accuracy of the default features on test crops, and
-the accuracy of an unsupervised 4-category MLDA on the training crops' features alone (no words;
-best label permutation), a preview of what the object concept can get from vision.
+JSON, for a few seeds:
 
-    python scripts/render_world_docs.py [--out docs] [--seeds 5]
+- vision: the nearest-centroid accuracy of the default features on test crops, the ratio of the
+  mean distance between crops of one category to that between crops of two categories, and the
+  accuracy of an unsupervised 4-category MLDA on the training crops' features alone (no words;
+  best label permutation), a preview of what the object concept can get from vision;
+- motion: over the steps of a random policy, the share of executed motions whose histogram is
+  likeliest under their own nominal histogram (the robot's repertoire), the same distance ratio
+  between motions, and an unsupervised 4-category MLDA on the motion rows alone.
+
+    python scripts/render_world_docs.py [--out docs] [--seeds 5] [--steps 150]
 """
 
 from __future__ import annotations
@@ -25,35 +31,59 @@ import pybullet as p  # noqa: E402
 
 from cogarch.concepts import MLDA  # noqa: E402
 from cogarch.matching import hungarian_accuracy  # noqa: E402
-from cogarch.names import CATEGORIES  # noqa: E402
-from cogarch.world import CATALOGUE, Scene, TabletopSegmenter  # noqa: E402
+from cogarch.names import CATEGORIES, MOTIONS  # noqa: E402
+from cogarch.world import CATALOGUE, Scene, TabletopEnv, TabletopSegmenter  # noqa: E402
 from cogarch.world.arm import Pose  # noqa: E402
 from cogarch.world.camera import Camera, CameraConfig  # noqa: E402
 from cogarch.world.dataset import render_crops  # noqa: E402
 from cogarch.world.env import fit_default_extractor  # noqa: E402
 from cogarch.world.features import FeatureExtractor  # noqa: E402
 from cogarch.world.scene import TABLE_TOP  # noqa: E402
+from cogarch.world.separability import distance_ratio, nearest_centroid_accuracy  # noqa: E402
 
 
-def feature_accuracies(
+def vision_figures(
     extractor: FeatureExtractor, scene: Scene, segmenter: TabletopSegmenter, seed: int
-) -> tuple[float, float]:
-    """Nearest-centroid accuracy on test crops (centroids of row-normalized data1 + data2
-    features) and unsupervised MLDA accuracy on the data1 + data2 features.
-    """
+) -> dict[str, float]:
+    """Nearest-centroid accuracy on test crops (centroids of data1 + data2 crops), the
+    within / between category distance ratio of all crops, and unsupervised MLDA accuracy on the
+    data1 + data2 crops."""
     rng = np.random.default_rng(seed)
     train = render_crops(scene, segmenter, ("data1", "data2"), 4, rng)
     test = render_crops(scene, segmenter, ("test",), 5, rng)
     xa, xb = extractor.transform(train.crops), extractor.transform(test.crops)
-    a = xa / xa.sum(axis=1, keepdims=True)
-    b = xb / xb.sum(axis=1, keepdims=True)
-    ya = np.array([CATEGORIES.index(c) for c in train.categories])
-    yb = np.array([CATEGORIES.index(c) for c in test.categories])
-    centroids = np.stack([a[ya == k].mean(axis=0) for k in range(len(CATEGORIES))])
-    pred = np.argmin(((b[:, None, :] - centroids[None]) ** 2).sum(axis=-1), axis=1)
     mlda = MLDA(len(CATEGORIES), weights=[1000], n_iter=100, random_state=seed).fit([xa])
-    unsupervised = hungarian_accuracy(ya, mlda.theta_.argmax(axis=1))
-    return float((pred == yb).mean()), unsupervised
+    return {
+        "nearest_centroid": nearest_centroid_accuracy(xa, train.categories, xb, test.categories),
+        "distance_ratio": distance_ratio(np.vstack([xa, xb]), train.categories + test.categories),
+        "mlda": hungarian_accuracy(train.categories, mlda.theta_.argmax(axis=1)),
+    }
+
+
+def motion_figures(env: TabletopEnv, seed: int, steps: int) -> dict[str, float]:
+    """Over ``steps`` steps of a random policy: the share of executed motions (not the
+    pick-ups while holding, which sense no motion) likeliest under their own nominal histogram,
+    their within / between motion distance ratio, and unsupervised MLDA accuracy on every
+    motion row (a pick-up while holding counts as a pick-up, as in Table 1)."""
+    rng = np.random.default_rng(seed)
+    obs, _ = env.reset(seed=seed)
+    rows, truth = [], []
+    for _ in range(steps):
+        index = int(rng.integers(max(1, int(obs["mask"].sum()))))
+        obs, _, _, _, info = env.step(np.array([index, int(rng.integers(len(MOTIONS)))]))
+        rows.append(info["observations"]["motion"])
+        truth.append(info["motion"])
+    x, done = np.stack(rows), np.array([row.any() for row in rows])
+    nominal = env.sensors["motion"].label_rows + 0.5
+    likeliest = np.argmax(x @ np.log(nominal / nominal.sum(axis=1, keepdims=True)).T, axis=1)
+    executed = [t for t, d in zip(truth, done, strict=True) if d]
+    mlda = MLDA(len(MOTIONS), weights=[100], n_iter=100, random_state=seed).fit([x])
+    return {
+        "nominal_likeliest": float(np.mean(np.array(MOTIONS)[likeliest[done]] == executed)),
+        "distance_ratio": distance_ratio(x[done], executed),
+        "mlda": hungarian_accuracy(truth, mlda.theta_.argmax(axis=1)),
+        "no_motion_share": float(1.0 - done.mean()),
+    }
 
 
 def scene_figure(scene: Scene, segmenter: TabletopSegmenter, path: Path) -> None:
@@ -108,7 +138,7 @@ def crops_figure(scene: Scene, segmenter: TabletopSegmenter, path: Path) -> None
             crop = crop_of[t.id]
             top, bottom = axes[2 * row, col], axes[2 * row + 1, col]
             top.imshow(crop.rgb)
-            top.set_title(f"{t.id} ({t.group})", fontsize=8)
+            top.set_title(f"{t.id} ({t.group})\n{t.shape}, {t.detail}", fontsize=7)
             bottom.imshow(np.clip(crop.height / 0.25, 0, 1), cmap="gray", vmin=0, vmax=1)
             top.axis("off")
             bottom.axis("off")
@@ -122,23 +152,35 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("docs"))
     parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--steps", type=int, default=150)
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
     scene = Scene()
     segmenter = TabletopSegmenter(scene.camera)
     scene_figure(scene, segmenter, args.out / "world_scene.png")
     crops_figure(scene, segmenter, args.out / "world_crops.png")
-    nc, mlda = {}, {}
+    vision, motion = {}, {}
+    env = None
     for seed in range(args.seeds):
         extractor = fit_default_extractor(scene, segmenter, random_state=seed)
-        nc[seed], mlda[seed] = feature_accuracies(extractor, scene, segmenter, 100 + seed)
+        vision[seed] = vision_figures(extractor, scene, segmenter, 100 + seed)
+        env = env or TabletopEnv(extractor=extractor)
+        motion[seed] = motion_figures(env, 200 + seed, args.steps)
     scene.close()
-    print(json.dumps({"nearest_centroid_accuracy": _summary(nc), "mlda_accuracy": _summary(mlda)}))
+    assert env is not None
+    env.close()
+    print(json.dumps({"vision": _summaries(vision), "motion": _summaries(motion)}, indent=1))
 
 
-def _summary(values: dict[int, float]) -> dict[str, object]:
-    v = list(values.values())
-    return {"per_seed": values, "mean": round(float(np.mean(v)), 3), "min": min(v), "max": max(v)}
+def _summaries(figures: dict[int, dict[str, float]]) -> dict[str, dict[str, object]]:
+    """Per figure: the value of every seed, their mean, minimum and maximum."""
+    out = {}
+    for name in next(iter(figures.values())):
+        v = {seed: round(f[name], 3) for seed, f in figures.items()}
+        values = list(v.values())
+        out[name] = {"per_seed": v, "mean": round(float(np.mean(values)), 3)}
+        out[name] |= {"min": min(values), "max": max(values)}
+    return out
 
 
 if __name__ == "__main__":

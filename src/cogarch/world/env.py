@@ -26,7 +26,8 @@ Observation (a ``Dict`` space; ``D = feature_dim``, ``N = max_candidates``):
   not holding; while it is held, w^O_t = w^O_{t-1});
 - ``holding`` int: 1 while an object is held.
 
-``info`` carries ``observations`` (the row of every sensor modality, :mod:`cogarch.world.sensors`),
+``info`` carries ``observations`` (the row of every sensor modality, :mod:`cogarch.world.sensors`;
+the motion's is a histogram of the trajectory the arm executed, with execution noise),
 ``reward_sign`` (canonical), ``utterances`` (tuple of str: what the robot's speech recogniser
 heard), and, for evaluation only, the ground truth: ``spoken`` (what the partner said),
 ``object_id``, ``category`` and ``motion`` of the step, ``truth`` (the true category of each of
@@ -211,10 +212,10 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             elif motion == "clean_up":
                 self._held_features = np.zeros(self.feature_dim, dtype=np.int64)
                 self._motions_done = []
-                if not self.scene.on_desk():
-                    self._lay_out(_NEXT_GROUP[self._group])
-                    laid_out = True
-        trajectory = execute(path, self.execution, self.np_random)
+        trajectory = execute(path, self.execution, self.np_random)  # what the encoders recorded
+        if motion == "clean_up" and not self.scene.on_desk():
+            self._lay_out(_NEXT_GROUP[self._group])
+            laid_out = True
         if not laid_out:
             self._observe()
         info = {
