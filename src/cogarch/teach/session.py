@@ -32,7 +32,7 @@ import numpy as np
 from cogarch.agent import IntegratedModel
 from cogarch.errors import InputError, ModelFileError
 from cogarch.experience import Episode
-from cogarch.experiment.protocol import decide, make_world, predict_next
+from cogarch.experiment.protocol import decide, make_world, predict_next, sensed_config
 from cogarch.persistence import write_atomically
 from cogarch.results_schema import RESULTS_VERSION, validate_results
 from cogarch.teach.config import TeachConfig
@@ -60,7 +60,8 @@ class Pending:
     """The step the robot has just done, waiting for the person's answer.
 
     ``frame`` and ``box``: the camera image the robot chose from and the chosen toy's box in it
-    (for a motion, the image of when the held toy was picked up). ``features``: ``w^O_t``.
+    (for a motion, the image of when the held toy was picked up). ``features``: ``w^O_t``;
+    ``trajectory``: what the arm's encoders recorded (the motion sensed).
     """
 
     episode: int
@@ -71,6 +72,7 @@ class Pending:
     motion: str
     was_holding: bool
     features: np.ndarray
+    trajectory: np.ndarray
     frame: np.ndarray | None
     box: Box | None
     reading: StepReading
@@ -194,7 +196,8 @@ class Session:
         if resume and model_dir.is_dir():
             model = IntegratedModel.load(model_dir)
         else:
-            model = IntegratedModel(LEXICON.words, config.agent, random_state=config.seed)
+            agent = sensed_config(config.agent, env)  # with the arm's motor repertoire
+            model = IntegratedModel(LEXICON.words, agent, random_state=config.seed)
         session = cls(out, store, env, model, speaker)
         records = store.steps()
         if records:
@@ -251,7 +254,9 @@ class Session:
         before, info, features = self._act(action)
         was_holding = bool(before["holding"])
         sensed = self.env.sense(
-            StepFacts(info["object_id"], info["motion"], 0.0, features, was_holding)
+            StepFacts(
+                info["object_id"], info["motion"], 0.0, features, was_holding, info["trajectory"]
+            )
         )
         sensed.pop(REWARD_MODALITY, None)  # the person has not answered yet
         reading = read_step(self.model, sensed)
@@ -267,6 +272,7 @@ class Session:
             info["motion"],
             was_holding,
             features,
+            info["trajectory"],
             frame,
             box,
             reading,
@@ -288,7 +294,14 @@ class Session:
             p.motion,
             p.was_holding,
             self.env.sense(
-                StepFacts(p.object_id, p.motion, float(feedback.reward), p.features, p.was_holding)
+                StepFacts(
+                    p.object_id,
+                    p.motion,
+                    float(feedback.reward),
+                    p.features,
+                    p.was_holding,
+                    p.trajectory,
+                )
             ),
             feedback.reward,
             feedback.utterances,

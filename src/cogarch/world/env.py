@@ -27,7 +27,8 @@ Observation (a ``Dict`` space; ``D = feature_dim``, ``N = max_candidates``):
 - ``holding`` int: 1 while an object is held.
 
 ``info`` carries ``observations`` (the row of every sensor modality, :mod:`cogarch.world.sensors`;
-the motion's is a histogram of the trajectory the arm executed, with execution noise),
+the motion's is a histogram of ``trajectory``, what the arm's encoders recorded of the motion
+executed, with execution noise),
 ``reward_sign`` (canonical), ``utterances`` (tuple of str: what the robot's speech recogniser
 heard), and, for evaluation only, the ground truth: ``spoken`` (what the partner said),
 ``object_id``, ``category`` and ``motion`` of the step, ``truth`` (the true category of each of
@@ -233,6 +234,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
                 "motion": motion,
                 "reward": reward_sign(feedback.reward),
             },
+            "trajectory": trajectory,
             "observations": self.sense(
                 StepFacts(object_id, motion, float(feedback.reward), seen, was_holding, trajectory)
             ),

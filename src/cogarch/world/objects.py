@@ -511,7 +511,7 @@ CATALOGUE: tuple[Toy, ...] = (
     _ball(3, "data2", "knobbly", "blue", "blue", 0.09, "plain"),
     _ball(4, "data2", "smooth", "white", "white", 0.11, "beach"),
     _ball(5, "test", "panelled", "yellow", "red", 0.084, "band"),
-    _ball(6, "test", "knobbly", "orange", "yellow", 0.076, "two-tone"),
+    _ball(6, "test", "knobbly", "green", "yellow", 0.076, "two-tone"),
     _maraca(1, "data1", "oval", "red", "yellow", 0.17, "plain"),
     _maraca(2, "data1", "round", "green", "brown", 0.19, "band", head=0.033),
     _maraca(3, "data2", "pear", "yellow", "red", 0.16, "knob", head=0.032),
