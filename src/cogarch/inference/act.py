@@ -53,7 +53,7 @@ def label_distribution(
 
     ``posterior`` is ``(K,)`` or ``(n, K)``; the result ``(L,)`` or ``(n, L)``.
     """
-    k = concepts.concept_specs_[concept].n_categories
+    k = concepts.concept_specs_[concept].n_slots
     phi = concepts.predict_modality(concept, modality, np.eye(k))  # (K, dim): φ_k
     nominal = np.eye(phi.shape[1]) if rows is None else np.asarray(rows, dtype=np.float64)
     if nominal.ndim != 2 or nominal.shape[1] != phi.shape[1]:
