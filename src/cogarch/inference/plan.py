@@ -49,7 +49,7 @@ import numpy as np
 
 from cogarch.errors import InputError
 from cogarch.experience import Episode
-from cogarch.inference.act import choose_object
+from cogarch.inference.act import choose_object, label_distribution
 from cogarch.names import MOTIONS, TOP
 
 if TYPE_CHECKING:
@@ -155,6 +155,17 @@ def _names(model: IntegratedModel, n_objects: int) -> tuple[tuple[str, ...], tup
     return objects, tuple(model.config.labels.get(action.motion_modality, MOTIONS))
 
 
+def _motions(model: IntegratedModel, posterior: np.ndarray) -> np.ndarray:
+    """``P(w^M | ·)`` per motion from posteriors ``(n, K_M)`` over the motion concept's
+    categories (Eq. 1), through the robot's motor repertoire when the motion is sensed as a
+    histogram (:func:`~cogarch.inference.act.label_distribution`)."""
+    action = model.config.action
+    rows = model.config.label_rows.get(action.motion_modality)
+    return label_distribution(
+        model.concepts_, action.motion_concept, action.motion_modality, posterior, rows
+    )
+
+
 def concept_meanings(model: IntegratedModel) -> ConceptMeanings:
     """Every top concept's predicted object category and motion (through the mMLDA's Eq. 9)."""
     action = model.config.action
@@ -162,7 +173,7 @@ def concept_meanings(model: IntegratedModel) -> ConceptMeanings:
     one_hot = np.eye(model.config.top.n_slots)
     objects = concepts.predict_concept(action.object_concept, one_hot)
     predicted = concepts.predict_concept(action.motion_concept, one_hot)
-    motions = concepts.predict_modality(action.motion_concept, action.motion_modality, predicted)
+    motions = _motions(model, predicted)
     object_names, motion_names = _names(model, objects.shape[1])
     if len(motion_names) != motions.shape[1]:
         raise InputError(
@@ -227,9 +238,7 @@ def recognise(
     rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
     posterior = model.categorize(Episode(rows, [tuple(utterances)]), previous)
     action = model.config.action
-    motion = model.concepts_.predict_modality(
-        action.motion_concept, action.motion_modality, posterior[action.motion_concept]
-    )[0]
+    motion = _motions(model, posterior[action.motion_concept])[0]
     objects = posterior[action.object_concept][0]
     _, motion_names = _names(model, objects.shape[0])
     return Recognised(
