@@ -13,6 +13,7 @@ contracts, not its accuracy.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 import shutil
@@ -416,9 +417,50 @@ def test_save_load_roundtrip(learnt, episodes, tmp_path):
     assert loaded.describe(step(episode, 1)).sentence == learnt.describe(step(episode, 1)).sentence
 
 
-def test_loaded_model_continues_learning_like_the_original(episodes, tmp_path):
+def test_the_first_refit_episodes_relearn_the_concepts_then_the_online_rule_takes_over(episodes):
     (first, _), (second, _) = episodes
-    original = new_model(seed=5)
+    third, _ = make_episode(30, 3)
+    n = len(first) + len(second)
+    model = new_model(changes={"sampler": {"refit_episodes": 2}})
+    model.learn_episode(first)
+    before = model.concepts_.top_.theta_.copy()
+    lower = model.concepts_.lower_
+    model.learn_episode(second)  # the second of two refit episodes: re-learnt from scratch
+    assert all(m is not lower[name] for name, m in model.concepts_.lower_.items())
+    assert not np.allclose(model.concepts_.top_.theta_[: len(first)], before)
+    np.testing.assert_array_equal(model.concepts_.top_.posterior()[:n].shape, (n, N_TOP))
+    refit = model.concepts_.top_.theta_.copy()
+    weights = model.policy_.weights_.copy()
+    model.learn_episode(third)  # online again: the earlier documents stay as the refit left them
+    np.testing.assert_array_equal(model.concepts_.top_.theta_[:n], refit)
+    assert not np.allclose(model.policy_.weights_, weights)
+    again = new_model(changes={"sampler": {"refit_episodes": 2}})
+    for episode in (first, second, third):
+        again.learn_episode(episode)
+    np.testing.assert_array_equal(again.concepts_.top_.theta_, model.concepts_.top_.theta_)
+    np.testing.assert_array_equal(again.policy_.weights_, model.policy_.weights_)
+
+
+def test_a_refit_relearns_the_policy_on_the_new_concepts(episodes):
+    """After a refit, λ is what the online rule gives from a fresh random start on the new
+    posteriors: one REINFORCE step after each episode, on the episodes up to it (Eqs. 6–7)."""
+    (first, _), (second, _) = episodes
+    model = new_model(changes={"sampler": {"refit_episodes": 2}})
+    model.learn_episode(first)
+    replay = copy.deepcopy(model.policy_).reinitialise()  # the λ_0 the refit draws
+    model.learn_episode(second)
+    theta, n = model.concepts_.top_.posterior(), len(first)
+    steps = [(theta[: n - 1], theta[1:n], first.reward[1:])]
+    steps.append((theta[n:-1], theta[n + 1 :], second.reward[1:]))
+    for upto in (1, 2):
+        replay.update(*(np.concatenate(part) for part in zip(*steps[:upto], strict=True)))
+    np.testing.assert_array_equal(model.policy_.weights_, replay.weights_)
+
+
+@pytest.mark.parametrize("refit_episodes", [0, 2])
+def test_loaded_model_continues_learning_like_the_original(episodes, tmp_path, refit_episodes):
+    (first, _), (second, _) = episodes
+    original = new_model(seed=5, changes={"sampler": {"refit_episodes": refit_episodes}})
     original.learn_episode(first)
     original.save(tmp_path / "model")
     loaded = IntegratedModel.load(tmp_path / "model")

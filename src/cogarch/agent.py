@@ -101,7 +101,7 @@ class IntegratedModel:
         c = self.config
         for model in [*(spec.model for spec in c.concepts.values()), c.top.model]:
             concept_model_class(model)  # an unknown name fails now, not at the first episode
-        concepts_rng, bhmm_rng, policy_rng, self._rng = rng.spawn(4)
+        concepts_rng, bhmm_rng, policy_rng, self._rng, self._refit_rng = rng.spawn(5)
         s = c.sampler
         self.concepts_ = MultilayerMLDA(
             concept_specs(c),
@@ -128,9 +128,14 @@ class IntegratedModel:
             init_scale=c.policy.init_scale,
             random_state=policy_rng,
         )
-        self.temporal_ = self._temporal(Transitions(c.top.n_slots, gamma=c.temporal.gamma))
+        self.temporal_ = self._new_temporal()
         self.episodes_: list[Episode] = []
         self.category_names_: dict[str, tuple[str, ...]] = {}
+
+    def _new_temporal(self) -> Temporal | None:
+        """The temporal module with no transition counted yet (none when not enabled)."""
+        c = self.config
+        return self._temporal(Transitions(c.top.n_slots, gamma=c.temporal.gamma))
 
     def _temporal(self, transitions: Transitions) -> Temporal | None:
         """The temporal module (§6) joined to the top concept, or none when not enabled."""
@@ -197,15 +202,44 @@ class IntegratedModel:
 
         Every concept model keeps the assignments of earlier episodes fixed and samples this
         episode's data; REINFORCE then takes one step on the transitions of all episodes so far
-        (Eqs. 6–7), when the episode records rewards.
+        (Eqs. 6–7), when the episode records rewards. Within the first
+        ``sampler.refit_episodes`` episodes the concepts are re-learnt instead (:meth:`_refit`).
         """
         if not self.episodes_:
             return self.fit([episode])
+        if len(self.episodes_) < self.config.sampler.refit_episodes:
+            return self._refit(episode)
         data = self._observations(episode, self._words(episode, learn=True))
         self.concepts_.partial_fit(data, self._couplings([len(episode)]))
         self.episodes_.append(episode)
         self._learn_transitions([episode])
         self._update_policy()
+        return self
+
+    def _refit(self, episode: Episode) -> IntegratedModel:
+        """o-LDA's batch initialisation (Canini, Shi & Griffiths 2009) for the concepts
+        (:class:`~cogarch.agent_config.SamplerConfig`): the mMLDA re-learnt from scratch on
+        every step so far, ``episode`` included, with its ``n_init`` chains; its new posteriors
+        give the temporal module's counts and the policy's, which is re-learnt from its start
+        as the online rule would have learnt it on them (one REINFORCE step after each episode,
+        on the episodes up to it). The language module keeps its own rule
+        (``language.refit_episodes``); the episode's utterances join it as online.
+
+        The mMLDA's streams come from a seed drawn from the model's refit stream, which is
+        saved with the model, so that a loaded model refits as the one saved would have.
+        """
+        words = self._words(episode, learn=True)
+        episodes = [*self.episodes_, episode]
+        everything = Episode.concatenate(episodes)
+        data = self._observations(everything, None if words is None else self.language_.bags_)
+        self.concepts_.random_state = int(self._refit_rng.integers(2**63))
+        self.temporal_ = self._new_temporal()
+        self.concepts_.fit(data, self._couplings([len(e) for e in episodes]))
+        self.episodes_ = episodes
+        self._learn_transitions(episodes)
+        self.policy_.reinitialise()
+        for n in range(1, len(episodes) + 1):
+            self._update_policy(n)
         return self
 
     def fit(self, episodes: Sequence[Episode]) -> IntegratedModel:
@@ -249,24 +283,26 @@ class IntegratedModel:
         counted = Transitions(c.top.n_slots, gamma=c.temporal.gamma)
         return counted.fit(self.concepts_.posteriors()[TOP], [len(e) for e in self.episodes_])
 
-    def _update_policy(self) -> None:
-        """P5 then Eqs. 6–7: ``ẑ_t`` of every step learnt so far, transitions within episodes."""
+    def _update_policy(self, n_episodes: int | None = None) -> None:
+        """P5 then Eqs. 6–7: ``ẑ_t`` of every step learnt so far, transitions within episodes
+        (of the first ``n_episodes`` episodes learnt, when given)."""
         if any(e.reward is None for e in self.episodes_):
             return  # recorded data without rewards: nothing to reinforce
         theta = self.concepts_.posteriors()[TOP]
+        steps = sum(len(e) for e in self.episodes_)
+        if steps != theta.shape[0]:
+            raise ModelFileError(
+                f"{steps} steps recorded but the top concept holds {theta.shape[0]}"
+            )
         states, nexts, rewards = [], [], []
         start = 0
-        for episode in self.episodes_:
+        for episode in self.episodes_[:n_episodes]:
             stop = start + len(episode)
             states.append(theta[start : stop - 1])
             nexts.append(theta[start + 1 : stop])
             assert episode.reward is not None
             rewards.append(episode.reward[1:])
             start = stop
-        if start != theta.shape[0]:
-            raise ModelFileError(
-                f"{start} steps recorded but the top concept holds {theta.shape[0]}"
-            )
         if sum(len(r) for r in rewards):
             self.policy_.update(
                 np.concatenate(states), np.concatenate(nexts), np.concatenate(rewards)
@@ -431,6 +467,7 @@ class IntegratedModel:
             "vocabulary": self.vocabulary.to_dict(),
             "category_names": {c: list(n) for c, n in self.category_names_.items()},
             "rng": generator_state(self._rng),
+            "refit_rng": generator_state(self._refit_rng),
             "episodes": [e.to_state()[0] for e in self.episodes_],
         }
         arrays = {}
@@ -454,6 +491,7 @@ class IntegratedModel:
             config = AgentConfig.from_dict(meta["config"])
             model = cls(Vocabulary.from_dict(meta["vocabulary"]), config)
             model._rng = generator_from_state(meta["rng"])
+            model._refit_rng = generator_from_state(meta["refit_rng"])
             model.category_names_ = {c: tuple(n) for c, n in meta["category_names"].items()}
             model.episodes_ = [
                 Episode.from_state(state, arrays, f"episode{i}_")

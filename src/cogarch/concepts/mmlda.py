@@ -186,6 +186,7 @@ class MultilayerMLDA:
         }
         self.top_: ConceptModel = top_factory(TOP, self.top_spec_, settings, streams[-1])
         self.vocabulary_size_: int | None = None
+        self._fitted = False  # the first learning call after a build learns from scratch
 
     def _graph(
         self, phase: Phase, couplings: Sequence[Coupling]

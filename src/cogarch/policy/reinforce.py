@@ -66,9 +66,14 @@ class Reinforce:
         self.learning_rate = learning_rate
         self.init_scale = init_scale
         self.random_state = random_state
-        rng = as_generator(random_state)
-        self.weights_ = rng.normal(0.0, init_scale, size=(n_states, n_states))
-        self._rng = rng
+        self._rng = as_generator(random_state)
+        self.reinitialise()
+
+    def reinitialise(self) -> Reinforce:
+        """λ drawn afresh from the policy's stream (Algorithm 1 initialises λ at random)."""
+        k = self.n_states
+        self.weights_ = self._rng.normal(0.0, self.init_scale, size=(k, k))
+        return self
 
     def _check_states(self, states: np.ndarray, name: str) -> np.ndarray:
         arr = np.asarray(states, dtype=np.float64)
