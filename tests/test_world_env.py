@@ -1,5 +1,6 @@
 """TabletopEnv: Gymnasium API, observation layout, action rules, rewards and desk protocol."""
 
+import dataclasses
 from collections.abc import Iterator
 
 import numpy as np
@@ -51,6 +52,26 @@ def test_observation_layout(env: TabletopEnv) -> None:
     assert info["group"] == "data1" and sorted(info["candidate_ids"]) == sorted(env.scene.on_desk())
     frame = env.render()
     assert frame is not None and frame.shape == (240, 320, 3)
+
+
+def test_fragments_beyond_a_full_desk_are_left_out(env: TabletopEnv, monkeypatch) -> None:
+    """A toy split by occlusion into two regions gives nine on a full desk: the smallest goes."""
+    whole, info = env.reset(seed=5)
+    segment = env.segmenter.segment
+
+    def split(frame):
+        regions = segment(frame)
+        piece = regions[3]
+        mask = np.zeros_like(piece.mask)
+        rows, cols = np.nonzero(piece.mask)
+        mask[rows[:20], cols[:20]] = True  # a sliver of the fourth toy
+        fragment = dataclasses.replace(piece, mask=mask)
+        return [*regions[:3], fragment, *regions[3:]]
+
+    monkeypatch.setattr(env.segmenter, "segment", split)
+    split_obs, split_info = env.reset(seed=5)
+    assert split_info["candidate_ids"] == info["candidate_ids"]
+    np.testing.assert_array_equal(split_obs["candidates"], whole["candidates"])
 
 
 def test_seeded_reset_is_reproducible(env: TabletopEnv) -> None:

@@ -491,7 +491,11 @@ class IntegratedModel:
             config = AgentConfig.from_dict(meta["config"])
             model = cls(Vocabulary.from_dict(meta["vocabulary"]), config)
             model._rng = generator_from_state(meta["rng"])
-            model._refit_rng = generator_from_state(meta["refit_rng"])
+            # a model saved before the refit stream existed refits, if ever, from a fixed one
+            refit = meta.get("refit_rng")
+            model._refit_rng = (
+                np.random.default_rng(0) if refit is None else generator_from_state(refit)
+            )
             model.category_names_ = {c: tuple(n) for c, n in meta["category_names"].items()}
             model.episodes_ = [
                 Episode.from_state(state, arrays, f"episode{i}_")

@@ -326,14 +326,19 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self._observe()
 
     def _observe(self) -> None:
-        """Look at the desk: render, segment, compute every candidate's features."""
+        """Look at the desk: render, segment, compute every candidate's features.
+
+        A toy partly hidden behind another can fall apart into two regions; when that makes
+        more regions than ``max_candidates`` (a full desk's toys), the smallest are fragments
+        and are left out (the others keep their left-to-right order).
+        """
         self._frame = self.scene.render(rng=self.np_random)
-        self._candidates = self.segmenter.segment(self._frame)
-        if len(self._candidates) > self.max_candidates:
-            raise RuntimeError(
-                f"segmentation found {len(self._candidates)} candidates, "
-                f"more than max_candidates={self.max_candidates}"
-            )
+        candidates = self.segmenter.segment(self._frame)
+        if len(candidates) > self.max_candidates:
+            areas = np.array([c.mask.sum() for c in candidates])
+            keep = np.sort(np.argsort(-areas, kind="stable")[: self.max_candidates])
+            candidates = [candidates[i] for i in keep]
+        self._candidates = candidates
         crops = [c.crop for c in self._candidates]
         self._features = (
             self.extractor.transform(crops)
