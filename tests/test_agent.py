@@ -142,7 +142,7 @@ def candidates(seed: int = 7) -> np.ndarray:
 
 def test_learn_episode_keeps_earlier_documents_fixed(episodes):
     (first, _), (second, _) = episodes
-    model = new_model()
+    model = new_model(changes={"sampler": {"refit_episodes": 0}})  # the online rule throughout
     assert not model.is_fitted
     model.learn_episode(first)
     n = len(first)

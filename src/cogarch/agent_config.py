@@ -127,7 +127,7 @@ class SamplerConfig:
     n_recognition_rounds: int = bounded(2, low=1)
     n_init: int = bounded(4, low=1)
     gamma: float = bounded(1.0, low=0.0, strict=True)
-    refit_episodes: int = bounded(0, low=0)
+    refit_episodes: int = bounded(5, low=0)
 
     def __post_init__(self) -> None:
         check(self)
