@@ -13,6 +13,7 @@ contracts, not its accuracy.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 import shutil
@@ -43,6 +44,7 @@ from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.world.lexicon import LEXICON
 from cogarch.world.partner import Partner, PartnerConfig
 from cogarch.world.recognizer import VOCABULARY
+from spying import record_keywords
 
 DIM = 40
 BLOCK = DIM // len(CATEGORIES)
@@ -152,7 +154,7 @@ def candidates(seed: int = 7) -> np.ndarray:
 
 def test_learn_episode_keeps_earlier_documents_fixed(episodes):
     (first, _), (second, _) = episodes
-    model = new_model()
+    model = new_model(changes={"sampler": {"refit_episodes": 0}})  # the online rule throughout
     assert not model.is_fitted
     model.learn_episode(first)
     n = len(first)
@@ -185,14 +187,7 @@ def test_motion_credit_gives_reinforce_eq1_likelihood_of_the_motion_done(episode
     assert model.config.policy.credit == "motion"
     (first, _), (second, _) = episodes
     model.learn_episode(first)
-    seen: dict = {}
-    update = model.policy_.update
-
-    def spy(*args, **kwargs):
-        seen.update(kwargs)
-        return update(*args, **kwargs)
-
-    monkeypatch.setattr(model.policy_, "update", spy)
+    seen = record_keywords(monkeypatch, model.policy_, "update")
     model.learn_episode(second)
     table = motion_distribution(model.concepts_, np.eye(N_TOP), model.config.action)
     done = np.concatenate([e.observations["motion"][1:].argmax(axis=1) for e in (first, second)])
@@ -239,7 +234,12 @@ def test_the_bhmm_links_every_synonym_to_its_concept():
     and each evaluation word to the reward concept (the imperatives "tsukame" / "tore" also
     denote reward zero, so either link is right for them)."""
     runs = [make_episode(50, seed, CLEAN) for seed in (21, 22, 23, 24)]
-    model = new_model().fit([e for e, _ in runs])
+    # The paper's word masses (50 for every concept): the motion's words weigh 10 by default
+    # for a motion sensed as a histogram, where they pulled the motion concept to the nouns;
+    # here the motion is the paper's one-hot, and with 10 one of two model seeds links "kan"
+    # to the reward concept (docs/tuning.md, "Batch start of the concepts").
+    paper = {"concepts": {"motion": {"modalities": {"words": 50.0}}}}
+    model = new_model(changes=paper).fit([e for e, _ in runs])
     weights = {c: model.language_.word_weights(c) for c in ("object", "motion", "reward")}
     imperatives = set(LEXICON.implied_rewards)
     expected = {
@@ -469,9 +469,52 @@ def test_save_load_roundtrip(learnt, episodes, tmp_path):
     assert loaded.describe(step(episode, 1)).sentence == learnt.describe(step(episode, 1)).sentence
 
 
-def test_loaded_model_continues_learning_like_the_original(episodes, tmp_path):
+def test_the_first_refit_episodes_relearn_the_concepts_then_the_online_rule_takes_over(episodes):
     (first, _), (second, _) = episodes
-    original = new_model(seed=5)
+    third, _ = make_episode(30, 3)
+    n = len(first) + len(second)
+    model = new_model(changes={"sampler": {"refit_episodes": 2}})
+    model.learn_episode(first)
+    before = model.concepts_.top_.theta_.copy()
+    lower = model.concepts_.lower_
+    model.learn_episode(second)  # the second of two refit episodes: re-learnt from scratch
+    assert all(m is not lower[name] for name, m in model.concepts_.lower_.items())
+    assert not np.allclose(model.concepts_.top_.theta_[: len(first)], before)
+    np.testing.assert_array_equal(model.concepts_.top_.posterior()[:n].shape, (n, N_TOP))
+    refit = model.concepts_.top_.theta_.copy()
+    weights = model.policy_.weights_.copy()
+    model.learn_episode(third)  # online again: the earlier documents stay as the refit left them
+    np.testing.assert_array_equal(model.concepts_.top_.theta_[:n], refit)
+    assert not np.allclose(model.policy_.weights_, weights)
+    again = new_model(changes={"sampler": {"refit_episodes": 2}})
+    for episode in (first, second, third):
+        again.learn_episode(episode)
+    np.testing.assert_array_equal(again.concepts_.top_.theta_, model.concepts_.top_.theta_)
+    np.testing.assert_array_equal(again.policy_.weights_, model.policy_.weights_)
+
+
+def test_a_refit_relearns_the_policy_on_the_new_concepts(episodes):
+    """After a refit, λ is what the online rule gives from a fresh random start on the new
+    posteriors: one REINFORCE step after each episode, on the episodes up to it (Eqs. 6–7,
+    with Eq. 7's credit, which needs nothing but the posteriors to replay)."""
+    (first, _), (second, _) = episodes
+    changes = {"sampler": {"refit_episodes": 2}, "policy": {"credit": "concept"}}
+    model = new_model(changes=changes)
+    model.learn_episode(first)
+    replay = copy.deepcopy(model.policy_).reinitialise()  # the λ_0 the refit draws
+    model.learn_episode(second)
+    theta, n = model.concepts_.top_.posterior(), len(first)
+    steps = [(theta[: n - 1], theta[1:n], first.reward[1:])]
+    steps.append((theta[n:-1], theta[n + 1 :], second.reward[1:]))
+    for upto in (1, 2):
+        replay.update(*(np.concatenate(part) for part in zip(*steps[:upto], strict=True)))
+    np.testing.assert_array_equal(model.policy_.weights_, replay.weights_)
+
+
+@pytest.mark.parametrize("refit_episodes", [0, 2])
+def test_loaded_model_continues_learning_like_the_original(episodes, tmp_path, refit_episodes):
+    (first, _), (second, _) = episodes
+    original = new_model(seed=5, changes={"sampler": {"refit_episodes": refit_episodes}})
     original.learn_episode(first)
     original.save(tmp_path / "model")
     loaded = IntegratedModel.load(tmp_path / "model")
@@ -629,7 +672,7 @@ modalities = { vision = 100, words = 50 }
 
 [concepts.motion]
 n_categories = 4
-modalities = { motion = 100.0, words = 50.0 }
+modalities = { motion = 100.0, words = 10.0 }
 
 [concepts.reward]
 n_categories = 3

@@ -139,6 +139,10 @@ def test_the_summary_holds_each_seeds_value_and_their_spread(sweep):
     assert stats["mean"] == pytest.approx(sum(values) / 2)
     assert stats["min"] == min(values) and stats["max"] == max(values)
     assert summary["metrics"]["accuracy.train.object"]["paper"] == 0.818
+    results = json.loads((out / "runs" / "model1" / "0" / "results.json").read_text())
+    unheard = results["understanding"]["model1"]["unheard"]
+    share = per_seed[0]["understanding.model1.unheard.motion"]
+    assert share == unheard["motion"] / unheard["n"] and 0 <= share <= 1
     page = (out / "sweep.html").read_text()
     assert "data:image/png;base64," in page and "model1" in page and "0.818" in page
 

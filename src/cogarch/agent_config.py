@@ -82,10 +82,14 @@ class ConceptConfig:
         return self.max_categories if self.n_categories == AUTO else int(self.n_categories)
 
 
-#: Fig. 4's lower concepts: each its sensor plus the words; ω = 100 for sensors, 50 for words.
+#: Fig. 4's lower concepts: each its sensor plus the words; ω = 100 for sensors, 50 for words
+#: (the paper does not give them). The motion concept's words weigh 10: with the motion sensed
+#: as a joint histogram, words at 50, where the nouns outnumber the verbs, pulled the motion
+#: concept to a partition that merges grasp with shake (train accuracy 0.72 against 0.92 at 10
+#: on the tuning seeds 0-4; docs/tuning.md, "Batch start of the concepts").
 PAPER_CONCEPTS: dict[str, ConceptConfig] = {
     "object": ConceptConfig(4, {"vision": 100.0, "words": 50.0}),
-    "motion": ConceptConfig(4, {"motion": 100.0, "words": 50.0}),
+    "motion": ConceptConfig(4, {"motion": 100.0, "words": 10.0}),
     "reward": ConceptConfig(3, {"reward": 100.0, "words": 50.0}),
 }
 
@@ -119,7 +123,13 @@ class SamplerConfig:
     scratch (1 = the paper; docs/tuning.md shows why 4). ``gamma`` is γ, the concentration of
     the global category weights of a concept with ``n_categories = "auto"``
     (:class:`cogarch.concepts.weights.WeakLimitPrior`; there ``alpha`` is the document
-    concentration α₀).
+    concentration α₀). ``refit_episodes``: after each of the first ``refit_episodes`` episodes
+    the whole mMLDA is re-learnt from scratch on every step so far (with its ``n_init`` chains),
+    and the policy and the temporal module on its new posteriors; the paper's online rule takes
+    over after them. This is o-LDA's batch initialisation (Canini, Shi & Griffiths 2009), as
+    ``language.refit_episodes`` is for the BHMM: online, the first episodes' assignments are
+    made while the concepts are poor and are never revisited (motions sensed as histograms merge
+    there); :meth:`cogarch.agent.IntegratedModel.learn_episode`, docs/tuning.md.
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
@@ -130,6 +140,7 @@ class SamplerConfig:
     n_recognition_rounds: int = bounded(2, low=1)
     n_init: int = bounded(4, low=1)
     gamma: float = bounded(1.0, low=0.0, strict=True)
+    refit_episodes: int = bounded(5, low=0)
 
     def __post_init__(self) -> None:
         check(self)
@@ -260,9 +271,12 @@ class ActionConfig:
 class AgentConfig:
     """Everything the architecture needs: the concepts and the settings of every module.
 
-    ``labels`` names the values of modalities whose dimensions mean something (a one-hot
-    motion or reward sign): understanding (Fig. 5C) reads a concept's meaning as the predicted
-    value of such a modality, and a concept without one by its category names.
+    ``labels`` names the values of labelled modalities (the motion done, the reward's sign):
+    acting (Eq. 1) and understanding (Fig. 5C) read a concept's meaning as the predicted value
+    of such a modality, and a concept without one by its category names. A labelled modality is
+    a one-hot of its values unless ``label_rows`` gives, for each value in ``labels`` order, the
+    noise-free row it produces (a motion sensed as a histogram of joint angles: the robot's
+    motor repertoire; :func:`cogarch.inference.label_distribution`).
     """
 
     concepts: dict[str, ConceptConfig] = bounded(PAPER_CONCEPTS)
@@ -274,6 +288,7 @@ class AgentConfig:
     temporal: TemporalConfig = bounded(TemporalConfig())
     action: ActionConfig = bounded(ActionConfig())
     labels: dict[str, tuple[str, ...]] = bounded({"motion": MOTIONS, "reward": REWARD_SIGNS})
+    label_rows: dict[str, tuple[tuple[float, ...], ...]] = bounded({})
 
     def __post_init__(self) -> None:
         check(self)
@@ -292,6 +307,8 @@ class AgentConfig:
         for modality, names in self.labels.items():
             if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
                 raise ConfigError(f"labels.{modality}: must be distinct strings")
+        for modality, rows in self.label_rows.items():
+            _check_label_rows(modality, rows, self.labels.get(modality))
 
     @property
     def word_modality(self) -> str | None:
@@ -334,3 +351,19 @@ class AgentConfig:
         object concept and keeps everything else (a whole configuration file, as ``cogarch
         learn`` reads, declares the concepts instead)."""
         return AgentConfig.from_dict(merge_mapping(self.to_dict(), overrides))
+
+
+def _check_label_rows(
+    modality: str, rows: tuple[tuple[float, ...], ...], labels: tuple[str, ...] | None
+) -> None:
+    """``label_rows.<modality>``: one non-negative, non-zero row per label, of equal lengths."""
+    path = f"label_rows.{modality}"
+    if labels is None:
+        raise ConfigError(f"{path}: {modality!r} has no labels (add labels.{modality})")
+    if len(rows) != len(labels):
+        raise ConfigError(f"{path}: needs one row per label ({len(labels)}), got {len(rows)}")
+    if len({len(r) for r in rows}) != 1 or not rows[0]:
+        raise ConfigError(f"{path}: the rows must be non-empty and of one length")
+    for label, row in zip(labels, rows, strict=True):
+        if min(row) < 0.0 or sum(row) <= 0.0:
+            raise ConfigError(f"{path}: the row of {label!r} must be non-negative and not all 0")

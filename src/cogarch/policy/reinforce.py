@@ -110,10 +110,16 @@ class Reinforce:
         self.start = Start(start)
         self.entropy_weight = entropy_weight
         self.random_state = random_state
-        rng = as_generator(random_state)
-        self.weights_ = rng.normal(0.0, init_scale, size=(n_states, n_states))
+        self._rng = as_generator(random_state)
+        self.reinitialise()
+
+    def reinitialise(self) -> Reinforce:
+        """λ drawn afresh from the policy's stream (Algorithm 1 initialises λ at random); the
+        draw is kept as the start of ``start = "initial"`` steps."""
+        k = self.n_states
+        self.weights_ = self._rng.normal(0.0, self.init_scale, size=(k, k))
         self.initial_weights_ = self.weights_.copy()
-        self._rng = rng
+        return self
 
     def _check_states(self, states: np.ndarray, name: str) -> np.ndarray:
         arr = np.asarray(states, dtype=np.float64)

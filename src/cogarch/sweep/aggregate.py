@@ -60,6 +60,18 @@ def _understood(model: str, concept: str) -> Callable[[Results], float]:
     return read
 
 
+def _understood_share(part: str, concept: str) -> Callable[[Results], float]:
+    """Table 2, model 1: the share of the sentences heard verbatim in training (``part`` =
+    "heard") or never heard ("unheard") whose ``concept`` is predicted right; which sentences
+    were heard depends on the run, so their number does too."""
+
+    def read(results: Results) -> float:
+        section = results["understanding"]["model1"][part]
+        return section[concept] / section["n"]
+
+    return read
+
+
 def _mean_rewards(first: int, last: int) -> Callable[[Results], float]:
     """Mean reward of training episodes ``first``–``last`` (1-based, Fig. 8); needs them all."""
 
@@ -109,6 +121,15 @@ METRICS: Final[tuple[Metric, ...]] = (
             TABLE2_MODEL1[concept].value if model == "model1" else None,
         )
         for model in ("model1", "model2")
+        for concept in CONCEPTS
+    ),
+    *(
+        Metric(
+            f"understanding.model1.{part}.{concept}",
+            f"Table 2 model1, {concept}, share of the sentences {label}",
+            _understood_share(part, concept),
+        )
+        for part, label in (("heard", "heard in training"), ("unheard", "never heard"))
         for concept in CONCEPTS
     ),
     *(
