@@ -5,6 +5,8 @@ from __future__ import annotations
 import runpy
 from pathlib import Path
 
+from cogarch.experiment.protocol import ExperimentConfig
+from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.world.partner import parse
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "recorded_data.py"
@@ -17,3 +19,20 @@ def test_recorded_data_example() -> None:
     assert (out["understood motion"], out["understood reward"]) == ("shake", "negative")
     said = parse(out["robot says"])  # the 6th record: shaking a maraca is good
     assert (said.object, said.motion) == ("maraca", "shake")
+
+
+GRIDS = sorted((EXAMPLE.parent).glob("*_grid.toml"))
+
+
+def test_every_example_grid_makes_a_sweep_plan() -> None:
+    """The grid files the docs run are valid sweeps; the long-run grid is the default
+    experiment but for its 30 episodes and no instruction evaluation."""
+    assert {g.name for g in GRIDS} >= {"long_run_grid.toml", "robustness_grid.toml"}
+    default = ExperimentConfig()
+    for grid in GRIDS:
+        plan = SweepPlan.make((0,), default, load_grid(grid))
+        assert plan.conditions and "default" not in plan.conditions, grid.name
+    long = SweepPlan.make((100,), default, load_grid(EXAMPLE.parent / "long_run_grid.toml"))
+    config = long.config("default30", 100)
+    assert (config.episodes, config.instruction_layouts) == (30, 0)
+    assert config.agent == default.agent and config.partner == default.partner
