@@ -5,6 +5,7 @@ from __future__ import annotations
 import runpy
 from pathlib import Path
 
+from cogarch.agent_config import AgentConfig
 from cogarch.experiment.protocol import ExperimentConfig
 from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.world.partner import parse
@@ -36,3 +37,11 @@ def test_every_example_grid_makes_a_sweep_plan() -> None:
     config = long.config("default30", 100)
     assert (config.episodes, config.instruction_layouts) == (30, 0)
     assert config.agent == default.agent and config.partner == default.partner
+
+
+def test_the_auto_grid_is_the_auto_categories_agent() -> None:
+    """The nonparametric sweep's condition runs the agent of examples/auto_categories.toml."""
+    plan = SweepPlan.make((100,), ExperimentConfig(), load_grid(EXAMPLE.parent / "auto_grid.toml"))
+    config = plan.config("auto", 100)
+    auto = AgentConfig.load(EXAMPLE.parent / "auto_categories.toml", base=AgentConfig())
+    assert config.agent == auto and config.instruction_layouts == 0
