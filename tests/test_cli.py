@@ -291,3 +291,16 @@ def test_no_arguments_prints_the_help():
     assert result.returncode == 2
     assert "Usage: cogarch" in result.stdout + result.stderr
     assert "error:" not in result.stderr and "Traceback" not in result.stderr
+
+
+def test_the_progress_count_shows_a_bars_total_and_nothing_for_a_phase() -> None:
+    from rich.progress import Progress
+
+    from cogarch.experiment.progress import CountColumn
+
+    bars = Progress()
+    steps = bars.add_task("steps", total=50, completed=3)
+    phase = bars.add_task("instructions", total=None)
+    column = CountColumn()
+    assert column.render(bars.tasks[steps]).plain == "3/50"
+    assert column.render(bars.tasks[phase]).plain == ""

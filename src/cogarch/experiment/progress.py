@@ -6,7 +6,15 @@ from types import TracebackType
 from typing import Any, Self
 
 from rich.console import Console
-from rich.progress import BarColumn, Progress, ProgressColumn, TextColumn, TimeElapsedColumn
+from rich.progress import (
+    BarColumn,
+    Progress,
+    ProgressColumn,
+    Task,
+    TextColumn,
+    TimeElapsedColumn,
+)
+from rich.text import Text
 
 
 class StderrBars:
@@ -38,6 +46,13 @@ class StderrBars:
         self._bars.stop()
 
 
+class CountColumn(ProgressColumn):
+    """``completed/total`` of a bar that has a total; nothing for one that has none (a phase)."""
+
+    def render(self, task: Task) -> Text:
+        return Text("" if task.total is None else f"{task.completed:.0f}/{task.total:.0f}")
+
+
 class RichProgress(StderrBars):
     """A :data:`~cogarch.experiment.protocol.Progress` callback drawing the experiment's bars:
     episodes, steps and the learning phases."""
@@ -46,7 +61,7 @@ class RichProgress(StderrBars):
         super().__init__(
             TextColumn("{task.description:<28}"),
             BarColumn(),
-            TextColumn("{task.completed}/{task.total}"),
+            CountColumn(),
             TimeElapsedColumn(),
         )
         self._episodes = self._bars.add_task("episodes", total=episodes + 1)
