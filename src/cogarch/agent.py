@@ -336,7 +336,7 @@ class IntegratedModel:
         step that sensed no motion (a pick-up while holding moves nothing) is read as uniform
         over the motions, so its responsibilities equal π and it credits nothing."""
         action = self.config.action
-        rows = self.config.label_rows.get(action.motion_modality)
+        rows = self.config.motion_repertoire
         eye = np.eye(self.config.top.n_slots)
         table = motion_distribution(self.concepts_, eye, action, rows)  # (K, L)
         done = np.concatenate([e.observations[action.motion_modality][1:] for e in episodes])
@@ -421,8 +421,7 @@ class IntegratedModel:
         if holding:
             if not self.is_fitted:
                 return 0, int(self._rng.integers(len(MOTIONS)))
-            repertoire = self.config.label_rows.get(action.motion_modality)
-            p = motion_distribution(self.concepts_, z_bar, action, repertoire)
+            p = motion_distribution(self.concepts_, z_bar, action, self.config.motion_repertoire)
             return 0, int(self._rng.choice(len(p), p=p))
         if candidates is None or len(candidates) == 0:
             raise InputError("not holding and no candidate object on the desk")

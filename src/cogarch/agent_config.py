@@ -327,6 +327,12 @@ class AgentConfig:
         """The modalities that come from sensors (all but the words)."""
         return [m for m in self.modalities() if m != self.word_modality]
 
+    @property
+    def motion_repertoire(self) -> tuple[tuple[float, ...], ...] | None:
+        """The noise-free row of each motion (``label_rows`` of ``action.motion_modality``),
+        or ``None`` when that modality is a one-hot of the motions (the paper's)."""
+        return self.label_rows.get(self.action.motion_modality)
+
     def to_dict(self) -> dict[str, Any]:
         """Plain values, for JSON and TOML."""
         return to_mapping(self)

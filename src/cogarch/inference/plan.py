@@ -159,8 +159,7 @@ def _motions(model: IntegratedModel, posterior: np.ndarray) -> np.ndarray:
     """``P(w^M | ·)`` per motion from posteriors ``(n, K_M)`` over the motion concept's
     categories (Eq. 1), through the robot's motor repertoire when the motion is sensed as a
     histogram (:func:`~cogarch.inference.act.label_distribution`)."""
-    action = model.config.action
-    rows = model.config.label_rows.get(action.motion_modality)
+    action, rows = model.config.action, model.config.motion_repertoire
     return label_distribution(
         model.concepts_, action.motion_concept, action.motion_modality, posterior, rows
     )

@@ -206,13 +206,11 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             with self.scene.arm.recording() as path:  # pick-up while holding: no motion
                 if motion in ("grasp", "shake"):
                     getattr(self.scene, motion)()
+                    self._motions_done.append(motion)
                 elif motion == "clean_up":
                     self.scene.clean_up()
-            if motion in ("grasp", "shake"):
-                self._motions_done.append(motion)
-            elif motion == "clean_up":
-                self._held_features = np.zeros(self.feature_dim, dtype=np.int64)
-                self._motions_done = []
+                    self._held_features = np.zeros(self.feature_dim, dtype=np.int64)
+                    self._motions_done = []
         trajectory = execute(path, self.execution, self.np_random)  # what the encoders recorded
         if motion == "clean_up" and not self.scene.on_desk():
             self._lay_out(_NEXT_GROUP[self._group])
