@@ -15,11 +15,19 @@ from cogarch.agent import IntegratedModel, concept_specs
 from cogarch.agent_config import AgentConfig
 from cogarch.concepts import MLDA, MultilayerMLDA
 from cogarch.concepts._kernels import gibbs_sweeps, table_counts
+from cogarch.concepts.merging import best_merge
 from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.matching import hungarian_accuracy
 from cogarch.names import TOP
-from planted import VOCABULARY, check_counts, multilayer_corpus, planted_corpus
+from planted import (
+    VOCABULARY,
+    check_counts,
+    draw,
+    multilayer_corpus,
+    planted_corpus,
+    prototypes,
+)
 
 WEIGHTS = [40.0, 15.0]
 #: Room for 8 categories of disjoint owned features in both modalities.
@@ -50,6 +58,31 @@ def test_auto_finds_the_planted_number_of_categories(n_categories: int, seed: in
     assert hungarian_accuracy(corpus.labels, model.theta_.argmax(axis=1)) >= 0.9
     assert model.theta_.shape == (96, 20)  # K_max columns, most of them unused
     check_counts(model, np.full(96, 55))
+
+
+def test_documents_that_share_a_common_part_are_told_apart() -> None:
+    """Categories whose histograms share half their mass (as the sensed motions share the
+    joints each leaves still, docs/world.md) are found: seated greedily one document after
+    another, every document joined the first category."""
+    rng = np.random.default_rng(4)
+    common = np.tile(rng.dirichlet(np.ones(12)), (4, 1))
+    owned, _ = prototypes(rng, 4, 24, 4)
+    labels = np.arange(80) % 4
+    X = [draw(rng, np.hstack([0.5 * common, 0.5 * owned]), labels, 100)]
+    model = MLDA("auto", weights=[100.0], n_iter=30, n_init=2, random_state=4).fit(X)
+    assert abs(model.n_categories_in_use_ - 4) <= 1
+    assert hungarian_accuracy(labels, model.theta_.argmax(axis=1)) >= 0.9
+
+
+def test_seating_documents_already_seated_takes_them_out_of_the_counts_first() -> None:
+    """A seating sweep over documents already seated takes each out of the counts first."""
+    corpus = planted(5, 3)
+    model = auto_fit(corpus.X, 5, seat_sweeps=1)
+    check_counts(model, np.full(96, 55))
+    model.seat_sweeps = 3
+    model._seat()
+    check_counts(model, np.full(96, 55))
+    assert np.all(model._n_dk.max(axis=1) == 55)  # each document one block again
 
 
 def test_unused_categories_keep_a_negligible_share() -> None:
@@ -89,6 +122,69 @@ def test_summary_says_how_many_categories_are_in_use() -> None:
     assert model.summary().startswith("MLDA: 3 categories in use of at most 20 (auto)")
     fixed = MLDA(3, weights=WEIGHTS, n_iter=5, random_state=0).fit(planted(0, 3).X)
     assert fixed.summary().startswith("MLDA: 3 categories in use of 3 ")
+
+
+# ---------------------------------------------------------------------- merging categories
+def split_by_vision(seed: int) -> tuple[list[np.ndarray], np.ndarray]:
+    """3 categories, each of two visual kinds: vision (modality 0) tells the 6 kinds apart
+    (half of a kind's features are its category's), the words (modality 1, the heavier) only
+    the 3 categories."""
+    rng = np.random.default_rng(seed)
+    kinds = np.arange(96) % 6
+    category, _ = prototypes(rng, 3, 40, 4)
+    kind, _ = prototypes(rng, 6, 40, 4)
+    vision = 0.5 * category[np.arange(6) % 3] + 0.5 * kind
+    words, _ = prototypes(rng, 3, 30, 3)
+    return [draw(rng, vision, kinds, 20), draw(rng, words, kinds % 3, 100)], kinds % 3
+
+
+def test_merging_unites_the_kinds_that_the_words_make_one_category() -> None:
+    """Seated by vision, the chain keeps the 6 visual kinds (no token move merges them); the
+    merges of the next update find the 3 categories of the words."""
+    X, labels = split_by_vision(7)
+    model = MLDA("auto", weights=[20.0, 100.0], n_iter=20, n_init=2, seat_on=[0], random_state=7)
+    model.fit(X)
+    assert model.n_categories_in_use_ >= 5
+    model.resample()
+    assert model.n_categories_in_use_ == 3
+    assert hungarian_accuracy(labels, model.theta_.argmax(axis=1)) == 1.0
+    check_counts(model, np.full(96, 120))
+
+
+def test_without_merge_or_online_the_categories_stay() -> None:
+    X, _ = split_by_vision(8)
+    params = {"weights": [20.0, 100.0], "n_iter": 20, "seat_on": [0], "random_state": 8}
+    kept = MLDA("auto", merge=False, **params).fit(X)
+    seated = kept.n_categories_in_use_
+    assert seated >= 5 and kept.resample().n_categories_in_use_ == seated
+    online = MLDA("auto", **params).fit([x[:48] for x in X])
+    online.partial_fit([x[48:] for x in X])
+    seated = online.n_categories_in_use_
+    online.resample()  # an online step: the earlier documents keep their categories
+    assert seated >= 5 and online.n_categories_in_use_ == seated
+
+
+def test_a_merge_gains_what_it_changes_in_the_log_joint() -> None:
+    """best_merge's gain is the exact change of log p(W, Z | α) + Σ_i ln P(z_i | upper) when
+    every token of one category moves to the other and α_k goes with it."""
+    corpus = planted(6, 3)
+    model = auto_fit(corpus.X, 6)
+    prior = np.random.default_rng(6).dirichlet(np.ones(model.n_slots), size=96)
+    alpha = model._doc_prior.alpha
+    into, merged, gain = best_merge(
+        model._n_dk, model._n_wk, model._n_mk, model.offsets_, model.beta_, alpha,
+        np.log(prior), 0,
+    )  # fmt: skip
+    t, z = model.assignments_()
+    tokens, args = (t.doc, t.feat, t.mod), (96, model.n_slots)
+    before = exact_log_joint(tokens, z, *args, alpha, DIMS, model.beta_, prior)
+    merged_alpha = alpha.copy()
+    merged_alpha[into] += merged_alpha[merged] - np.finfo(np.float64).tiny
+    merged_alpha[merged] = np.finfo(np.float64).tiny
+    moved = np.where(z == merged, into, z)
+    after = exact_log_joint(tokens, moved, *args, merged_alpha, DIMS, model.beta_, prior)
+    assert gain == pytest.approx(after - before, rel=1e-9)
+    assert gain < 0  # the 3 planted categories are each more probable apart
 
 
 # ---------------------------------------------------------------------- the sampler

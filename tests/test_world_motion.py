@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from cogarch.agent_config import AgentConfig
+from cogarch.concepts import MLDA
 from cogarch.errors import ConfigError, InputError
 from cogarch.experiment.protocol import sensed_config
+from cogarch.matching import hungarian_accuracy
 from cogarch.names import MOTIONS
 from cogarch.world.arm import CONFIGURATION_RANGE, Execution, execute
 from cogarch.world.env import TabletopEnv
@@ -129,3 +131,23 @@ def test_the_repertoire_reaches_the_agent(env: TabletopEnv) -> None:
     renamed = AgentConfig().with_changes({"labels": {"motion": ["a", "b", "c", "d"]}})
     with pytest.raises(ConfigError, match="labels.motion: the world's motion sensor"):
         sensed_config(renamed, env)
+
+
+def test_auto_categories_find_the_motions_in_the_executed_rows(env: TabletopEnv) -> None:
+    """The executed motions share about half of their histograms (the joints each leaves
+    still): an MLDA with ``n_categories = "auto"`` on these rows alone finds the motions, but
+    may keep grasp and shake (histogram intersection 0.74) in one category. Seated greedily one
+    row after another, every row joined the first category (accuracy 0.3)."""
+    rng = np.random.default_rng(3)
+    obs, _ = env.reset(seed=3)
+    rows, truth = [], []
+    while len(rows) < 60:
+        index = int(rng.integers(max(1, int(obs["mask"].sum()))))
+        obs, _, _, _, info = env.step(np.array([index, int(rng.integers(len(MOTIONS)))]))
+        if info["observations"]["motion"].any():
+            rows.append(info["observations"]["motion"])
+            truth.append(info["motion"])
+    model = MLDA("auto", weights=[100.0], n_iter=30, n_init=4, random_state=3)
+    model.fit([np.stack(rows)])
+    assert abs(model.n_categories_in_use_ - len(MOTIONS)) <= 1
+    assert hungarian_accuracy(truth, model.theta_.argmax(axis=1)) >= 0.7

@@ -126,6 +126,8 @@ class IntegratedModel:
             top_factory=self.top_factory,
             gamma=s.gamma,
             max_top=c.top.max_categories,
+            seat_sweeps=s.seat_sweeps,
+            merge=s.merge,
         )
         self.language_ = self._language(bhmm_rng)
         self.policy_ = Reinforce(

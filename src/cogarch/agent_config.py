@@ -123,10 +123,14 @@ class SamplerConfig:
     scratch (1 = the paper; docs/tuning.md shows why 4). ``gamma`` is γ, the concentration of
     the global category weights of a concept with ``n_categories = "auto"``
     (:class:`cogarch.concepts.weights.WeakLimitPrior`; there ``alpha`` is the document
-    concentration α₀). ``refit_episodes``: after each of the first ``refit_episodes`` episodes
-    the whole mMLDA is re-learnt from scratch on every step so far (with its ``n_init`` chains),
-    and the policy and the temporal module on its new posteriors; the paper's online rule takes
-    over after them. This is o-LDA's batch initialisation (Canini, Shi & Griffiths 2009), as
+    concentration α₀), ``seat_sweeps`` the sweeps of the document-level sampler that seats such
+    a concept's documents before its token sampler runs (:meth:`cogarch.concepts.MLDA._seat`),
+    and ``merge`` whether such a concept merges categories when it learns from scratch
+    (:meth:`cogarch.concepts.MLDA._merge_categories`; docs/nonparametric.md).
+    ``refit_episodes``: after each of the first ``refit_episodes`` episodes the whole mMLDA is
+    re-learnt from scratch on every step so far (with its ``n_init`` chains), and the policy
+    and the temporal module on its new posteriors; the paper's online rule takes over after
+    them. This is o-LDA's batch initialisation (Canini, Shi & Griffiths 2009), as
     ``language.refit_episodes`` is for the BHMM: online, the first episodes' assignments are
     made while the concepts are poor and are never revisited (motions sensed as histograms merge
     there); :meth:`cogarch.agent.IntegratedModel.learn_episode`, docs/tuning.md.
@@ -140,6 +144,8 @@ class SamplerConfig:
     n_recognition_rounds: int = bounded(2, low=1)
     n_init: int = bounded(4, low=1)
     gamma: float = bounded(1.0, low=0.0, strict=True)
+    seat_sweeps: int = bounded(10, low=1)
+    merge: bool = True
     refit_episodes: int = bounded(5, low=0)
 
     def __post_init__(self) -> None:

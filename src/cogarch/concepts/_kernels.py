@@ -331,19 +331,21 @@ def seat_documents(
     rng_state: np.ndarray,
 ) -> None:
     """Assign each document's tokens as one block to a category drawn from its exact conditional
-    among the single-category blocks (the start of a chain under ``n_categories = "auto"``).
+    among the single-category blocks, given every other document (the start of a chain under
+    ``n_categories = "auto"``).
 
-    ``runs`` is ``(n, 2)``: the token range of each document to seat, in the order to seat them;
-    their tokens must be unassigned. Document j goes to k with probability ∝ ``p(all of j's
-    tokens in k | the others)`` = ``Γ(N_j + α_k) / Γ(α_k) · prior[j, k]^{N_j} · Π_m DM(j's
-    modality-m bag | N_mk·)``, the Dirichlet–multinomial predictive of its bag under k's counts
-    (for an empty category, under the prior alone), the product over the modalities m with
-    ``seat_on[m]`` (the others are seated with the rest of the document but do not decide).
-    This is the collapsed Gibbs step of a Dirichlet-process mixture of documents (Neal 2000,
-    algorithm 3) taken once, document by document: a new document opens a category when no
-    category in use explains it. A token-by-token sequential start decides a document's
-    category by its first token, which for documents of hundreds of tokens opens a category
-    for almost every document.
+    ``runs`` is ``(n, 2)``: the token range of each document to seat, in the order to seat them.
+    A document's assigned tokens (``z >= 0``) first leave the counts, so that calling this again
+    re-seats every document given the others. Document j goes to k with probability ∝
+    ``p(all of j's tokens in k | the others)`` = ``Γ(N_j + α_k) / Γ(α_k) · prior[j, k]^{N_j} ·
+    Π_m DM(j's modality-m bag | N_mk·)``, the Dirichlet–multinomial predictive of its bag under
+    k's counts (for an empty category, under the prior alone), the product over the modalities m
+    with ``seat_on[m]`` (the others are seated with the rest of the document but do not
+    decide). This is the collapsed Gibbs step of a Dirichlet-process mixture of documents (Neal
+    2000, algorithm 3), one sweep over the documents: a document opens a category when no
+    category in use explains it, and a category that loses its last document closes. A
+    token-by-token sequential start decides a document's category by its first token, which for
+    documents of hundreds of tokens opens a category for almost every document.
     """
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
@@ -356,6 +358,14 @@ def seat_documents(
         if b_end <= a:
             continue
         d = doc[a]
+        for i in range(a, b_end):
+            k = z[i]
+            if k >= 0:
+                n_dk[d, k] -= 1
+                n_wk[feat[i], k] -= 1
+                n_mk[mod[i], k] -= 1
+                used[k] -= 1
+                z[i] = -1
         p = d - prior_offset
         n_j = b_end - a
         empty = 0.0  # log-likelihood of the bag under an empty category (no counts)

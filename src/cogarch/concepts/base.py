@@ -109,6 +109,10 @@ class SamplerSettings:
     n_init: int = 1
     gamma: float = 1.0
     """γ of the global category weights of a concept with ``n_categories = "auto"``."""
+    seat_sweeps: int = 10
+    """Document-level Gibbs sweeps that seat a concept's documents under ``"auto"``."""
+    merge: bool = True
+    """Whether a concept under ``"auto"`` merges categories when learning from scratch."""
 
 
 #: Builds the model of one concept: ``factory(name, spec, settings, rng)``.

@@ -25,6 +25,7 @@ import numpy as np
 
 from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint, seat_documents
 from cogarch.concepts.base import SamplerSettings, register_concept_model
+from cogarch.concepts.merging import best_merge
 from cogarch.concepts.tokens import Tokens, check_histograms, scale_counts, tokenize
 from cogarch.concepts.weights import DocumentPrior, SymmetricPrior, WeakLimitPrior
 from cogarch.errors import InputError, ModelFileError, NotFittedError
@@ -85,6 +86,16 @@ class MLDA:
         document when it is seated (:meth:`_seat`); ``None``, all. The mMLDA leaves a concept's
         words out: before Eq. 11 has told which words are the concept's, a sentence's other
         words would open a category per combination of them.
+    seat_sweeps:
+        Under ``"auto"``, the sweeps of the document-level Gibbs sampler that seats the
+        documents before the token sampler runs (:meth:`_seat`): from a random partition of
+        the documents over the ``max_categories`` when a chain starts, and from the first
+        seating of the new documents in an online step. One sweep from an empty model is a
+        greedy sequential seating, which merges documents that share features (:meth:`_seat`).
+    merge:
+        Under ``"auto"``, whether :meth:`resample` first merges categories while a merge makes
+        the corpus more probable (:mod:`cogarch.concepts.merging`), when it samples every
+        document (learning from scratch, not an online step).
     """
 
     def __init__(
@@ -101,6 +112,8 @@ class MLDA:
         max_categories: int = 20,
         gamma: float = 1.0,
         seat_on: Sequence[int] | None = None,
+        seat_sweeps: int = 10,
+        merge: bool = True,
     ) -> None:
         self.n_categories = n_categories
         self.weights = weights
@@ -113,6 +126,8 @@ class MLDA:
         self.max_categories = max_categories
         self.gamma = gamma
         self.seat_on = seat_on
+        self.seat_sweeps = seat_sweeps
+        self.merge = merge
 
     @classmethod
     def from_settings(
@@ -137,6 +152,8 @@ class MLDA:
             max_categories=max_categories,
             gamma=settings.gamma,
             seat_on=seat_on,
+            seat_sweeps=settings.seat_sweeps,
+            merge=settings.merge,
         )
 
     @property
@@ -182,8 +199,8 @@ class MLDA:
                 )
             if not all(w is None or w > 0 for w in self.weights):
                 raise InputError(f"weights must be > 0, got {self.weights!r}")
-        if self.n_iter < 1 or self.n_recognition_iter < 1 or self.n_init < 1:
-            raise InputError("n_iter, n_recognition_iter and n_init must be >= 1")
+        if min(self.n_iter, self.n_recognition_iter, self.n_init, self.seat_sweeps) < 1:
+            raise InputError("n_iter, n_recognition_iter, n_init and seat_sweeps must be >= 1")
 
     def _counts(self, X: Sequence[np.ndarray | None]) -> list[np.ndarray | None]:
         weights = self.weights if self.weights is not None else [None] * len(X)
@@ -249,7 +266,8 @@ class MLDA:
 
     def _start(self, n_docs: int) -> None:
         """The start of a chain: uniformly random assignments and their counts, or under
-        ``"auto"`` every document seated as a block (:meth:`_seat`)."""
+        ``"auto"`` a uniformly random partition of the documents over the categories, each
+        document one block, which :meth:`_seat` then samples."""
         self._doc_prior = self._new_document_prior()
         self.log_likelihood_: list[float] = []
         if not self.auto:
@@ -257,29 +275,42 @@ class MLDA:
             self._z = z.astype(np.int32)
             self._recount(n_docs)
             return
-        self._z = np.full(self._tokens.size, -1, dtype=np.int32)
+        blocks = self._rng.integers(0, self.n_slots, size=n_docs)
+        self._z = blocks[self._tokens.doc].astype(np.int32)
         self._recount(n_docs)
         self._seat()
 
     def _seat(self) -> None:
-        """Seat the active documents, in random order, each as one block in a category drawn
-        from its conditional (:func:`~cogarch.concepts._kernels.seat_documents`).
+        """``seat_sweeps`` sweeps of the document-level Gibbs sampler over the active documents:
+        in random order, each document leaves its category and is seated again as one block in
+        a category drawn from its conditional given the others
+        (:func:`~cogarch.concepts._kernels.seat_documents`); β is redrawn before every sweep
+        but the first (:class:`WeakLimitPrior`), as before a token sweep.
 
-        A random start spreads every document over all K_max categories, and the sticky
-        token-level sampler would then keep most of them; a token-by-token start opens a
-        category for almost every document (its first token decides).
+        Unassigned documents (an online step's new ones) are seated from their conditional in
+        the first sweep. Started from an empty model, that sweep alone is greedy: the first
+        documents open categories and later ones that share half their features join them,
+        so histograms with a common part (the joints every motion leaves still) all end in one
+        category; from a random partition over K_max categories the sweeps merge categories
+        instead, as a document moves to a category that explains it and a category that loses
+        its last document closes. Left to the token sampler, a random start over K_max keeps
+        most of them (its moves are one token at a time), and a token-by-token start lets each
+        document's first token decide.
         """
-        t, first = self._tokens, self._first_active_doc
+        t, first, prior = self._tokens, self._first_active_doc, self._doc_prior
         docs = np.arange(first, self._n_dk.shape[0])
         bounds = np.stack(
             [np.searchsorted(t.doc, docs, "left"), np.searchsorted(t.doc, docs, "right")], axis=1
-        )
-        runs = bounds[self._rng.permutation(docs.size)].astype(np.int64)
-        seat_documents(
-            runs, t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, self.dims_,
-            self.beta_, self._doc_prior.alpha, self._prior, first, self._seat_mask(),
-            _kernel_seed(self._rng),
-        )  # fmt: skip
+        ).astype(np.int64)
+        prior.start_call(self._n_dk, first)
+        for sweep in range(self.seat_sweeps):
+            if sweep:
+                prior.resample(self._n_dk, first, self._rng)
+            seat_documents(
+                bounds[self._rng.permutation(docs.size)], t.doc, t.feat, t.mod, self._z,
+                self._n_dk, self._n_wk, self._n_mk, self.dims_, self.beta_, prior.alpha,
+                self._prior, first, self._seat_mask(), _kernel_seed(self._rng),
+            )  # fmt: skip
 
     def _seat_mask(self) -> np.ndarray:
         """Which modalities' likelihood seats a document (``seat_on``; all by default)."""
@@ -331,12 +362,42 @@ class MLDA:
         """Continue sampling the active documents (warm start) under a new prior message.
 
         This is the lower-MLDA update of Eq. 10 inside a message-passing round: the sampler state
-        is kept, only the message changes.
+        is kept, only the message changes. Under ``"auto"`` with ``merge``, categories are first
+        merged (:meth:`_merge_categories`) when every document is being learnt.
         """
         self._check_fitted()
         self._prior = self._check_prior(prior, self.n_active_docs_)
+        if self.auto and self.merge and self._first_active_doc == 0:
+            self._merge_categories()
         self._sweep(self.n_iter if n_iter is None else n_iter)
         return self
+
+    def _merge_categories(self) -> None:
+        """Merge two categories while a merge raises the log joint at the current β and
+        message (:func:`~cogarch.concepts.merging.best_merge`), the best merge first.
+
+        Neither the token sampler nor the seating moves a whole category, so categories that
+        one modality formed when the documents were seated (vision tells the instances of a
+        kind of toy apart) stay apart even when the others (the words, once Eq. 11 has weighted
+        them) make one category more probable. A merge is a move of the search, as the seating
+        is, not a Gibbs step: the sweeps that follow sample from where it leaves the chain. It
+        relabels earlier documents too, so it runs only when every document is being learnt
+        (the later rounds of learning from scratch), never in an online step.
+        """
+        log_prior = np.log(np.maximum(self._prior, np.finfo(np.float64).tiny))
+        while True:
+            best = best_merge(
+                self._n_dk, self._n_wk, self._n_mk, self.offsets_, self.beta_,
+                self._doc_prior.alpha, log_prior, self._first_active_doc,
+            )  # fmt: skip
+            if best is None or best[2] <= 0.0:
+                return
+            into, merged, _ = best
+            self._z[self._z == merged] = into
+            for counts in (self._n_dk, self._n_wk, self._n_mk):
+                counts[:, into] += counts[:, merged]
+                counts[:, merged] = 0
+            self._doc_prior.merge(into, merged)
 
     def replace_modality(self, m: int, X_m: np.ndarray) -> MLDA:
         """Replace modality ``m`` of the active documents by ``X_m`` (warm start).
@@ -580,6 +641,8 @@ class MLDA:
                 "max_categories": int(self.max_categories),
                 "gamma": float(self.gamma),
                 "seat_on": None if self.seat_on is None else [int(m) for m in self.seat_on],
+                "seat_sweeps": int(self.seat_sweeps),
+                "merge": bool(self.merge),
                 "weights": weights,
                 "alpha": float(self.alpha),
                 "beta": self.beta_.tolist(),

@@ -89,6 +89,12 @@ class MultilayerMLDA:
         γ of the global category weights of every concept with ``n_categories = "auto"``.
     max_top:
         The truncation level of the top concept under ``n_top = "auto"``.
+    seat_sweeps:
+        Document-level Gibbs sweeps that seat the documents of every concept with
+        ``n_categories = "auto"`` (:class:`~cogarch.concepts.MLDA`).
+    merge:
+        Whether such a concept merges categories when it learns from scratch
+        (:class:`~cogarch.concepts.MLDA`).
     random_state:
         Seed or generator. Each MLDA gets its own child stream spawned from it.
     n_jobs:
@@ -125,6 +131,8 @@ class MultilayerMLDA:
         top_factory: ConceptFactory | None = None,
         gamma: float = 1.0,
         max_top: int = 20,
+        seat_sweeps: int = 10,
+        merge: bool = True,
     ) -> None:
         self.concepts = concepts
         self.n_top = n_top
@@ -143,6 +151,8 @@ class MultilayerMLDA:
         self.top_factory = top_factory
         self.gamma = gamma
         self.max_top = max_top
+        self.seat_sweeps = seat_sweeps
+        self.merge = merge
 
     # ------------------------------------------------------------------ construction
     @property
@@ -167,7 +177,14 @@ class MultilayerMLDA:
     def settings_(self) -> SamplerSettings:
         """The sampler settings every concept model is built with."""
         return SamplerSettings(
-            self.alpha, self.beta, self.n_iter, self.n_recognition_iter, self.n_init, self.gamma
+            self.alpha,
+            self.beta,
+            self.n_iter,
+            self.n_recognition_iter,
+            self.n_init,
+            self.gamma,
+            self.seat_sweeps,
+            self.merge,
         )
 
     def _build(self) -> None:
@@ -379,6 +396,8 @@ class MultilayerMLDA:
             "top_model": self.top_model,
             "gamma": self.gamma,
             "max_top": self.max_top,
+            "seat_sweeps": self.seat_sweeps,
+            "merge": self.merge,
         }
 
     def save(self, path: str | os.PathLike[str]) -> None:

@@ -131,6 +131,13 @@ class WeakLimitPrior:
         weights = np.maximum(weights, np.finfo(np.float64).tiny)
         self.weights = weights / weights.sum()
 
+    def merge(self, into: int, merged: int) -> None:
+        """Category ``merged`` has joined ``into``: its weight goes with it, and it keeps the
+        smallest normal weight (the next :meth:`resample` redraws every weight)."""
+        tiny = np.finfo(np.float64).tiny
+        self.weights[into] += self.weights[merged] - tiny
+        self.weights[merged] = tiny
+
     def state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         """What :meth:`load_state` needs: β and the table counts."""
         arrays = {
