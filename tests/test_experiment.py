@@ -431,6 +431,17 @@ def test_table1_names_on_training_and_scores_the_test_with_those_names():
     assert table["test"] == {"object": 0.5, "motion": 1.0, "reward": 1.0}
     assert names["object"][:2] == ["maraca", "ball"]
     assert names["motion"] == ["clean_up", "shake", "grasp", "pick_up"]
+    assert table["one_to_one"] == table["train"]  # no more categories than labels
+
+
+def test_one_to_one_accuracy_counts_a_category_beyond_the_labels_as_wrong():
+    """Over-split categories score well when each is named by its overlap, not one to one."""
+    truth = {"object": ["ball", "ball", "maraca", "maraca"], "motion": ["grasp"] * 4}
+    onehot = np.eye(4)
+    train = {"object": onehot[[0, 1, 2, 3]], "motion": onehot[[0, 0, 0, 0]]}
+    table, _ = evaluate.table1(MODEL, train, truth, train, truth)
+    assert table["train"]["object"] == 1.0 and table["one_to_one"]["object"] == 0.5
+    assert table["one_to_one"]["motion"] == table["train"]["motion"] == 1.0
 
 
 def test_judge_on_the_partners_sentences():

@@ -64,6 +64,10 @@ class ConceptAccuracy:
     """Table 1, row "Data1,2": the training episodes (posteriors of the online model)."""
     test: ConceptScores
     """Table 1, row "Test data": the test episode, scored with the names of the training steps."""
+    one_to_one: ConceptScores | None = None
+    """The training steps under the one-to-one naming alone: a category beyond the number of
+    labels (``n_categories = "auto"``) counts as wrong, where ``train`` names it by the label it
+    overlaps most. Equal to ``train`` when a concept has no more categories than labels."""
 
 
 @dataclass(frozen=True)

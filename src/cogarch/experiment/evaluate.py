@@ -20,7 +20,7 @@ from cogarch.agent import IntegratedModel
 from cogarch.experience import Episode
 from cogarch.inference.understand import labelled_modality
 from cogarch.language import BHMM
-from cogarch.matching import matched_accuracy, matching
+from cogarch.matching import hungarian_accuracy, matched_accuracy, matching
 from cogarch.names import CONCEPTS
 
 Parse = Callable[[str], Any]
@@ -60,11 +60,17 @@ def table1(
     """Table 1: accuracy on the training steps and on the test episode.
 
     The categories are named once, on the training steps, and the test episode is scored with
-    those names (a stricter test than matching the test episode on its own).
+    those names (a stricter test than matching the test episode on its own). A category left
+    over by the one-to-one naming (more categories than labels, as ``n_categories = "auto"``
+    can find) is named by the label it overlaps most; ``one_to_one`` scores the training steps
+    with the one-to-one naming alone, where such a category's steps count as wrong.
     """
     names = concept_names(model, train, train_truth)
-    result: dict[str, dict[str, float]] = {"train": {}, "test": {}}
+    result: dict[str, dict[str, float]] = {"train": {}, "test": {}, "one_to_one": {}}
     for concept in names:
+        result["one_to_one"][concept] = hungarian_accuracy(
+            train_truth[concept], train[concept].argmax(axis=1)
+        )
         result["train"][concept] = matched_accuracy(
             train_truth[concept], train[concept].argmax(axis=1), names[concept]
         )

@@ -103,6 +103,14 @@ METRICS: Final[tuple[Metric, ...]] = (
     ),
     *(
         Metric(
+            f"accuracy.one_to_one.{concept}",
+            f"{concept} accuracy, train, one-to-one naming",
+            _path("concept_accuracy", "one_to_one", concept),
+        )
+        for concept in CONCEPTS
+    ),
+    *(
+        Metric(
             f"accuracy.{kind}.{split}.object",
             f"object accuracy, {split}, {label}",
             _path("object_accuracy", kind, split),
