@@ -145,10 +145,17 @@ def test_merging_unites_the_kinds_that_the_words_make_one_category() -> None:
     model = MLDA("auto", weights=[20.0, 100.0], n_iter=20, n_init=2, seat_on=[0], random_state=7)
     model.fit(X)
     assert model.n_categories_in_use_ >= 5
-    model.resample()
+    seated = np.unique(model.theta_.argmax(axis=1))
+    message = np.full((96, model.n_slots), 0.5 / model.n_slots)
+    message[np.arange(96), model.theta_.argmax(axis=1)] += 0.5  # as sharp as the top's
+    model.resample(message)
     assert model.n_categories_in_use_ == 3
     assert hungarian_accuracy(labels, model.theta_.argmax(axis=1)) == 1.0
     check_counts(model, np.full(96, 120))
+    # the message merged with the categories: nothing left on the ones merged away
+    closed = np.setdiff1d(seated, np.unique(model.theta_.argmax(axis=1)))
+    assert closed.size == seated.size - 3 and np.all(model._prior[:, closed] == 0.0)
+    np.testing.assert_allclose(model._prior.sum(axis=1), 1.0)
 
 
 def test_without_merge_or_online_the_categories_stay() -> None:
@@ -165,24 +172,22 @@ def test_without_merge_or_online_the_categories_stay() -> None:
 
 
 def test_a_merge_gains_what_it_changes_in_the_log_joint() -> None:
-    """best_merge's gain is the exact change of log p(W, Z | α) + Σ_i ln P(z_i | upper) when
-    every token of one category moves to the other and α_k goes with it."""
+    """best_merge's gain is the exact change of log p(W, Z | α) when every token of one
+    category moves to the other and α_k goes with it."""
     corpus = planted(6, 3)
     model = auto_fit(corpus.X, 6)
-    prior = np.random.default_rng(6).dirichlet(np.ones(model.n_slots), size=96)
     alpha = model._doc_prior.alpha
     into, merged, gain = best_merge(
-        model._n_dk, model._n_wk, model._n_mk, model.offsets_, model.beta_, alpha,
-        np.log(prior), 0,
-    )  # fmt: skip
+        model._n_dk, model._n_wk, model._n_mk, model.offsets_, model.beta_, alpha
+    )
     t, z = model.assignments_()
     tokens, args = (t.doc, t.feat, t.mod), (96, model.n_slots)
-    before = exact_log_joint(tokens, z, *args, alpha, DIMS, model.beta_, prior)
+    before = exact_log_joint(tokens, z, *args, alpha, DIMS, model.beta_)
     merged_alpha = alpha.copy()
     merged_alpha[into] += merged_alpha[merged] - np.finfo(np.float64).tiny
     merged_alpha[merged] = np.finfo(np.float64).tiny
     moved = np.where(z == merged, into, z)
-    after = exact_log_joint(tokens, moved, *args, merged_alpha, DIMS, model.beta_, prior)
+    after = exact_log_joint(tokens, moved, *args, merged_alpha, DIMS, model.beta_)
     assert gain == pytest.approx(after - before, rel=1e-9)
     assert gain < 0  # the 3 planted categories are each more probable apart
 

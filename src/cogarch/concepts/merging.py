@@ -16,8 +16,15 @@ weights β (``α_k = α₀ β_k``, docs/nonparametric.md) when every token of ``
   ``DM(n) = lnΓ(W_m β_m) − lnΓ(Σ_w n_w + W_m β_m) + Σ_w [lnΓ(n_w + β_m) − lnΓ(β_m)]``, the
   Dirichlet–multinomial marginal of a category's counts;
 - the document term: ``Σ_j [lnΓ(N_ja + N_jb + α_a + α_b) − lnΓ(α_a + α_b) − lnΓ(N_ja + α_a) +
-  lnΓ(α_a) − lnΓ(N_jb + α_b) + lnΓ(α_b)]``;
-- the Eq. 10 message: ``Σ_j N_jb (ln P(a | upper)_j − ln P(b | upper)_j)``.
+  lnΓ(α_a) − lnΓ(N_jb + α_b) + lnΓ(α_b)]``.
+
+The Eq. 10 message is left out. It is the upper concept's view of these very categories,
+learnt from this concept's posteriors (P1 then P2, Fig. 4A), so it holds no evidence for or
+against a merge: scored as it stands, it would forbid every merge (``N_jb`` times the log odds
+of ``b`` against ``a``, about 7 nats a token when the message is sharp); scored merged
+(``P_a + P_b``), it would favour every merge by as much. The caller merges the message with
+the categories, and the upper concept learns the merged category from the next posterior it
+is sent.
 """
 
 from __future__ import annotations
@@ -35,17 +42,13 @@ def best_merge(
     offsets: np.ndarray,
     beta: np.ndarray,
     alpha: np.ndarray,
-    log_prior: np.ndarray,
-    first_doc: int,
 ) -> tuple[int, int, float] | None:
     """The merge ``(into, merged, gain)`` of two categories in use with the largest gain of
     the log joint (module docstring), or ``None`` when fewer than two categories hold tokens.
 
     ``n_dk`` ``(D, K)``, ``n_wk`` ``(V, K)``, ``n_mk`` ``(M, K)`` are the sampler's counts,
     ``offsets`` the modalities' offsets in the flat feature index, ``beta`` ``β_m`` per
-    modality, ``alpha`` ``α_k``, ``log_prior`` the log Eq. 10 message of the documents from
-    ``first_doc`` on (the earlier documents have none; finite: a message of 0 as a very
-    negative log).
+    modality, ``alpha`` ``α_k``. The gain is symmetric; ``into`` is the lower index.
     """
     used = np.flatnonzero(n_mk.sum(axis=0))
     if used.size < 2:
@@ -68,9 +71,6 @@ def best_merge(
         axis=0
     )
     gain += pair - single[:, None] - single[None, :]
-    active = docs[first_doc:]
-    logp = log_prior[:, used]
-    gain += (active.T @ logp).T - (active * logp).sum(axis=0)[None, :]
-    np.fill_diagonal(gain, -np.inf)
+    gain[np.tril_indices(used.size)] = -np.inf
     into, merged = np.unravel_index(int(np.argmax(gain)), gain.shape)
     return int(used[into]), int(used[merged]), float(gain[into, merged])

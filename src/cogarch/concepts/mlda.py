@@ -368,27 +368,31 @@ class MLDA:
         self._check_fitted()
         self._prior = self._check_prior(prior, self.n_active_docs_)
         if self.auto and self.merge and self._first_active_doc == 0:
-            self._merge_categories()
+            self._merge_categories(merge_message=prior is not None)
         self._sweep(self.n_iter if n_iter is None else n_iter)
         return self
 
-    def _merge_categories(self) -> None:
-        """Merge two categories while a merge raises the log joint at the current β and
-        message (:func:`~cogarch.concepts.merging.best_merge`), the best merge first.
+    def _merge_categories(self, merge_message: bool) -> None:
+        """Merge two categories while a merge raises the log joint at the current β
+        (:func:`~cogarch.concepts.merging.best_merge`), the best merge first.
 
         Neither the token sampler nor the seating moves a whole category, so categories that
         one modality formed when the documents were seated (vision tells the instances of a
         kind of toy apart) stay apart even when the others (the words, once Eq. 11 has weighted
-        them) make one category more probable. A merge is a move of the search, as the seating
-        is, not a Gibbs step: the sweeps that follow sample from where it leaves the chain. It
-        relabels earlier documents too, so it runs only when every document is being learnt
-        (the later rounds of learning from scratch), never in an online step.
+        them) make one category more probable. With ``merge_message``, the upper concept's
+        message merges with it, ``P(a) + P(b)`` (the message is that concept's view of these
+        categories; :mod:`cogarch.concepts.merging`), and the upper concept learns the merged
+        category from the next posterior it is sent; without a message there is nothing to
+        merge (a uniform one would favour the merged category twofold). A merge is a move of
+        the search, as the seating is, not a Gibbs step: the sweeps that follow sample from
+        where it leaves the chain. It relabels earlier documents too, so it runs only when
+        every document is being learnt (the later rounds of learning from scratch), never in
+        an online step.
         """
-        log_prior = np.log(np.maximum(self._prior, np.finfo(np.float64).tiny))
         while True:
             best = best_merge(
                 self._n_dk, self._n_wk, self._n_mk, self.offsets_, self.beta_,
-                self._doc_prior.alpha, log_prior, self._first_active_doc,
+                self._doc_prior.alpha,
             )  # fmt: skip
             if best is None or best[2] <= 0.0:
                 return
@@ -398,6 +402,9 @@ class MLDA:
                 counts[:, into] += counts[:, merged]
                 counts[:, merged] = 0
             self._doc_prior.merge(into, merged)
+            if merge_message:
+                self._prior[:, into] += self._prior[:, merged]
+                self._prior[:, merged] = 0.0
 
     def replace_modality(self, m: int, X_m: np.ndarray) -> MLDA:
         """Replace modality ``m`` of the active documents by ``X_m`` (warm start).
