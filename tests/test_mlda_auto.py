@@ -15,7 +15,7 @@ from cogarch.agent import IntegratedModel, concept_specs
 from cogarch.agent_config import AgentConfig
 from cogarch.concepts import MLDA, MultilayerMLDA
 from cogarch.concepts._kernels import gibbs_sweeps, table_counts
-from cogarch.concepts.merging import best_merge
+from cogarch.concepts.moves import best_merge, propose_split
 from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.matching import hungarian_accuracy
@@ -124,7 +124,7 @@ def test_summary_says_how_many_categories_are_in_use() -> None:
     assert fixed.summary().startswith("MLDA: 3 categories in use of 3 ")
 
 
-# ---------------------------------------------------------------------- merging categories
+# ---------------------------------------------------------------------- merging and splitting
 def split_by_vision(seed: int) -> tuple[list[np.ndarray], np.ndarray]:
     """3 categories, each of two visual kinds: vision (modality 0) tells the 6 kinds apart
     (half of a kind's features are its category's), the words (modality 1, the heavier) only
@@ -161,7 +161,7 @@ def test_merging_unites_the_kinds_that_the_words_make_one_category() -> None:
 def test_without_merge_or_online_the_categories_stay() -> None:
     X, _ = split_by_vision(8)
     params = {"weights": [20.0, 100.0], "n_iter": 20, "seat_on": [0], "random_state": 8}
-    kept = MLDA("auto", merge=False, **params).fit(X)
+    kept = MLDA("auto", split_merge=False, **params).fit(X)
     seated = kept.n_categories_in_use_
     assert seated >= 5 and kept.resample().n_categories_in_use_ == seated
     online = MLDA("auto", **params).fit([x[:48] for x in X])
@@ -190,6 +190,49 @@ def test_a_merge_gains_what_it_changes_in_the_log_joint() -> None:
     after = exact_log_joint(tokens, moved, *args, merged_alpha, DIMS, model.beta_)
     assert gain == pytest.approx(after - before, rel=1e-9)
     assert gain < 0  # the 3 planted categories are each more probable apart
+
+
+def merged_pair(seed: int) -> tuple[MLDA, np.ndarray]:
+    """An auto model of 3 planted categories with two of them put in one (as a seating that
+    merged them would leave them), and the labels."""
+    corpus = planted(seed, 3)
+    model = auto_fit(corpus.X, seed)
+    kept = np.unique(model.theta_.argmax(axis=1))
+    model._z[model._z == kept[1]] = kept[0]
+    model._recount(96)
+    model._doc_prior.merge(int(kept[0]), int(kept[1]))
+    return model, corpus.labels
+
+
+def test_a_split_gains_what_it_changes_in_the_log_joint() -> None:
+    model, _ = merged_pair(9)
+    alpha = model._doc_prior.alpha
+    t, z = model.assignments_()
+    category = int(np.bincount(z).argmax())
+    empty = int(np.flatnonzero(model._n_mk.sum(axis=0) == 0)[0])
+    rng = np.random.default_rng(9)
+    split = propose_split(
+        t, z, category, empty, model.offsets_, model.beta_, alpha, np.ones(2, dtype=np.bool_),
+        rng, kernel_state(9),
+    )  # fmt: skip
+    assert split is not None and 0.0 < split.share < 1.0
+    moved = np.where((z == category) & np.isin(t.doc, split.moved), empty, z)
+    split_alpha = alpha.copy()
+    split_alpha[empty] += alpha[category] * (1.0 - split.share)
+    split_alpha[category] *= split.share
+    tokens, args = (t.doc, t.feat, t.mod), (96, model.n_slots)
+    before = exact_log_joint(tokens, z, *args, alpha, DIMS, model.beta_)
+    after = exact_log_joint(tokens, moved, *args, split_alpha, DIMS, model.beta_)
+    assert split.gain == pytest.approx(after - before, rel=1e-9)
+
+
+def test_splitting_separates_two_categories_held_as_one() -> None:
+    model, labels = merged_pair(11)
+    assert model.n_categories_in_use_ == 2
+    model.resample()
+    assert model.n_categories_in_use_ == 3
+    assert hungarian_accuracy(labels, model.theta_.argmax(axis=1)) == 1.0
+    check_counts(model, np.full(96, 55))
 
 
 # ---------------------------------------------------------------------- the sampler

@@ -127,7 +127,7 @@ class IntegratedModel:
             gamma=s.gamma,
             max_top=c.top.max_categories,
             seat_sweeps=s.seat_sweeps,
-            merge=s.merge,
+            split_merge=s.split_merge,
         )
         self.language_ = self._language(bhmm_rng)
         self.policy_ = Reinforce(

@@ -125,8 +125,8 @@ class SamplerConfig:
     (:class:`cogarch.concepts.weights.WeakLimitPrior`; there ``alpha`` is the document
     concentration α₀), ``seat_sweeps`` the sweeps of the document-level sampler that seats such
     a concept's documents before its token sampler runs (:meth:`cogarch.concepts.MLDA._seat`),
-    and ``merge`` whether such a concept merges categories when it learns from scratch
-    (:meth:`cogarch.concepts.MLDA._merge_categories`; docs/nonparametric.md).
+    and ``split_merge`` whether such a concept splits and merges categories when it learns
+    from scratch (:meth:`cogarch.concepts.MLDA._revise_categories`; docs/nonparametric.md).
     ``refit_episodes``: after each of the first ``refit_episodes`` episodes the whole mMLDA is
     re-learnt from scratch on every step so far (with its ``n_init`` chains), and the policy
     and the temporal module on its new posteriors; the paper's online rule takes over after
@@ -145,7 +145,7 @@ class SamplerConfig:
     n_init: int = bounded(4, low=1)
     gamma: float = bounded(1.0, low=0.0, strict=True)
     seat_sweeps: int = bounded(10, low=1)
-    merge: bool = True
+    split_merge: bool = True
     refit_episodes: int = bounded(5, low=0)
 
     def __post_init__(self) -> None:

@@ -421,3 +421,65 @@ def seat_documents(
             n_wk[w, chosen] += 1
             n_mk[m, chosen] += 1
         used[chosen] += n_j
+
+
+@njit(cache=True)
+def split_sweeps(
+    bag_start: np.ndarray,
+    bag_feat: np.ndarray,
+    bag_mod: np.ndarray,
+    bag_count: np.ndarray,
+    side: np.ndarray,
+    anchors: np.ndarray,
+    n_w: np.ndarray,
+    n_m: np.ndarray,
+    dim: np.ndarray,
+    beta: np.ndarray,
+    split_on: np.ndarray,
+    n_sweeps: int,
+    rng_state: np.ndarray,
+) -> None:
+    """Restricted Gibbs sweeps that split one category's documents into two sides (the launch
+    of a split move, Jain & Neal 2004).
+
+    Document j's part of the category is a bag: entries ``bag_start[j]:bag_start[j + 1]`` of
+    ``bag_feat`` (flat feature index), ``bag_mod`` and ``bag_count``. ``side[j]`` (0 or 1) is
+    where it is; ``n_w`` ``(2, V)`` and ``n_m`` ``(2, M)`` hold each side's counts. Each sweep
+    takes every document but the two ``anchors`` (which stay on sides 0 and 1) out of its side
+    and puts it on a side drawn in proportion to the Dirichlet–multinomial predictive of its
+    bag there (as in :func:`seat_documents`, over the modalities m with ``split_on[m]``).
+    """
+    n_docs = bag_start.size - 1
+    n_mod = dim.size
+    score = np.zeros(2)
+    in_mod = np.zeros(n_mod)
+    for _ in range(n_sweeps):
+        for j in range(n_docs):
+            if j == anchors[0] or j == anchors[1]:
+                continue
+            s = side[j]
+            a, b_end = bag_start[j], bag_start[j + 1]
+            in_mod[:] = 0.0
+            for e in range(a, b_end):
+                n_w[s, bag_feat[e]] -= bag_count[e]
+                n_m[s, bag_mod[e]] -= bag_count[e]
+                in_mod[bag_mod[e]] += bag_count[e]
+            for c in range(2):
+                total = 0.0
+                for e in range(a, b_end):
+                    if not split_on[bag_mod[e]]:
+                        continue
+                    w, b = bag_feat[e], beta[bag_mod[e]]
+                    total += math.lgamma(n_w[c, w] + bag_count[e] + b) - math.lgamma(n_w[c, w] + b)
+                for m in range(n_mod):
+                    if not split_on[m]:
+                        continue
+                    wb = dim[m] * beta[m]
+                    total -= math.lgamma(n_m[c, m] + in_mod[m] + wb) - math.lgamma(n_m[c, m] + wb)
+                score[c] = total
+            p1 = 1.0 / (1.0 + math.exp(min(score[0] - score[1], 700.0)))
+            s = 1 if _uniform(rng_state) < p1 else 0
+            side[j] = s
+            for e in range(a, b_end):
+                n_w[s, bag_feat[e]] += bag_count[e]
+                n_m[s, bag_mod[e]] += bag_count[e]

@@ -111,8 +111,8 @@ class SamplerSettings:
     """γ of the global category weights of a concept with ``n_categories = "auto"``."""
     seat_sweeps: int = 10
     """Document-level Gibbs sweeps that seat a concept's documents under ``"auto"``."""
-    merge: bool = True
-    """Whether a concept under ``"auto"`` merges categories when learning from scratch."""
+    split_merge: bool = True
+    """Whether a concept under ``"auto"`` splits and merges categories learning from scratch."""
 
 
 #: Builds the model of one concept: ``factory(name, spec, settings, rng)``.

@@ -25,7 +25,7 @@ import numpy as np
 
 from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint, seat_documents
 from cogarch.concepts.base import SamplerSettings, register_concept_model
-from cogarch.concepts.merging import best_merge
+from cogarch.concepts.moves import best_merge, propose_split
 from cogarch.concepts.tokens import Tokens, check_histograms, scale_counts, tokenize
 from cogarch.concepts.weights import DocumentPrior, SymmetricPrior, WeakLimitPrior
 from cogarch.errors import InputError, ModelFileError, NotFittedError
@@ -92,10 +92,10 @@ class MLDA:
         the documents over the ``max_categories`` when a chain starts, and from the first
         seating of the new documents in an online step. One sweep from an empty model is a
         greedy sequential seating, which merges documents that share features (:meth:`_seat`).
-    merge:
-        Under ``"auto"``, whether :meth:`resample` first merges categories while a merge makes
-        the corpus more probable (:mod:`cogarch.concepts.merging`), when it samples every
-        document (learning from scratch, not an online step).
+    split_merge:
+        Under ``"auto"``, whether :meth:`resample` first splits and merges categories where
+        that makes the corpus more probable (:mod:`cogarch.concepts.moves`), when it samples
+        every document (learning from scratch, not an online step).
     """
 
     def __init__(
@@ -113,7 +113,7 @@ class MLDA:
         gamma: float = 1.0,
         seat_on: Sequence[int] | None = None,
         seat_sweeps: int = 10,
-        merge: bool = True,
+        split_merge: bool = True,
     ) -> None:
         self.n_categories = n_categories
         self.weights = weights
@@ -127,7 +127,7 @@ class MLDA:
         self.gamma = gamma
         self.seat_on = seat_on
         self.seat_sweeps = seat_sweeps
-        self.merge = merge
+        self.split_merge = split_merge
 
     @classmethod
     def from_settings(
@@ -153,7 +153,7 @@ class MLDA:
             gamma=settings.gamma,
             seat_on=seat_on,
             seat_sweeps=settings.seat_sweeps,
-            merge=settings.merge,
+            split_merge=settings.split_merge,
         )
 
     @property
@@ -362,33 +362,51 @@ class MLDA:
         """Continue sampling the active documents (warm start) under a new prior message.
 
         This is the lower-MLDA update of Eq. 10 inside a message-passing round: the sampler state
-        is kept, only the message changes. Under ``"auto"`` with ``merge``, categories are first
-        merged (:meth:`_merge_categories`) when every document is being learnt.
+        is kept, only the message changes. Under ``"auto"`` with ``split_merge``, categories are
+        first split and merged (:meth:`_revise_categories`) when every document is learnt.
         """
         self._check_fitted()
         self._prior = self._check_prior(prior, self.n_active_docs_)
-        if self.auto and self.merge and self._first_active_doc == 0:
-            self._merge_categories(merge_message=prior is not None)
+        if self.auto and self.split_merge and self._first_active_doc == 0:
+            self._revise_categories(move_message=prior is not None)
         self._sweep(self.n_iter if n_iter is None else n_iter)
         return self
 
-    def _merge_categories(self, merge_message: bool) -> None:
-        """Merge two categories while a merge raises the log joint at the current β
-        (:func:`~cogarch.concepts.merging.best_merge`), the best merge first.
+    def _revise_categories(self, move_message: bool) -> None:
+        """One proposed split of every category in use, kept where it raises the log joint at
+        the current β (:func:`~cogarch.concepts.moves.propose_split`); then merges of two
+        categories while one raises it, the best first (:func:`~cogarch.concepts.moves.best_merge`).
 
         Neither the token sampler nor the seating moves a whole category, so categories that
         one modality formed when the documents were seated (vision tells the instances of a
         kind of toy apart) stay apart even when the others (the words, once Eq. 11 has weighted
-        them) make one category more probable. With ``merge_message``, the upper concept's
-        message merges with it, ``P(a) + P(b)`` (the message is that concept's view of these
-        categories; :mod:`cogarch.concepts.merging`), and the upper concept learns the merged
-        category from the next posterior it is sent; without a message there is nothing to
-        merge (a uniform one would favour the merged category twofold). A merge is a move of
-        the search, as the seating is, not a Gibbs step: the sweeps that follow sample from
-        where it leaves the chain. It relabels earlier documents too, so it runs only when
-        every document is being learnt (the later rounds of learning from scratch), never in
-        an online step.
+        them) make one category more probable, and two motions whose histograms overlap stay
+        together once they share a category. With ``move_message``, the upper concept's
+        message moves with the categories: a merged category gets ``P(a) + P(b)``, both parts
+        of a split one its ``P(k)`` (the message is that concept's view of these categories;
+        :mod:`cogarch.concepts.moves`), and the upper concept learns the new categories from
+        the next posterior it is sent; without a message there is nothing to move (a uniform
+        one would favour a merged category twofold). These are moves of the search, as the
+        seating is, not Gibbs steps: the sweeps that follow sample from where they leave the
+        chain. They relabel earlier documents too, so they run only when every document is
+        being learnt (the later rounds of learning from scratch), never in an online step.
         """
+        t = self._tokens
+        for category in np.flatnonzero(self._n_mk.sum(axis=0)):
+            empty = np.flatnonzero(self._n_mk.sum(axis=0) == 0)
+            if not empty.size:
+                break
+            split = propose_split(
+                t, self._z, int(category), int(empty[0]), self.offsets_, self.beta_,
+                self._doc_prior.alpha, self._seat_mask(), self._rng, _kernel_seed(self._rng),
+            )  # fmt: skip
+            if split is None or split.gain <= 0.0:
+                continue
+            self._z[(self._z == category) & np.isin(t.doc, split.moved)] = empty[0]
+            self._recount(self._n_dk.shape[0])
+            self._doc_prior.split(int(category), int(empty[0]), split.share)
+            if move_message:
+                self._prior[:, empty[0]] = self._prior[:, category]
         while True:
             best = best_merge(
                 self._n_dk, self._n_wk, self._n_mk, self.offsets_, self.beta_,
@@ -402,7 +420,7 @@ class MLDA:
                 counts[:, into] += counts[:, merged]
                 counts[:, merged] = 0
             self._doc_prior.merge(into, merged)
-            if merge_message:
+            if move_message:
                 self._prior[:, into] += self._prior[:, merged]
                 self._prior[:, merged] = 0.0
 
@@ -649,7 +667,7 @@ class MLDA:
                 "gamma": float(self.gamma),
                 "seat_on": None if self.seat_on is None else [int(m) for m in self.seat_on],
                 "seat_sweeps": int(self.seat_sweeps),
-                "merge": bool(self.merge),
+                "split_merge": bool(self.split_merge),
                 "weights": weights,
                 "alpha": float(self.alpha),
                 "beta": self.beta_.tolist(),

@@ -92,8 +92,8 @@ class MultilayerMLDA:
     seat_sweeps:
         Document-level Gibbs sweeps that seat the documents of every concept with
         ``n_categories = "auto"`` (:class:`~cogarch.concepts.MLDA`).
-    merge:
-        Whether such a concept merges categories when it learns from scratch
+    split_merge:
+        Whether such a concept splits and merges categories when it learns from scratch
         (:class:`~cogarch.concepts.MLDA`).
     random_state:
         Seed or generator. Each MLDA gets its own child stream spawned from it.
@@ -132,7 +132,7 @@ class MultilayerMLDA:
         gamma: float = 1.0,
         max_top: int = 20,
         seat_sweeps: int = 10,
-        merge: bool = True,
+        split_merge: bool = True,
     ) -> None:
         self.concepts = concepts
         self.n_top = n_top
@@ -152,7 +152,7 @@ class MultilayerMLDA:
         self.gamma = gamma
         self.max_top = max_top
         self.seat_sweeps = seat_sweeps
-        self.merge = merge
+        self.split_merge = split_merge
 
     # ------------------------------------------------------------------ construction
     @property
@@ -184,7 +184,7 @@ class MultilayerMLDA:
             self.n_init,
             self.gamma,
             self.seat_sweeps,
-            self.merge,
+            self.split_merge,
         )
 
     def _build(self) -> None:
@@ -397,7 +397,7 @@ class MultilayerMLDA:
             "gamma": self.gamma,
             "max_top": self.max_top,
             "seat_sweeps": self.seat_sweeps,
-            "merge": self.merge,
+            "split_merge": self.split_merge,
         }
 
     def save(self, path: str | os.PathLike[str]) -> None:

@@ -138,6 +138,13 @@ class WeakLimitPrior:
         self.weights[into] += self.weights[merged] - tiny
         self.weights[merged] = tiny
 
+    def split(self, category: int, empty: int, share: float) -> None:
+        """Category ``category`` has given ``1 − share`` of its tokens to ``empty``: its weight
+        is shared the same way."""
+        moved = self.weights[category] * (1.0 - share)
+        self.weights[category] -= moved
+        self.weights[empty] += moved
+
     def state(self) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
         """What :meth:`load_state` needs: β and the table counts."""
         arrays = {
