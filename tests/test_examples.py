@@ -40,8 +40,11 @@ def test_every_example_grid_makes_a_sweep_plan() -> None:
 
 
 def test_the_auto_grid_is_the_auto_categories_agent() -> None:
-    """The nonparametric sweep's condition runs the agent of examples/auto_categories.toml."""
+    """The nonparametric sweep runs the agent of examples/auto_categories.toml beside the
+    default."""
     plan = SweepPlan.make((100,), ExperimentConfig(), load_grid(EXAMPLE.parent / "auto_grid.toml"))
     config = plan.config("auto", 100)
     auto = AgentConfig.load(EXAMPLE.parent / "auto_categories.toml", base=AgentConfig())
     assert config.agent == auto and config.instruction_layouts == 0
+    fixed = plan.config("fixed", 100)  # the default beside it
+    assert fixed.agent == AgentConfig() and fixed.instruction_layouts == 0
