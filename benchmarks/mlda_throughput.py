@@ -9,7 +9,10 @@ work is the same). Our timing includes the log-likelihood we record after every 
 
 The ``auto`` case times ``n_categories = "auto"`` (the weak-limit HDP prior truncated at
 K_max = 20, with the global weights redrawn every sweep) against our fixed K = 4 on the same
-corpus, alternating in the same way: the price of not knowing K.
+corpus, alternating in the same way: the price of not knowing K. Each timed call of ``--sweeps``
+sweeps is one ``MLDA.resample``, which under ``"auto"`` first offers every category a split and
+tries the merges (``cogarch.concepts.moves``): their cost is spread over the call's sweeps
+(100 in the agent's learning calls, ``--sweeps 100``).
 
     python benchmarks/mlda_throughput.py [--sweeps 10] [--repeats 5] [--case auto] [--json]
 """
@@ -42,8 +45,8 @@ def corpus(seed: int = 0) -> list[np.ndarray]:
 
 
 def ours(X: list[np.ndarray], k: int | str) -> tuple[Callable[[int], float], MLDA]:
-    """A timer of our sweeps, and its model: it starts at random (under ``"auto"``, from
-    documents seated one by one); the fit's one sweep compiles."""
+    """A timer of our learning calls, and its model: it starts at random (under ``"auto"``,
+    from the seating of :meth:`MLDA._seat`); the fit's one sweep compiles."""
     model = MLDA(k, n_iter=1, random_state=0, max_categories=K_MAX).fit(X)
     n_tokens = sum(int(b.sum()) for b in X)
 
