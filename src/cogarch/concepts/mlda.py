@@ -402,8 +402,7 @@ class MLDA:
             )  # fmt: skip
             if split is None or split.gain <= 0.0:
                 continue
-            self._z[(self._z == category) & np.isin(t.doc, split.moved)] = empty[0]
-            self._recount(self._n_dk.shape[0])
+            self._move_tokens((self._z == category) & np.isin(t.doc, split.moved), empty[0])
             self._doc_prior.split(int(category), int(empty[0]), split.share)
             if move_message:
                 self._prior[:, empty[0]] = self._prior[:, category]
@@ -415,14 +414,19 @@ class MLDA:
             if best is None or best[2] <= 0.0:
                 return
             into, merged, _ = best
-            self._z[self._z == merged] = into
-            for counts in (self._n_dk, self._n_wk, self._n_mk):
-                counts[:, into] += counts[:, merged]
-                counts[:, merged] = 0
+            self._move_tokens(self._z == merged, into)
             self._doc_prior.merge(into, merged)
             if move_message:
                 self._prior[:, into] += self._prior[:, merged]
                 self._prior[:, merged] = 0.0
+
+    def _move_tokens(self, which: np.ndarray, category: int) -> None:
+        """Assign the tokens ``which`` (a mask) to ``category``, and their counts with them."""
+        t, moved = self._tokens, np.flatnonzero(which)
+        counts = (self._n_dk, self._n_wk, self._n_mk)
+        accumulate_counts(t.doc[moved], t.feat[moved], t.mod[moved], self._z[moved], *counts, -1)
+        self._z[moved] = category
+        accumulate_counts(t.doc[moved], t.feat[moved], t.mod[moved], self._z[moved], *counts, 1)
 
     def replace_modality(self, m: int, X_m: np.ndarray) -> MLDA:
         """Replace modality ``m`` of the active documents by ``X_m`` (warm start).

@@ -68,12 +68,9 @@ def table1(
     names = concept_names(model, train, train_truth)
     result: dict[str, dict[str, float]] = {"train": {}, "test": {}, "one_to_one": {}}
     for concept in names:
-        result["one_to_one"][concept] = hungarian_accuracy(
-            train_truth[concept], train[concept].argmax(axis=1)
-        )
-        result["train"][concept] = matched_accuracy(
-            train_truth[concept], train[concept].argmax(axis=1), names[concept]
-        )
+        predicted = train[concept].argmax(axis=1)
+        result["one_to_one"][concept] = hungarian_accuracy(train_truth[concept], predicted)
+        result["train"][concept] = matched_accuracy(train_truth[concept], predicted, names[concept])
         result["test"][concept] = matched_accuracy(
             test_truth[concept], test[concept].argmax(axis=1), names[concept]
         )
