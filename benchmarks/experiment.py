@@ -18,7 +18,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from cogarch.experiment.protocol import Experiment, ExperimentConfig
+from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 
 TARGETS = {"total_s": 120.0, "decision_ms_median": 10.0, "peak_rss_mb": 2048.0}
 

@@ -1,7 +1,7 @@
 """Language module accuracies with the simulated partner's grammar (Figs. 9, 10, 12).
 
 For each seed: a partner session of random steps (pick up an object, do a few motions, clean it
-up; the partner of :mod:`cogarch.world.partner` rewards and speaks one or two utterances),
+up; the partner of :mod:`cogarch.tabletop.world.partner` rewards and speaks one or two utterances),
 synthetic vision histograms (one feature block per category), one-hot motion and reward. The
 mMLDA is learnt with the language module (model 1) and without the BHMM (model 2) on the same
 data by Algorithm 1; then
@@ -11,7 +11,7 @@ data by Algorithm 1; then
 - understanding (Fig. 12): object / motion / reward accuracy on the 24 sentences of Table 2;
 - generation (Fig. 10): for a fresh session's observations, the share of grammatical sentences
   and the object / motion / reward counts correct / wrong / missing (the experiment's judge,
-  ``cogarch.experiment.evaluate.judge``).
+  ``cogarch.tabletop.experiment.evaluate.judge``).
 
     python benchmarks/language_accuracy.py [--seeds 5] [--steps 300] [--json]
 """
@@ -27,13 +27,13 @@ from collections import Counter
 import numpy as np
 
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
-from cogarch.experiment.evaluate import judge
 from cogarch.inference import category_names, describe, understand
 from cogarch.language import BHMM, Language, UnknownWordsWarning, Vocabulary
-from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
-from cogarch.world.lexicon import LEXICON, parse, table2_sentences
-from cogarch.world.partner import Partner
-from cogarch.world.recognizer import VOCABULARY
+from cogarch.tabletop.experiment.evaluate import judge
+from cogarch.tabletop.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.tabletop.world.lexicon import LEXICON, parse, table2_sentences
+from cogarch.tabletop.world.partner import Partner
+from cogarch.tabletop.world.recognizer import VOCABULARY
 
 SENSOR_WEIGHT, WORD_WEIGHT = 50.0, 20.0
 LABELS = {"motion": MOTIONS, "reward": REWARD_SIGNS}

@@ -1,7 +1,7 @@
 """Learning time per episode over a long online run: does it stay flat as the data grows?
 
 Runs the paper's protocol for 100 training episodes (``cogarch experiment --episodes 100 --seed
-5``, through :class:`cogarch.experiment.protocol.Experiment`) in a fresh directory and prints
+5``, through :class:`cogarch.tabletop.experiment.protocol.Experiment`) in a fresh directory and prints
 the learning seconds per episode (``timing.learn_s_per_episode`` of ``results.json``) at
 episodes 10 and 100 and their ratio (target ≤ 1.5: the online BHMM and MLDAs sample only the
 new data and a bounded number of earlier sentences per sweep). Each figure is the median of the
@@ -23,8 +23,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from cogarch.agent_config import AgentConfig
-from cogarch.experiment.protocol import Experiment, ExperimentConfig
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 
 TARGET_RATIO = 1.5
 EARLY = 10  # the episode compared with the last one
@@ -80,7 +80,7 @@ def main() -> None:
         help="learn the BHMM online (language.online = true) or refit it on every sentence",
     )
     args = parser.parse_args()
-    agent = AgentConfig().with_changes({"language": {"online": args.bhmm == "online"}})
+    agent = AGENT.with_changes({"language": {"online": args.bhmm == "online"}})
     with tempfile.TemporaryDirectory() as tmp:
         out = args.out or Path(tmp) / "run"
         start = time.perf_counter()

@@ -22,9 +22,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from cogarch.teach.client import TeachServer
-from cogarch.world.lexicon import LEXICON
-from cogarch.world.objects import toy
+from cogarch.tabletop.teach.client import TeachServer
+from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.objects import toy
 
 
 def says(state: dict) -> tuple[int, list[str]]:

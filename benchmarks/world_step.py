@@ -20,9 +20,9 @@ from collections.abc import Callable
 
 import numpy as np
 
-from cogarch.names import MOTIONS
-from cogarch.world import Partner, TabletopEnv, toy
-from cogarch.world.arm import execute
+from cogarch.tabletop.names import MOTIONS
+from cogarch.tabletop.world import Partner, TabletopEnv, toy
+from cogarch.tabletop.world.arm import execute
 
 
 def median_ms(fn: Callable[[], object], repeats: int) -> float:

@@ -11,12 +11,15 @@ and the scalar reward. Here a few synthetic steps stand in for real recordings.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from cogarch.agent import IntegratedModel
 from cogarch.agent_config import AgentConfig, LanguageConfig, TopConfig
 from cogarch.experience import Episode
-from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 
 #: A record: (object category, motion, reward, utterance). In a real set-up the category is
 #: unknown to the robot; it only shapes the synthetic features below.
@@ -46,7 +49,7 @@ def recorded_episode(rng: np.random.Generator, repeats: int = 6) -> Episode:
 def main(config: AgentConfig | None = None) -> dict[str, str]:
     rng = np.random.default_rng(0)
     words = sorted({w for *_, u in RECORDS for w in u.split()})  # the recogniser's vocabulary
-    default = AgentConfig(top=TopConfig(8), language=LanguageConfig(n_states=10))
+    default = dataclasses.replace(AGENT, top=TopConfig(8), language=LanguageConfig(n_states=10))
     model = IntegratedModel(words, config or default, 0)
     for _ in range(2):  # online: one learning call per episode (Algorithm 1)
         model.learn_episode(recorded_episode(rng))

@@ -1,8 +1,8 @@
 """Make examples/tabletop_dataset/: a few episodes of the simulated world as a dataset directory.
 
-A random policy acts in :class:`~cogarch.world.TabletopEnv` (not holding: pick up a random
+A random policy acts in :class:`~cogarch.tabletop.world.TabletopEnv` (not holding: pick up a random
 object on the desk; holding: a random one of the four motions), following the step rule of
-:func:`cogarch.experiment.protocol.run_episode`: the vision row of a step is the features of
+:func:`cogarch.tabletop.experiment.protocol.run_episode`: the vision row of a step is the features of
 the object handled. The data files of the directory are replaced (each atomically); its
 README.md and agent.toml are kept.
 
@@ -19,8 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from cogarch.data import Dataset, write_dataset
-from cogarch.experiment.protocol import make_world
-from cogarch.names import MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.tabletop.experiment.protocol import make_world
+from cogarch.tabletop.names import MOTIONS, REWARD_SIGNS, reward_sign
 
 DEFAULT_OUT = Path(__file__).resolve().parents[1] / "examples" / "tabletop_dataset"
 

@@ -31,15 +31,15 @@ import pybullet as p  # noqa: E402
 
 from cogarch.concepts import MLDA  # noqa: E402
 from cogarch.matching import hungarian_accuracy  # noqa: E402
-from cogarch.names import CATEGORIES, MOTIONS  # noqa: E402
-from cogarch.world import CATALOGUE, Scene, TabletopEnv, TabletopSegmenter  # noqa: E402
-from cogarch.world.arm import Pose  # noqa: E402
-from cogarch.world.camera import Camera, CameraConfig  # noqa: E402
-from cogarch.world.dataset import render_crops  # noqa: E402
-from cogarch.world.env import fit_default_extractor  # noqa: E402
-from cogarch.world.features import FeatureExtractor  # noqa: E402
-from cogarch.world.scene import TABLE_TOP  # noqa: E402
-from cogarch.world.separability import distance_ratio, nearest_centroid_accuracy  # noqa: E402
+from cogarch.tabletop.names import CATEGORIES, MOTIONS  # noqa: E402
+from cogarch.tabletop.world import CATALOGUE, Scene, TabletopEnv, TabletopSegmenter  # noqa: E402
+from cogarch.tabletop.world.arm import Pose  # noqa: E402
+from cogarch.tabletop.world.camera import Camera, CameraConfig  # noqa: E402
+from cogarch.tabletop.world.dataset import render_crops  # noqa: E402
+from cogarch.tabletop.world.env import fit_default_extractor  # noqa: E402
+from cogarch.tabletop.world.features import FeatureExtractor  # noqa: E402
+from cogarch.tabletop.world.scene import TABLE_TOP  # noqa: E402
+from cogarch.tabletop.world.separability import distance_ratio, nearest_centroid_accuracy  # noqa: E402
 
 
 def vision_figures(

@@ -14,13 +14,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from cogarch.experiment.figures import write_atomically
 from cogarch.results_schema import (
     SCHEMA_RESOURCE,
     results_json_schema,
     results_markdown,
     schema_text,
 )
+from cogarch.tabletop.experiment.figures import write_atomically
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -6,8 +6,8 @@ from collections.abc import Iterator
 
 import pytest
 
-from cogarch.world.perception import TabletopSegmenter
-from cogarch.world.scene import Scene
+from cogarch.tabletop.world.perception import TabletopSegmenter
+from cogarch.tabletop.world.scene import Scene
 
 
 @pytest.fixture(scope="module")

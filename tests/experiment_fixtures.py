@@ -9,6 +9,7 @@ reuse it. Tests that write (resume, corrupt models) work on their own directorie
 
 from __future__ import annotations
 
+import dataclasses
 import fcntl
 import json
 import os
@@ -18,14 +19,16 @@ from typing import Any
 
 import pytest
 
-from cogarch.agent_config import AgentConfig, LanguageConfig, SamplerConfig
-from cogarch.experiment.protocol import Experiment, ExperimentConfig
+from cogarch.agent_config import LanguageConfig, SamplerConfig
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 
 SMALL = ExperimentConfig(
     seed=0,
     episodes=2,
     steps=12,
-    agent=AgentConfig(
+    agent=dataclasses.replace(
+        AGENT,
         sampler=SamplerConfig(
             n_iter=10, n_rounds=2, n_init=1, n_recognition_iter=5, n_recognition_rounds=1
         ),

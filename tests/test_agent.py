@@ -3,7 +3,7 @@
 Episodes are built directly, without the 3-D world: every object category has a planted visual
 prototype (its own block of features), the motions follow the desk protocol (pick up from the
 desk, then motions on the held object until it is cleaned up) and the simulated partner
-(:class:`cogarch.world.partner.Partner`) gives the rewards and the utterances, from the same
+(:class:`cogarch.tabletop.world.partner.Partner`) gives the rewards and the utterances, from the same
 grammar as the experiment's, heard without recognition errors (on these two short episodes the
 default 15 % word errors merge two of the planted categories, which the Eq. 2 test needs apart;
 the experiment measures the architecture with the errors). The model is small (few sweeps, 8
@@ -35,22 +35,24 @@ from cogarch.agent_config import (
 from cogarch.config import load_mapping
 from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
-from cogarch.experiment.protocol import ExperimentConfig
 from cogarch.inference import choose_object, motion_distribution
 from cogarch.language import UnknownWordsWarning
 from cogarch.matching import hungarian_accuracy
-from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.sweep.plan import SweepPlan, load_grid
-from cogarch.world.lexicon import LEXICON
-from cogarch.world.partner import Partner, PartnerConfig
-from cogarch.world.recognizer import VOCABULARY
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment.protocol import ExperimentConfig
+from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.partner import Partner, PartnerConfig
+from cogarch.tabletop.world.recognizer import VOCABULARY
 from spying import record_keywords
 
 DIM = 40
 BLOCK = DIM // len(CATEGORIES)
 N_TOP = 8
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-CONFIG = AgentConfig(
+CONFIG = dataclasses.replace(
+    AGENT,
     top=TopConfig(N_TOP),
     language=LanguageConfig(n_states=12, n_iter=10),
     sampler=SamplerConfig(
@@ -181,10 +183,10 @@ def test_learn_episode_keeps_earlier_documents_fixed(episodes):
 
 
 def test_motion_credit_gives_reinforce_eq1_likelihood_of_the_motion_done(episodes, monkeypatch):
-    """``policy.credit = "motion"`` (the default): each transition's action likelihood is
+    """``policy.credit = "action"`` (the default): each transition's action likelihood is
     ``P(w^M | k)`` of Eq. 1 from every top concept, at the motion the step did."""
     model = new_model()
-    assert model.config.policy.credit == "motion"
+    assert model.config.policy.credit == "action"
     (first, _), (second, _) = episodes
     model.learn_episode(first)
     seen = record_keywords(monkeypatch, model.policy_, "update")
@@ -202,7 +204,7 @@ def test_the_policy_grids_of_the_tuning_notes_load(grid):
     policies = {name: plan.config(name, 0).agent.policy for name in plan.conditions}
     assert all(plan.config(name, 0).instruction_layouts == 0 for name in plan.conditions)
     if grid == "policy_credit_grid.toml":
-        assert policies["motion"] == AgentConfig().policy
+        assert policies["motion"] == AGENT.policy
         assert policies["paper"] == PolicyConfig(credit=Credit.CONCEPT, learning_rate=1.0)
     else:
         assert all(p.credit is Credit.CONCEPT for p in policies.values())
@@ -659,8 +661,8 @@ def test_agent_config_from_dict_roundtrip():
     assert config.sampler == CONFIG.sampler and config.concepts == CONFIG.concepts
     assert dataclasses.replace(config, language=CONFIG.language) == CONFIG
     assert AgentConfig.from_dict(CONFIG.to_dict()) == CONFIG
-    assert AgentConfig.from_dict(AgentConfig().to_dict()) == AgentConfig()
-    assert AgentConfig.from_dict({}) == AgentConfig()
+    assert AgentConfig.from_dict(AGENT.to_dict()) == AGENT
+    assert AgentConfig.from_dict({}) == AGENT
     assert {f.name for f in dataclasses.fields(AgentConfig)} == set(config.to_dict())
     assert json.loads(json.dumps(CONFIG.to_dict())) == CONFIG.to_dict()
 
@@ -704,7 +706,7 @@ def test_agent_config_from_toml_and_json_files_equals_the_python_one(tmp_path):
     # a file that leaves sections out keeps their defaults
     partial = tmp_path / "partial.json"
     partial.write_text(json.dumps({"top": {"n_categories": 8}}), encoding="utf-8")
-    assert AgentConfig.load(partial) == AgentConfig(top=TopConfig(8))
+    assert AgentConfig.load(partial) == dataclasses.replace(AGENT, top=TopConfig(8))
 
 
 BAD_FILES = {
@@ -731,19 +733,19 @@ def test_a_bad_config_file_is_a_config_error_naming_the_file_and_the_key(tmp_pat
 
 
 def test_overrides_merge_into_the_concepts_key_by_key():
-    config = AgentConfig().with_changes(
+    config = AGENT.with_changes(
         {"concepts": {"object": {"n_categories": 5, "modalities": {"touch": 50.0}}}}
     )
     assert config.concepts["object"].n_categories == 5
     assert config.concepts["object"].modalities == {"vision": 100.0, "words": 50.0, "touch": 50.0}
     assert set(config.concepts) == {"object", "motion", "reward"}
-    assert config.concepts["motion"] == AgentConfig().concepts["motion"]
+    assert config.concepts["motion"] == AGENT.concepts["motion"]
 
 
 def test_a_zero_mass_leaves_a_modality_out(tmp_path):
     path = tmp_path / "vision_only.toml"
     path.write_text("[concepts.object.modalities]\nwords = 0\n", encoding="utf-8")
-    config = AgentConfig().with_changes(load_mapping(path))
+    config = AGENT.with_changes(load_mapping(path))
     assert config.concepts["object"].modalities == {"vision": 100.0}
     assert config.concepts["object"].word_modality is None
     assert config.concepts["motion"].word_modality == "words"
@@ -757,6 +759,4 @@ def test_a_zero_mass_leaves_a_modality_out(tmp_path):
     model.fit([Episode(rows, [("boru wo huru",)] * 8, np.zeros(8))])
     assert set(model.concepts_.concept_specs_["object"].modalities) == {"vision"}
     with pytest.raises(ConfigError, match="a concept needs at least one modality"):
-        AgentConfig().with_changes(
-            {"concepts": {"object": {"modalities": {"vision": 0, "words": 0}}}}
-        )
+        AGENT.with_changes({"concepts": {"object": {"modalities": {"vision": 0, "words": 0}}}})

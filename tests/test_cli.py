@@ -20,8 +20,8 @@ from pathlib import Path
 import pytest
 
 from cogarch.agent import IntegratedModel
-from cogarch.names import CATEGORIES, MOTIONS, REWARD_SIGNS
-from cogarch.world.recognizer import VOCABULARY
+from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS
+from cogarch.tabletop.world.recognizer import VOCABULARY
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
 
@@ -296,7 +296,7 @@ def test_no_arguments_prints_the_help():
 def test_the_progress_count_shows_a_bars_total_and_nothing_for_a_phase() -> None:
     from rich.progress import Progress
 
-    from cogarch.experiment.progress import CountColumn
+    from cogarch.tabletop.experiment.progress import CountColumn
 
     bars = Progress()
     steps = bars.add_task("steps", total=50, completed=3)

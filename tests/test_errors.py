@@ -21,10 +21,11 @@ import numpy as np
 import pytest
 
 from cogarch.errors import CogarchError, CogarchWarning, InputError, ModelFileError
-from cogarch.language import MissingExtraError, UnknownWordsWarning, Vocabulary
+from cogarch.language import UnknownWordsWarning, Vocabulary
 from cogarch.persistence import FORMAT_VERSION, as_generator, load_directory, save_directory
-from cogarch.world.objects import toy
-from cogarch.world.partner import reward_for
+from cogarch.tabletop.language.japanese import MissingExtraError
+from cogarch.tabletop.world.objects import toy
+from cogarch.tabletop.world.partner import reward_for
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
 
@@ -36,7 +37,7 @@ def run_main(patch: str, argv: list[str]) -> subprocess.CompletedProcess[str]:
     script = "\n".join(
         [
             "import sys, warnings",
-            "import cogarch.world.objects as objects",
+            "import cogarch.tabletop.world.objects as objects",
             "from cogarch.errors import CogarchWarning, InputError",
             textwrap.dedent(patch),
             f"sys.argv = ['cogarch', *{argv!r}]",

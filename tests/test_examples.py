@@ -6,9 +6,10 @@ import runpy
 from pathlib import Path
 
 from cogarch.agent_config import AgentConfig
-from cogarch.experiment.protocol import ExperimentConfig
 from cogarch.sweep.plan import SweepPlan, load_grid
-from cogarch.world.partner import parse
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment.protocol import ExperimentConfig
+from cogarch.tabletop.world.partner import parse
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "recorded_data.py"
 
@@ -44,7 +45,7 @@ def test_the_auto_grid_is_the_auto_categories_agent() -> None:
     default."""
     plan = SweepPlan.make((100,), ExperimentConfig(), load_grid(EXAMPLE.parent / "auto_grid.toml"))
     config = plan.config("auto", 100)
-    auto = AgentConfig.load(EXAMPLE.parent / "auto_categories.toml", base=AgentConfig())
+    auto = AgentConfig.load(EXAMPLE.parent / "auto_categories.toml", base=AGENT)
     assert config.agent == auto and config.instruction_layouts == 0
     fixed = plan.config("fixed", 100)  # the default beside it
-    assert fixed.agent == AgentConfig() and fixed.instruction_layouts == 0
+    assert fixed.agent == AGENT and fixed.instruction_layouts == 0

@@ -20,21 +20,21 @@ import numpy as np
 import pytest
 
 from cogarch.agent import IntegratedModel
-from cogarch.agent_config import AgentConfig
 from cogarch.errors import ConfigError
-from cogarch.experiment import evaluate
-from cogarch.experiment.protocol import EpisodeLog, Experiment, ExperimentConfig
 from cogarch.inference import Prediction
-from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.persistence import load_directory
-from cogarch.world.partner import parse, table2_sentences
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment import evaluate
+from cogarch.tabletop.experiment.protocol import EpisodeLog, Experiment, ExperimentConfig
+from cogarch.tabletop.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.tabletop.world.partner import parse, table2_sentences
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 VALUES = {"object": CATEGORIES, "motion": MOTIONS, "reward": REWARD_SIGNS}
 #: An unfitted model of the paper's concepts: what the evaluations read of its configuration.
-MODEL = IntegratedModel(["boru"], AgentConfig())
+MODEL = IntegratedModel(["boru"], AGENT)
 
 
 class Killed(Exception):

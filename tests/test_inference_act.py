@@ -13,7 +13,8 @@ from cogarch.experience import Episode
 from cogarch.inference import label_distribution, motion_distribution
 from cogarch.inference.act import mixture_shares
 from cogarch.matching import hungarian_accuracy
-from cogarch.names import MOTIONS, REWARD_SIGNS
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.names import MOTIONS, REWARD_SIGNS
 from spying import record_keywords
 
 N_BINS = 24
@@ -142,21 +143,21 @@ def test_the_agent_acts_through_its_repertoire(histogram_model) -> None:
 
 def test_label_rows_round_trip_and_are_validated() -> None:
     rows = repertoire().tolist()
-    config = AgentConfig().with_changes({"label_rows": {"motion": rows}})
+    config = AGENT.with_changes({"label_rows": {"motion": rows}})
     again = AgentConfig.from_dict(config.to_dict())
     assert again == config and np.array_equal(np.asarray(again.label_rows["motion"]), rows)
     with pytest.raises(ConfigError, match=r"label_rows.motion: needs one row per label \(4\)"):
-        AgentConfig().with_changes({"label_rows": {"motion": rows[:3]}})
+        AGENT.with_changes({"label_rows": {"motion": rows[:3]}})
     with pytest.raises(ConfigError, match="non-negative"):
-        AgentConfig().with_changes({"label_rows": {"motion": [[-1.0] * 4] * 4}})
+        AGENT.with_changes({"label_rows": {"motion": [[-1.0] * 4] * 4}})
     with pytest.raises(ConfigError, match="one length"):
-        AgentConfig().with_changes({"label_rows": {"motion": [[1.0], [1.0, 2.0], [1.0], [1.0]]}})
+        AGENT.with_changes({"label_rows": {"motion": [[1.0], [1.0, 2.0], [1.0], [1.0]]}})
     with pytest.raises(ConfigError, match="has no labels"):
-        AgentConfig().with_changes({"label_rows": {"touch": [[1.0]]}})
+        AGENT.with_changes({"label_rows": {"touch": [[1.0]]}})
 
 
 def test_motion_credit_reads_a_sensed_motion_through_the_repertoire(monkeypatch) -> None:
-    """REINFORCE's credit of the motion done (``policy.credit = "motion"``) with the motion
+    """REINFORCE's credit of the motion done (``policy.credit = "action"``) with the motion
     sensed as a histogram: a step's likelihood under every top concept is its histogram's
     mixture of the motor programs through Eq. 1's table, and a step that sensed no motion
     (a pick-up while holding) has the same likelihood under every concept, so it credits none."""

@@ -17,20 +17,20 @@ import pytest
 
 from cogarch.agent import IntegratedModel
 from cogarch.errors import InputError
-from cogarch.experiment.instructions import (
+from cogarch.results_schema import validate_results
+from cogarch.tabletop.experiment.instructions import (
     IMPERATIVES,
     evaluate_instructions,
     follow,
     hand_over,
     instruction_sentences,
 )
-from cogarch.experiment.protocol import make_world
-from cogarch.experiment.report import write_report
-from cogarch.inference.instruct import naming_words, read_instruction
-from cogarch.inference.plan import plan_from
-from cogarch.names import CATEGORIES, MOTIONS
-from cogarch.results_schema import validate_results
-from cogarch.world.objects import group_toys
+from cogarch.tabletop.experiment.protocol import make_world
+from cogarch.tabletop.experiment.report import write_report
+from cogarch.tabletop.names import CATEGORIES, MOTIONS
+from cogarch.tabletop.planning.instruct import naming_words, read_instruction
+from cogarch.tabletop.planning.plan import plan_from
+from cogarch.tabletop.world.objects import group_toys
 from test_cli import assert_one_line_error, cogarch
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)

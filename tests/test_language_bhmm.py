@@ -13,7 +13,7 @@ from scipy.special import gammaln
 from cogarch.language import BHMM, Vocabulary, concept_scores, word_information
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, state_weights, type_moves
 from cogarch.language.bhmm import flatten
-from cogarch.names import CONCEPTS
+from cogarch.tabletop.names import CONCEPTS
 from language_grammar import CONCEPT_OF, POS, category_counts, corpus
 
 TINY = [[0, 1, 2], [2, 1], [0, 0, 1, 2]]  # 3 words, 9 tokens

@@ -13,7 +13,7 @@ from cogarch.errors import InputError
 from cogarch.language import BHMM, Language, Vocabulary, concept_scores, word_information
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, type_moves
 from cogarch.language.bhmm import flatten
-from cogarch.names import CONCEPTS
+from cogarch.tabletop.names import CONCEPTS
 from language_grammar import CONCEPT_OF, POS, category_counts, corpus, observations
 from test_language_bhmm import brute_force_log_joint
 

@@ -7,9 +7,9 @@ import sys
 
 import pytest
 
-from cogarch.language import MissingExtraError, UnknownWordsWarning, Vocabulary, romanize, tokenize
-from cogarch.language.tokenize import romaji_to_kana
-from cogarch.world.lexicon import LEXICON
+from cogarch.language import UnknownWordsWarning, Vocabulary
+from cogarch.tabletop.language.japanese import MissingExtraError, romaji_to_kana, romanize, tokenize
+from cogarch.tabletop.world.lexicon import LEXICON
 
 # the module, not the function of the same name that the package exports
 tokenize_module = importlib.import_module("cogarch.language.tokenize")

@@ -20,6 +20,7 @@ from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.matching import hungarian_accuracy
 from cogarch.names import TOP
+from cogarch.tabletop.agent import AGENT
 from planted import (
     VOCABULARY,
     check_counts,
@@ -400,7 +401,7 @@ AUTO = {"n_categories": "auto", "max_categories": 8}
 
 def auto_config(**top) -> AgentConfig:
     concepts = {c: AUTO for c in ("object", "motion", "reward")}
-    return AgentConfig().with_changes(
+    return AGENT.with_changes(
         {
             "concepts": concepts,
             "top": {"n_categories": "auto", "max_categories": 10} | top,
@@ -466,13 +467,13 @@ def test_auto_is_accepted_for_every_concept_and_the_top() -> None:
     config = auto_config()
     assert config.concepts["object"].n_categories == "auto"
     assert config.concepts["object"].n_slots == 8 and config.top.n_slots == 10
-    assert AgentConfig().concepts["object"].n_slots == 4 and AgentConfig().top.n_slots == 24
+    assert AGENT.concepts["object"].n_slots == 4 and AGENT.top.n_slots == 24
     assert AgentConfig.from_dict(config.to_dict()) == config
 
 
 def test_the_example_puts_every_concept_on_auto() -> None:
     example = Path(__file__).parents[1] / "examples" / "auto_categories.toml"
-    config = AgentConfig.load(example, base=AgentConfig())
+    config = AgentConfig.load(example, base=AGENT)
     assert {c.n_categories for c in config.concepts.values()} == {"auto"}
     assert config.top.n_categories == "auto" and config.top.n_slots == 48
 
@@ -493,5 +494,5 @@ def test_a_bad_category_count_is_one_line_naming_the_key(path, value, message) -
     for table in reversed(tables):
         overrides = {table: overrides}
     with pytest.raises(ConfigError) as info:
-        AgentConfig().with_changes(overrides)
+        AGENT.with_changes(overrides)
     assert str(info.value) == f"{path}: {message}"

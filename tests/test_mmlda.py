@@ -8,7 +8,7 @@ import functools
 import numpy as np
 import pytest
 
-from cogarch.concepts import DEFAULT_CONCEPTS, ConceptSpec, MultilayerMLDA
+from cogarch.concepts import ConceptSpec, MultilayerMLDA
 from cogarch.concepts.modules import LowerConceptModule, TopConceptModule
 from cogarch.concepts.tokens import scale_counts
 from cogarch.graph import Graph, Module, Port
@@ -300,13 +300,15 @@ def test_partial_fit_before_fit_is_fit() -> None:
     np.testing.assert_array_equal(a.top_.theta_, b.top_.theta_)
 
 
-def test_default_concepts() -> None:
+def test_declared_concepts() -> None:
     episode = multilayer_corpus(0, repeats=2)
-    mmlda = MultilayerMLDA(n_top=6, top_weight=10.0, n_rounds=1, n_iter=2, random_state=0)
+    mmlda = MultilayerMLDA(
+        concepts(), n_top=6, top_weight=10.0, n_rounds=1, n_iter=2, random_state=0
+    )
     mmlda.fit(episode.data)
     assert set(mmlda.lower_) == set(LOWER)
     assert [mmlda.lower_[c].n_categories for c in LOWER] == [4, 4, 3]
-    mass = sum(DEFAULT_CONCEPTS["object"].weights)  # every row is scaled to exactly Σ ω tokens
+    mass = sum(concepts()["object"].weights)  # every row is scaled to exactly Σ ω tokens
     np.testing.assert_array_equal(mmlda.lower_["object"]._n_dk.sum(axis=1), mass)
 
 

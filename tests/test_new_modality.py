@@ -16,9 +16,9 @@ import pytest
 from cogarch.agent import AgentConfig, IntegratedModel
 from cogarch.errors import ConfigError
 from cogarch.experience import Episode
-from cogarch.experiment.protocol import Experiment, ExperimentConfig
-from cogarch.world.objects import toy
-from cogarch.world.sensors import StepFacts, register_sensor
+from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
+from cogarch.tabletop.world.objects import toy
+from cogarch.tabletop.world.sensors import StepFacts, register_sensor
 
 HARDNESS = {"stuffed_toy": 0.15, "ball": 0.45, "maraca": 0.7, "spray_can": 0.9}
 BINS = 10

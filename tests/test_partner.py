@@ -13,20 +13,20 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from cogarch.errors import ConfigError
-from cogarch.experiment.protocol import ExperimentConfig
-from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.sweep.plan import SweepPlan, load_grid
-from cogarch.world.lexicon import (
+from cogarch.tabletop.experiment.protocol import ExperimentConfig
+from cogarch.tabletop.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
+from cogarch.tabletop.world.lexicon import (
     LEXICON,
     SLOTS,
     language,
     toy_attributes,
 )
-from cogarch.world.objects import CATALOGUE, PALETTE
-from cogarch.world.partner import Feedback, Partner, parse, reward_for, table2_sentences
-from cogarch.world.partner_config import DEFAULT_SPEECH, PartnerConfig
+from cogarch.tabletop.world.objects import CATALOGUE, PALETTE
+from cogarch.tabletop.world.partner import Feedback, Partner, parse, reward_for, table2_sentences
+from cogarch.tabletop.world.partner_config import DEFAULT_SPEECH, PartnerConfig
 
-# Fresh held object (nothing done yet): the table of cogarch/world/partner.py, written out anew.
+# Fresh held object (nothing done yet): the table of cogarch/tabletop/world/partner.py, written out anew.
 FRESH = {
     ("stuffed_toy", "grasp"): 1,
     ("stuffed_toy", "shake"): -1,

@@ -368,7 +368,7 @@ def test_saving_an_unfitted_model() -> None:
     with pytest.raises(ValueError, match="not fitted"):
         MLDA(3).save("unused")
     with pytest.raises(ValueError, match="not fitted"):
-        MultilayerMLDA().save("unused")
+        MultilayerMLDA({}).save("unused")
 
 
 # ---------------------------------------------------------------------- the helpers

@@ -15,11 +15,13 @@ import numpy as np
 import pytest
 
 from cogarch.agent import IntegratedModel
-from cogarch.agent_config import AgentConfig
 from cogarch.errors import InputError
-from cogarch.experiment.evaluate import concept_names
-from cogarch.inference.instruct import read_instruction
-from cogarch.inference.plan import (
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment.evaluate import concept_names
+from cogarch.tabletop.language.inflection import dictionary_forms, known_form
+from cogarch.tabletop.names import CATEGORIES, MOTIONS
+from cogarch.tabletop.planning.instruct import read_instruction
+from cogarch.tabletop.planning.plan import (
     ConceptMeanings,
     Goal,
     concept_meanings,
@@ -30,10 +32,8 @@ from cogarch.inference.plan import (
     recognise,
     viterbi,
 )
-from cogarch.language.inflection import dictionary_forms, known_form
-from cogarch.names import CATEGORIES, MOTIONS
+from cogarch.tabletop.world.partner import LEXICON
 from cogarch.temporal import Transitions
-from cogarch.world.partner import LEXICON
 from test_agent import CONFIG, candidates, make_episode
 
 # A trap: from the start S the most probable move is to T, from which the goal G is almost
@@ -145,8 +145,10 @@ def test_a_learnt_move_the_hand_cannot_make_is_never_planned(monkeypatch):
     counts[1, 2] = counts[2, 3] = counts[3, 4] = 1  # grasp a -> clean up a -> pick b -> grasp b
     transitions = Transitions(5, gamma=0.01)
     transitions.counts_ = counts
-    model = SimpleNamespace(config=AgentConfig(), transitions=lambda: transitions)
-    planner = importlib.import_module("cogarch.inference.plan")  # the module, not the function
+    model = SimpleNamespace(config=AGENT, transitions=lambda: transitions)
+    planner = importlib.import_module(
+        "cogarch.tabletop.planning.plan"
+    )  # the module, not the function
     monkeypatch.setattr(planner, "concept_meanings", lambda _: meanings_of(DESK))
     grasping_a = np.eye(5)[1]
     alone = viterbi(log(grasping_a), np.log(transitions.transition_), [4], 6)

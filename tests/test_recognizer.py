@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from cogarch.world.lexicon import LEXICON
-from cogarch.world.partner import Partner
-from cogarch.world.partner_config import PartnerConfig
-from cogarch.world.recognizer import (
+from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.partner import Partner
+from cogarch.tabletop.world.partner_config import PartnerConfig
+from cogarch.tabletop.world.recognizer import (
     INSERTIONS,
     VOCABULARY,
     SpeechRecognizer,

@@ -20,11 +20,11 @@ import pytest
 from matplotlib.image import imread
 
 from cogarch import persistence
-from cogarch.experiment import figures, report
-from cogarch.experiment.figures import FIGURES, draw_all
-from cogarch.experiment.report import write_report
-from cogarch.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS
-from cogarch.world.lexicon import table2_sentences
+from cogarch.tabletop.experiment import figures, report
+from cogarch.tabletop.experiment.figures import FIGURES, draw_all
+from cogarch.tabletop.experiment.report import write_report
+from cogarch.tabletop.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS
+from cogarch.tabletop.world.lexicon import table2_sentences
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 EVIL = "<script>alert('x')</script> wo tsukame"

@@ -21,9 +21,9 @@ from pathlib import Path
 
 import pytest
 
-from cogarch.experiment.protocol import Experiment
 from cogarch.sweep.aggregate import run_metrics, summarize
 from cogarch.sweep.plan import SweepPlan, parse_seeds
+from cogarch.tabletop.experiment.protocol import Experiment
 from test_cli import COGARCH, assert_one_line_error, cogarch
 
 pytest_plugins = ["experiment_fixtures"]

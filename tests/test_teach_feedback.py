@@ -1,4 +1,4 @@
-"""The checks of a person's answer (cogarch.teach.feedback): what is taken, what is refused."""
+"""The checks of a person's answer (cogarch.tabletop.teach.feedback): what is taken, what is refused."""
 
 from __future__ import annotations
 
@@ -6,8 +6,13 @@ import pytest
 
 from cogarch.errors import InputError
 from cogarch.language import Vocabulary
-from cogarch.teach.feedback import MAX_CHARACTERS, MAX_UTTERANCES, FeedbackError, parse_feedback
-from cogarch.world.lexicon import LEXICON
+from cogarch.tabletop.teach.feedback import (
+    MAX_CHARACTERS,
+    MAX_UTTERANCES,
+    FeedbackError,
+    parse_feedback,
+)
+from cogarch.tabletop.world.lexicon import LEXICON
 
 VOCABULARY = Vocabulary(LEXICON.words)
 

@@ -1,4 +1,4 @@
-"""The teaching loop in process (cogarch.teach.session): learn, ask, record, resume, export.
+"""The teaching loop in process (cogarch.tabletop.teach.session): learn, ask, record, resume, export.
 
 One session of 4-step episodes is taught 6 steps (one episode learnt, two steps into the next)
 and closed; the tests read its run directory, resume it (as saved, and with its model deleted,
@@ -21,11 +21,11 @@ import pytest
 
 from cogarch.data import read_dataset
 from cogarch.errors import DataError, InputError
-from cogarch.names import reward_sign
 from cogarch.results_schema import load_results
-from cogarch.teach.export import AGENT_FILE, export_session
-from cogarch.teach.session import Pending, Session
-from cogarch.teach.store import DATABASE
+from cogarch.tabletop.names import reward_sign
+from cogarch.tabletop.teach.export import AGENT_FILE, export_session
+from cogarch.tabletop.teach.session import Pending, Session
+from cogarch.tabletop.teach.store import DATABASE
 
 STEPS = 4
 COGARCH = Path(sys.executable).parent / "cogarch"

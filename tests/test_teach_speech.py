@@ -1,4 +1,4 @@
-"""The robot's voice (cogarch.teach.speech): kana for espeak-ng, a WAV without a sound device."""
+"""The robot's voice (cogarch.tabletop.teach.speech): kana for espeak-ng, a WAV without a sound device."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from cogarch.errors import InputError
-from cogarch.teach.speech import Voice, speakable
+from cogarch.tabletop.teach.speech import Voice, speakable
 
 
 def test_sentences_are_written_in_kana_for_the_japanese_voice() -> None:

@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 from cogarch.results_schema import load_results
-from cogarch.teach.speech import has_sound_device
-from cogarch.teach.store import DATABASE
+from cogarch.tabletop.teach.speech import has_sound_device
+from cogarch.tabletop.teach.store import DATABASE
 
 pexpect = pytest.importorskip("pexpect")
 

@@ -22,11 +22,11 @@ from typing import Any
 import pytest
 
 from browser import chromium_page
-from cogarch.teach.client import Reply, TeachClient, TeachServer
-from cogarch.teach.store import DATABASE
-from cogarch.teach.web import MAX_BODY, TOKEN_HEADER
-from cogarch.world.lexicon import LEXICON
-from cogarch.world.objects import toy
+from cogarch.tabletop.teach.client import Reply, TeachClient, TeachServer
+from cogarch.tabletop.teach.store import DATABASE
+from cogarch.tabletop.teach.web import MAX_BODY, TOKEN_HEADER
+from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.objects import toy
 
 STEPS = 4
 

@@ -15,8 +15,8 @@ import pytest
 from cogarch.agent import IntegratedModel
 from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.names import TOP
+from cogarch.tabletop.world.partner import LEXICON
 from cogarch.temporal import Temporal, Transitions
-from cogarch.world.partner import LEXICON
 from test_agent import CONFIG, N_TOP, make_episode, step
 
 ENABLED = CONFIG.with_changes({"temporal": {"enabled": True}})

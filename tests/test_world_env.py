@@ -7,13 +7,13 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from cogarch import world
-from cogarch.names import MOTIONS, REWARD_SIGNS
-from cogarch.world.env import TabletopEnv
-from cogarch.world.lexicon import SLOTS, toy_attributes
-from cogarch.world.objects import toy
-from cogarch.world.partner import RIGHT_MOTION
-from cogarch.world.partner_config import PartnerConfig
+from cogarch.tabletop import world
+from cogarch.tabletop.names import MOTIONS, REWARD_SIGNS
+from cogarch.tabletop.world.env import TabletopEnv
+from cogarch.tabletop.world.lexicon import SLOTS, toy_attributes
+from cogarch.tabletop.world.objects import toy
+from cogarch.tabletop.world.partner import RIGHT_MOTION
+from cogarch.tabletop.world.partner_config import PartnerConfig
 
 PICK, GRASP, SHAKE, CLEAN = (MOTIONS.index(m) for m in ("pick_up", "grasp", "shake", "clean_up"))
 

@@ -4,12 +4,17 @@ import cv2
 import numpy as np
 import pytest
 
-from cogarch.world.dataset import LabelledCrops, render_crops
-from cogarch.world.env import fit_default_extractor
-from cogarch.world.features import BovwColourExtractor, FeatureExtractor, dense_sift, kmeans
-from cogarch.world.perception import TabletopSegmenter
-from cogarch.world.scene import Scene
-from cogarch.world.separability import distance_ratio, nearest_centroid_accuracy
+from cogarch.tabletop.world.dataset import LabelledCrops, render_crops
+from cogarch.tabletop.world.env import fit_default_extractor
+from cogarch.tabletop.world.features import (
+    BovwColourExtractor,
+    FeatureExtractor,
+    dense_sift,
+    kmeans,
+)
+from cogarch.tabletop.world.perception import TabletopSegmenter
+from cogarch.tabletop.world.scene import Scene
+from cogarch.tabletop.world.separability import distance_ratio, nearest_centroid_accuracy
 
 
 @pytest.fixture(scope="module")

@@ -5,20 +5,20 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from cogarch.agent_config import AgentConfig
 from cogarch.concepts import MLDA
 from cogarch.errors import ConfigError, InputError
-from cogarch.experiment.protocol import sensed_config
 from cogarch.matching import hungarian_accuracy
-from cogarch.names import MOTIONS
-from cogarch.world.arm import CONFIGURATION_RANGE, Execution, execute
-from cogarch.world.env import TabletopEnv
-from cogarch.world.features import BovwColourExtractor
-from cogarch.world.objects import toy
-from cogarch.world.partner import RIGHT_MOTION
-from cogarch.world.perception import TabletopSegmenter
-from cogarch.world.scene import Scene
-from cogarch.world.sensors import JointHistogramSensor, registered_sensors
+from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment.protocol import sensed_config
+from cogarch.tabletop.names import MOTIONS
+from cogarch.tabletop.world.arm import CONFIGURATION_RANGE, Execution, execute
+from cogarch.tabletop.world.env import TabletopEnv
+from cogarch.tabletop.world.features import BovwColourExtractor
+from cogarch.tabletop.world.objects import toy
+from cogarch.tabletop.world.partner import RIGHT_MOTION
+from cogarch.tabletop.world.perception import TabletopSegmenter
+from cogarch.tabletop.world.scene import Scene
+from cogarch.tabletop.world.sensors import JointHistogramSensor, registered_sensors
 
 PICK, GRASP, SHAKE, CLEAN = range(4)
 
@@ -126,9 +126,9 @@ def test_the_repertoire_reaches_the_agent(env: TabletopEnv) -> None:
     labels, nominal = rows["motion"]
     assert labels == MOTIONS and nominal.shape == (4, env.sensors["motion"].dim)
     assert np.all(nominal.sum(axis=1) == 160) and len({r.tobytes() for r in nominal}) == 4
-    config = sensed_config(AgentConfig(), env)
+    config = sensed_config(AGENT, env)
     assert np.array_equal(np.asarray(config.label_rows["motion"]), nominal)
-    renamed = AgentConfig().with_changes({"labels": {"motion": ["a", "b", "c", "d"]}})
+    renamed = AGENT.with_changes({"labels": {"motion": ["a", "b", "c", "d"]}})
     with pytest.raises(ConfigError, match="labels.motion: the world's motion sensor"):
         sensed_config(renamed, env)
 

@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from cogarch import world
-from cogarch.names import CATEGORIES, GROUPS
-from cogarch.world.objects import (
+from cogarch.tabletop import world
+from cogarch.tabletop.names import CATEGORIES, GROUPS
+from cogarch.tabletop.world.objects import (
     ATTRIBUTES,
     BUNNY_MESH,
     CATALOGUE,

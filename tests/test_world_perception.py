@@ -4,14 +4,14 @@ part of another (checked against the simulator's mask)."""
 import numpy as np
 import pytest
 
-from cogarch.names import GROUPS
-from cogarch.world.perception import (
+from cogarch.tabletop.names import GROUPS
+from cogarch.tabletop.world.perception import (
     SegmenterConfig,
     TabletopSegmenter,
     euclidean_clusters,
     fit_plane,
 )
-from cogarch.world.scene import Scene
+from cogarch.tabletop.world.scene import Scene
 
 
 @pytest.mark.parametrize("group", GROUPS)

@@ -1,6 +1,6 @@
 """The simulated world through Gymnasium's registry (``cogarch/Tabletop-v0``).
 
-``import cogarch.world`` registers the environment; ``gymnasium.make`` then builds it with
+``import cogarch.tabletop.world`` registers the environment; ``gymnasium.make`` then builds it with
 Gymnasium's usual wrappers (the paper's 50-step episodes as a ``TimeLimit``, the API checker).
 The ``module:id`` form makes a fresh interpreter import the package by itself.
 """
@@ -14,15 +14,15 @@ import gymnasium
 import numpy as np
 import pytest
 
-import cogarch.world
+import cogarch.tabletop.world
 from cogarch.errors import InputError
-from cogarch.world.env import TabletopEnv
+from cogarch.tabletop.world.env import TabletopEnv
 
 
 def test_gymnasium_make_builds_the_world():
-    env = gymnasium.make(cogarch.world.ENV_ID)
+    env = gymnasium.make(cogarch.tabletop.world.ENV_ID)
     try:
-        assert cogarch.world.ENV_ID == "cogarch/Tabletop-v0"
+        assert cogarch.tabletop.world.ENV_ID == "cogarch/Tabletop-v0"
         assert isinstance(env.unwrapped, TabletopEnv)
         assert env.spec is not None and env.spec.max_episode_steps == 50
         obs, info = env.reset(seed=0)
@@ -41,7 +41,7 @@ def test_module_prefixed_id_needs_no_import():
     script = (
         "import gymnasium, sys\n"
         "assert 'cogarch' not in sys.modules\n"
-        "env = gymnasium.make('cogarch.world:cogarch/Tabletop-v0')\n"
+        "env = gymnasium.make('cogarch.tabletop.world:cogarch/Tabletop-v0')\n"
         "print(type(env.unwrapped).__name__, env.spec.id)\n"
         "env.close()\n"
     )

@@ -8,10 +8,10 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from cogarch.names import CATEGORIES, GROUPS, MOTIONS
-from cogarch.world.camera import CameraConfig
-from cogarch.world.objects import outline, support, toy
-from cogarch.world.scene import TABLE_TOP, Scene
+from cogarch.tabletop.names import CATEGORIES, GROUPS, MOTIONS
+from cogarch.tabletop.world.camera import CameraConfig
+from cogarch.tabletop.world.objects import outline, support, toy
+from cogarch.tabletop.world.scene import TABLE_TOP, Scene
 
 
 def _layout(scene: Scene) -> dict[str, tuple[float, ...]]:

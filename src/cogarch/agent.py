@@ -6,7 +6,7 @@ concepts by P3C / P4C) and decision making (:class:`~cogarch.policy.Reinforce`, 
 concept by P5). It offers the four uses of Fig. 5: categorize (A), act (B), understand (C) and
 describe (D), and learns online, episode by episode, with Algorithm 1. The temporal module of
 §6 (:mod:`cogarch.temporal`: transitions between top concepts) joins the graph when configured,
-and the planner (:func:`cogarch.inference.plan`) uses its transitions.
+and the planner (:func:`cogarch.tabletop.planning.plan`) uses its transitions.
 """
 
 from __future__ import annotations
@@ -20,7 +20,7 @@ import numpy as np
 
 from cogarch.agent_config import AgentConfig, Credit
 from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA, concept_model_class
-from cogarch.errors import InputError, ModelFileError, NotFittedError
+from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.experience import Episode
 from cogarch.inference import (
     Description,
@@ -33,7 +33,7 @@ from cogarch.inference import describe as describe_sentences
 from cogarch.inference import understand as understand_sentences
 from cogarch.inference.understand import sentence_posteriors
 from cogarch.language import BHMM, Language, Vocabulary
-from cogarch.names import MOTIONS, TOP
+from cogarch.names import TOP
 from cogarch.persistence import (
     as_generator,
     generator_from_state,
@@ -88,15 +88,17 @@ class IntegratedModel:
     def __init__(
         self,
         vocabulary: Vocabulary | Sequence[str],
-        config: AgentConfig | None = None,
+        config: AgentConfig,
         random_state: int | np.random.Generator | None = None,
         *,
         lower_factory: ConceptFactory | None = None,
         top_factory: ConceptFactory | None = None,
     ) -> None:
-        self.config = AgentConfig() if config is None else config
+        self.config = config
         self.vocabulary = (
-            vocabulary if isinstance(vocabulary, Vocabulary) else Vocabulary(vocabulary)
+            vocabulary
+            if isinstance(vocabulary, Vocabulary)
+            else Vocabulary(vocabulary, self.config.language.tokenizer)
         )
         self.random_state = random_state
         self.lower_factory = lower_factory
@@ -317,7 +319,7 @@ class IntegratedModel:
             start = stop
         if sum(len(r) for r in rewards):
             likelihood = None
-            if self.config.policy.credit is Credit.MOTION:
+            if self.config.policy.credit is Credit.ACTION:
                 likelihood = self._motion_likelihood(episodes)
             self.policy_.update(
                 np.concatenate(states),
@@ -329,7 +331,7 @@ class IntegratedModel:
 
     def _motion_likelihood(self, episodes: Sequence[Episode]) -> np.ndarray:
         """``P(w^M_t | z = k)`` of the motion done at every step after the first of each of
-        ``episodes``, from every top concept (Eq. 1), ``(n, K)``: what :attr:`Credit.MOTION`
+        ``episodes``, from every top concept (Eq. 1), ``(n, K)``: what :attr:`Credit.ACTION`
         credits.
 
         Eq. 1 is linear in ``z̄``, so ``P(w^M_t | z̄) = Σ_k z̄_k P(w^M_t | k)``. The motion
@@ -416,22 +418,30 @@ class IntegratedModel:
         """Fig. 5B: ``(candidate index, motion index)`` for the next step.
 
         Holding: the motion is sampled from Eq. 1. Not holding: the object is chosen by Eq. 2
-        and picked up. Before anything is learnt, and from a uniform ``z̄``, the object is
-        chosen at random (the robot has no preference yet).
+        and taken by ``action.take_motion``. Before anything is learnt, and from a uniform
+        ``z̄``, the object is chosen at random (the robot has no preference yet). A
+        :class:`~cogarch.errors.ConfigError` if the configuration names no action.
         """
         action = self.config.action
+        if not action.acts:
+            raise ConfigError(
+                "action: this agent does not act (set action.motion_concept, motion_modality, "
+                "object_concept, object_modality and take_motion)"
+            )
+        motions = self.config.motions
+        take = motions.index(str(action.take_motion))
         if holding:
             if not self.is_fitted:
-                return 0, int(self._rng.integers(len(MOTIONS)))
+                return 0, int(self._rng.integers(len(motions)))
             p = motion_distribution(self.concepts_, z_bar, action, self.config.motion_repertoire)
             return 0, int(self._rng.choice(len(p), p=p))
         if candidates is None or len(candidates) == 0:
             raise InputError("not holding and no candidate object on the desk")
         uniform = np.allclose(z_bar, z_bar[0])
         if not self.is_fitted or uniform:
-            return int(self._rng.integers(len(candidates))), MOTIONS.index("pick_up")
+            return int(self._rng.integers(len(candidates))), take
         index, _ = choose_object(self.concepts_, z_bar, candidates, action)
-        return index, MOTIONS.index("pick_up")
+        return index, take
 
     # ------------------------------------------------------------------ Fig. 5C / 5D
     def understand(self, sentences: str | Sequence[str]) -> list[Understanding]:

@@ -1,10 +1,13 @@
 """The architecture's configuration: concepts declared as data, and every setting of the modules.
 
-The defaults reproduce the paper's model (Fig. 4: object, motion and reward concepts under a top
-concept of 24 categories; §4 and Algorithm 1 for the sampler) with the departures that
-docs/tuning.md measures. A configuration loads from TOML or JSON (:meth:`AgentConfig.load`);
-an unknown key, a wrong type or an out-of-range value is a :class:`~cogarch.errors.ConfigError`
-naming the key. Example (``examples/tabletop_dataset/agent.toml`` has a whole one)::
+The concepts are the user's: the platform declares none (the paper's object, motion and reward
+concepts are the tabletop task's configuration, :data:`cogarch.tabletop.agent.AGENT`). Every
+module's settings default to the paper's model (§4 and Algorithm 1 for the sampler) with the
+departures that docs/tuning.md measures; each default lives here, in its section, and the
+modules are built from these sections. A configuration loads from TOML or JSON
+(:meth:`AgentConfig.load`); an unknown key, a wrong type or an out-of-range value is a
+:class:`~cogarch.errors.ConfigError` naming the key. Example
+(``examples/tabletop_dataset/agent.toml`` has a whole one)::
 
     [concepts.object]
     n_categories = 4          # or "auto": found by the model, at most max_categories (20)
@@ -23,11 +26,11 @@ from typing import Any, Literal
 
 from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
-from cogarch.names import AUTO, MOTIONS, REWARD_SIGNS, TOP
+from cogarch.language.tokenize import DEFAULT_TOKENIZER
+from cogarch.names import AUTO, TOP
 from cogarch.policy.reinforce import Averaging, Start
 
 __all__ = [
-    "PAPER_CONCEPTS",
     "ActionConfig",
     "AgentConfig",
     "ConceptConfig",
@@ -80,18 +83,6 @@ class ConceptConfig:
     def n_slots(self) -> int:
         """The width of the concept's posteriors: K, or ``max_categories`` under ``"auto"``."""
         return self.max_categories if self.n_categories == AUTO else int(self.n_categories)
-
-
-#: Fig. 4's lower concepts: each its sensor plus the words; ω = 100 for sensors, 50 for words
-#: (the paper does not give them). The motion concept's words weigh 10: with the motion sensed
-#: as a joint histogram, words at 50, where the nouns outnumber the verbs, pulled the motion
-#: concept to a partition that merges grasp with shake (train accuracy 0.72 against 0.92 at 10
-#: on the tuning seeds 0-4; docs/tuning.md, "Batch start of the concepts").
-PAPER_CONCEPTS: dict[str, ConceptConfig] = {
-    "object": ConceptConfig(4, {"vision": 100.0, "words": 50.0}),
-    "motion": ConceptConfig(4, {"motion": 100.0, "words": 10.0}),
-    "reward": ConceptConfig(3, {"reward": 100.0, "words": 50.0}),
-}
 
 
 @dataclass(frozen=True)
@@ -156,7 +147,9 @@ class SamplerConfig:
 class LanguageConfig:
     """The language module: the BHMM (§3.4.2), P3C (§3.4.1) and the Eq. 11 weighting (§3.4.3).
 
-    ``enabled = false`` is the paper's model 2 (no BHMM). ``gamma`` ``None`` takes
+    ``enabled = false`` is the paper's model 2 (no BHMM). ``tokenizer`` names the registered
+    tokenizer that reads the utterances (:mod:`cogarch.language.tokenize`; ``"unicode"``
+    words, or a plug-in such as the tabletop task's ``"japanese"``). ``gamma`` ``None`` takes
     ``0.1 / (S + 2)``. ``weighting`` is ``"state"`` (the probability that a word is in a state of
     the concept) or ``"word"`` (the emission probability of the concept's states).
     ``retain_word_mass`` keeps the share of a sentence's ω that the weights retain instead of
@@ -170,6 +163,7 @@ class LanguageConfig:
 
     enabled: bool = True
     word_modality: str = "words"
+    tokenizer: str = DEFAULT_TOKENIZER
     n_states: int = bounded(24, low=1)
     n_iter: int = bounded(100, low=1)
     gamma: float | None = bounded(None, low=0.0, strict=True)
@@ -205,7 +199,7 @@ class Credit(StrEnum):
     """Which action of a step REINFORCE's gradient credits (Eq. 7)."""
 
     CONCEPT = "concept"  #: the top concept the step fell in, ``k_t = argmax ẑ_t`` (Eq. 7)
-    MOTION = "motion"  #: the motion Eq. 1 sampled, by each top concept's likelihood of it
+    ACTION = "action"  #: the motion Eq. 1 sampled, by each top concept's likelihood of it
 
 
 @dataclass(frozen=True)
@@ -213,7 +207,7 @@ class PolicyConfig:
     """REINFORCE (Eqs. 4–7): the step η, the scale of λ's random initialisation, and the
     departures from Eq. 7 that docs/tuning.md measures.
 
-    ``credit`` is :attr:`Credit.MOTION`: the gradient is REINFORCE's on the motion the robot
+    ``credit`` is :attr:`Credit.ACTION`: the gradient is REINFORCE's on the motion the robot
     sampled (Eq. 1), not on the top concept the step fell in. ``credit = "concept"`` with
     ``learning_rate = 1.0`` is Eq. 7 as printed. ``averaging``, ``start`` and
     ``entropy_weight`` (:class:`~cogarch.policy.Reinforce`) keep the paper's rule by default.
@@ -224,7 +218,7 @@ class PolicyConfig:
     averaging: Averaging = Averaging.SUM
     start: Start = Start.PREVIOUS
     entropy_weight: float = bounded(0.0, low=0.0)
-    credit: Credit = Credit.MOTION
+    credit: Credit = Credit.ACTION
 
     def __post_init__(self) -> None:
         check(self)
@@ -240,7 +234,7 @@ class TemporalConfig:
     the learnt steps when it needs them (:meth:`cogarch.agent.IntegratedModel.transitions`),
     which gives the same counts, since the online rule keeps each step's posterior fixed once
     learnt. ``gamma`` is the Dirichlet concentration of each transition row. The planner
-    (:func:`cogarch.inference.plan`) looks ``horizon`` steps ahead and weighs the policy's
+    (:func:`cogarch.tabletop.planning.plan`) looks ``horizon`` steps ahead and weighs the policy's
     log-probability of each step by ``policy_weight``; docs/tuning.md measures the defaults.
     """
 
@@ -260,17 +254,26 @@ class ActionConfig:
 
     The motion is drawn from ``P(motion_modality | z̄)`` through ``motion_concept`` (Eq. 1);
     the object is the candidate whose ``object_modality`` is closest, through
-    ``object_concept``, to the predicted object concept (Eq. 2).
+    ``object_concept``, to the predicted object concept (Eq. 2), and taken by the motion
+    ``take_motion`` (a label of ``motion_modality``: the one motion an empty hand can do, Fig.
+    5B). Unset (``None``, the default), the agent learns and understands but does not act.
     """
 
-    motion_concept: str = "motion"
-    motion_modality: str = "motion"
-    object_concept: str = "object"
-    object_modality: str = "vision"
+    motion_concept: str | None = None
+    motion_modality: str | None = None
+    object_concept: str | None = None
+    object_modality: str | None = None
+    take_motion: str | None = None
     motion_exploration: float = bounded(0.0, low=0.0, high=1.0)
 
     def __post_init__(self) -> None:
         check(self)
+
+    @property
+    def acts(self) -> bool:
+        """Whether every concept and modality of Eqs. 1–2 is named."""
+        names = (self.motion_concept, self.motion_modality, self.object_concept)
+        return None not in (*names, self.object_modality, self.take_motion)
 
 
 @dataclass(frozen=True)
@@ -285,7 +288,7 @@ class AgentConfig:
     motor repertoire; :func:`cogarch.inference.label_distribution`).
     """
 
-    concepts: dict[str, ConceptConfig] = bounded(PAPER_CONCEPTS)
+    concepts: dict[str, ConceptConfig] = bounded({})
     top: TopConfig = bounded(TopConfig())
     sampler: SamplerConfig = bounded(SamplerConfig())
     language: LanguageConfig = bounded(LanguageConfig())
@@ -293,13 +296,13 @@ class AgentConfig:
     policy: PolicyConfig = bounded(PolicyConfig())
     temporal: TemporalConfig = bounded(TemporalConfig())
     action: ActionConfig = bounded(ActionConfig())
-    labels: dict[str, tuple[str, ...]] = bounded({"motion": MOTIONS, "reward": REWARD_SIGNS})
+    labels: dict[str, tuple[str, ...]] = bounded({})
     label_rows: dict[str, tuple[tuple[float, ...], ...]] = bounded({})
 
     def __post_init__(self) -> None:
         check(self)
         if not self.concepts:
-            raise ConfigError("concepts: at least one lower concept is needed")
+            raise ConfigError("concepts: at least one lower concept is needed ([concepts.NAME])")
         if TOP in self.concepts:
             raise ConfigError(f"concepts.{TOP}: the name {TOP!r} is the top concept's")
         words = {c.word_modality for c in self.concepts.values()} - {None}
@@ -315,6 +318,7 @@ class AgentConfig:
                 raise ConfigError(f"labels.{modality}: must be distinct strings")
         for modality, rows in self.label_rows.items():
             _check_label_rows(modality, rows, self.labels.get(modality))
+        _check_action(self)
 
     @property
     def word_modality(self) -> str | None:
@@ -337,7 +341,14 @@ class AgentConfig:
     def motion_repertoire(self) -> tuple[tuple[float, ...], ...] | None:
         """The noise-free row of each motion (``label_rows`` of ``action.motion_modality``),
         or ``None`` when that modality is a one-hot of the motions (the paper's)."""
-        return self.label_rows.get(self.action.motion_modality)
+        modality = self.action.motion_modality
+        return None if modality is None else self.label_rows.get(modality)
+
+    @property
+    def motions(self) -> tuple[str, ...]:
+        """The labels of ``action.motion_modality`` (the robot's motions, in w^M's order)."""
+        modality = self.action.motion_modality
+        return () if modality is None else self.labels.get(modality, ())
 
     def to_dict(self) -> dict[str, Any]:
         """Plain values, for JSON and TOML."""
@@ -352,17 +363,43 @@ class AgentConfig:
     def load(cls, path: str | Path, base: AgentConfig | None = None) -> AgentConfig:
         """Load a ``.toml`` or ``.json`` file; errors name the file and the key.
 
-        With ``base``, the file holds overrides of it (:meth:`with_changes`) instead of a whole
+        With ``base``, the file holds overrides of it (:func:`merge_agent`) instead of a whole
         configuration.
         """
-        return load_config(cls, path, base)
+        return load_config(cls, path, base, merge_agent)
 
     def with_changes(self, overrides: dict[str, Any]) -> AgentConfig:
-        """A copy with ``overrides`` merged in: nested tables merge key by key, so
-        ``{"concepts": {"object": {"modalities": {"touch": 50.0}}}}`` adds a modality to the
-        object concept and keeps everything else (a whole configuration file, as ``cogarch
-        learn`` reads, declares the concepts instead)."""
-        return AgentConfig.from_dict(merge_mapping(self.to_dict(), overrides))
+        """A copy with ``overrides`` merged in (:func:`merge_agent`)."""
+        return AgentConfig.from_dict(merge_agent(self.to_dict(), overrides))
+
+
+#: Tables of a configuration that a file gives as a whole: a ``[concepts]`` table declares
+#: every lower concept (those of the defaults are dropped), and ``labels`` / ``label_rows``
+#: name the values of the modalities it declares.
+WHOLE_TABLES: tuple[str, ...] = ("concepts", "labels", "label_rows")
+
+
+def merge_agent(base: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with ``overrides`` merged in, as every command reads a configuration file:
+    sections merge key by key (``[sampler] n_iter = 50`` keeps the other sampler settings),
+    and a table of :data:`WHOLE_TABLES` replaces the default's as a whole."""
+    merged = merge_mapping(base, {k: v for k, v in overrides.items() if k not in WHOLE_TABLES})
+    merged.update({k: v for k, v in overrides.items() if k in WHOLE_TABLES})
+    return merged
+
+
+def _check_action(config: AgentConfig) -> None:
+    """``action``: the concepts and modalities it names exist, and ``take_motion`` is a motion."""
+    action = config.action
+    for key in ("motion_concept", "object_concept"):
+        name = getattr(action, key)
+        if name is not None and name not in config.concepts:
+            raise ConfigError(f"action.{key}: {name!r} is not among the concepts")
+    if action.take_motion is not None and action.take_motion not in config.motions:
+        raise ConfigError(
+            f"action.take_motion: {action.take_motion!r} is not a label of "
+            f"{action.motion_modality!r} (labels.{action.motion_modality})"
+        )
 
 
 def _check_label_rows(

@@ -34,12 +34,12 @@ import typer
 from typer.exceptions import TyperException
 
 from cogarch.errors import CogarchError, CogarchWarning, InputError, ModelFileError
-from cogarch.names import MOTIONS
 from cogarch.stderr import quiet_stderr
+from cogarch.tabletop.names import MOTIONS
 
 if TYPE_CHECKING:
     from cogarch.agent import AgentConfig, IntegratedModel
-    from cogarch.experiment.protocol import Experiment, ExperimentConfig
+    from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 
 app = typer.Typer(
     add_completion=False,
@@ -114,11 +114,13 @@ def _load_model(run_dir: Path) -> IntegratedModel:
 
 
 def _agent_config(path: Path | None) -> AgentConfig:
-    """The ``--agent`` file (TOML or JSON): overrides of the default
-    :class:`~cogarch.agent_config.AgentConfig`, nested tables merged key by key."""
+    """The ``--agent`` file (TOML or JSON): changes to the tabletop robot
+    (:data:`cogarch.tabletop.agent.AGENT`), merged as every configuration file is
+    (:func:`~cogarch.agent_config.merge_agent`)."""
     from cogarch.agent import AgentConfig
+    from cogarch.tabletop.agent import AGENT
 
-    return AgentConfig() if path is None else AgentConfig.load(path, base=AgentConfig())
+    return AGENT if path is None else AgentConfig.load(path, base=AGENT)
 
 
 def _check_out(out: Path, resume: bool, run: Experiment) -> None:
@@ -168,9 +170,9 @@ def experiment(
     """Run the paper's experiment on the simulated world and write the report."""
     _import_world()
     agent_config = _agent_config(agent)
-    from cogarch.experiment.progress import RichProgress
-    from cogarch.experiment.protocol import Experiment, ExperimentConfig
-    from cogarch.world.partner_config import PartnerConfig
+    from cogarch.tabletop.experiment.progress import RichProgress
+    from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
+    from cogarch.tabletop.world.partner_config import PartnerConfig
 
     partner_config = (
         PartnerConfig() if partner is None else PartnerConfig.load(partner, PartnerConfig())
@@ -198,13 +200,11 @@ def experiment(
 @app.command()
 def understand(
     run_dir: Annotated[Path, typer.Argument(help="a run directory")],
-    sentence: Annotated[str, typer.Argument(help="romanized or kana/kanji Japanese")],
+    sentence: Annotated[str, typer.Argument(help="a sentence, read by the model's tokenizer")],
 ) -> None:
     """Print what a sentence means to the robot, as one JSON object (Fig. 5C)."""
-    from cogarch.language import tokenize
-
     model = _load_model(run_dir)
-    words = tokenize(sentence)
+    words = model.vocabulary.tokenize(sentence)
     if not words:
         raise InputError("the sentence is empty")
     (result,) = model.understand(" ".join(words))
@@ -221,16 +221,16 @@ def describe(
     motion: Annotated[str, typer.Option(help=f"one of {', '.join(MOTIONS)}")],
 ) -> None:
     """Let the robot look at a toy, do a motion, and say what happened (Fig. 5D)."""
-    from cogarch.world.objects import toy
-    from cogarch.world.partner import RIGHT_MOTION, reward_for
+    from cogarch.tabletop.world.objects import toy
+    from cogarch.tabletop.world.partner import RIGHT_MOTION, reward_for
 
     category = toy(object_id).category
     if motion not in MOTIONS:
         raise InputError(f"unknown motion {motion!r}; known: {', '.join(MOTIONS)}")
     model = _load_model(run_dir)
     _import_world()
-    from cogarch.experiment.protocol import make_world
-    from cogarch.world.sensors import StepFacts
+    from cogarch.tabletop.experiment.protocol import make_world
+    from cogarch.tabletop.world.sensors import StepFacts
 
     config = _run_config(run_dir)
     env = make_world(config.seed, model.config)
@@ -264,15 +264,15 @@ def instruct(
 ) -> None:
     """Understand an instruction, plan toward it and carry it out in the simulated world
     (paper §6); whether it was done is judged by the world."""
-    from cogarch.inference.instruct import read_instruction
+    from cogarch.tabletop.planning.instruct import read_instruction
 
     model = _load_model(run_dir)
     instruction = read_instruction(model, sentence)
     _import_world()
     config = _run_config(run_dir)
-    from cogarch.experiment.instructions import follow, hand_over
-    from cogarch.experiment.protocol import make_world
-    from cogarch.inference.plan import concept_meanings
+    from cogarch.tabletop.experiment.instructions import follow, hand_over
+    from cogarch.tabletop.experiment.protocol import make_world
+    from cogarch.tabletop.planning.plan import concept_meanings
 
     env = make_world(config.seed, model.config)
     goal = instruction.goal
@@ -383,8 +383,8 @@ def sweep(
 ) -> None:
     """Run the experiment for every condition × seed on Ray, and summarise them."""
     _import_world()
-    from cogarch.experiment.protocol import ExperimentConfig
     from cogarch.sweep.plan import SweepPlan, load_grid, parse_seeds
+    from cogarch.tabletop.experiment.protocol import ExperimentConfig
 
     base = ExperimentConfig(episodes=episodes, steps=steps, agent=_agent_config(agent))
     conditions = None if grid is None else load_grid(grid)
@@ -476,7 +476,7 @@ def teach(
 ) -> None:
     """Teach the robot yourself: it acts, you reward it and talk, it learns after each episode."""
     if export is not None:
-        from cogarch.teach.export import AGENT_FILE, export_session
+        from cogarch.tabletop.teach.export import AGENT_FILE, export_session
 
         run, data = export
         dataset = export_session(run, data)
@@ -487,7 +487,7 @@ def teach(
         return
     if out is None:
         raise InputError("give --out RUN (the session's run directory) or --export RUN DIR")
-    from cogarch.teach.store import DATABASE
+    from cogarch.tabletop.teach.store import DATABASE
 
     if resume and not (out / DATABASE).is_file():
         _note(f"no teaching session in {out} to resume; starting a new one")
@@ -496,14 +496,14 @@ def teach(
     sock = None
     if web:
         try:
-            from cogarch.teach.web import listen
+            from cogarch.tabletop.teach.web import listen
         except ImportError as exc:
             raise InputError(
                 "the web page needs the 'teach' extra: pip install 'cogarch[teach]'; "
                 f"or use --terminal ({exc})"
             ) from None
         sock = listen(host, port)
-    from cogarch.teach.session import Session
+    from cogarch.tabletop.teach.session import Session
 
     settings = {
         "seed": seed,
@@ -520,7 +520,7 @@ def teach(
     )
     try:
         if sock is not None:
-            from cogarch.teach.web import serve
+            from cogarch.tabletop.teach.web import serve
 
             try:
                 serve(session, sock, ready=lambda url: typer.echo(f"teach the robot at {url}"))
@@ -528,7 +528,7 @@ def teach(
                 _note(f"stopped; every answered step is saved in {out}; go on with --resume")
                 raise typer.Exit(130) from None
         else:
-            from cogarch.teach.terminal import run_terminal
+            from cogarch.tabletop.teach.terminal import run_terminal
 
             run_terminal(session)
     finally:
@@ -536,7 +536,7 @@ def teach(
 
 
 def _run_config(run_dir: Path) -> ExperimentConfig:
-    from cogarch.experiment.protocol import ExperimentConfig
+    from cogarch.tabletop.experiment.protocol import ExperimentConfig
 
     path = run_dir / "results.json"
     try:

@@ -19,7 +19,7 @@ import math
 import tomllib
 import types
 import typing
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -230,13 +230,18 @@ def load_mapping(path: str | Path) -> dict[str, Any]:
     return data
 
 
-def load_config(cls: type[T], path: str | Path, base: T | None = None) -> T:
+def load_config(
+    cls: type[T],
+    path: str | Path,
+    base: T | None = None,
+    merge: Callable[[dict[str, Any], dict[str, Any]], dict[str, Any]] = merge_mapping,
+) -> T:
     """The configuration ``cls`` from a ``.toml`` or ``.json`` file; errors name the file and
-    the key. With ``base``, the file holds overrides of it (:func:`merge_mapping`) instead of a
-    whole configuration."""
+    the key. With ``base``, the file holds overrides of it (``merge``, by default
+    :func:`merge_mapping`) instead of a whole configuration."""
     try:
         data = load_mapping(path)
-        return from_mapping(cls, data if base is None else merge_mapping(to_mapping(base), data))
+        return from_mapping(cls, data if base is None else merge(to_mapping(base), data))
     except ConfigError as exc:
         message = str(exc)
         raise ConfigError(

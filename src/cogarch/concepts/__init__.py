@@ -13,11 +13,10 @@ from cogarch.concepts.base import (
     registered_concept_models,
 )
 from cogarch.concepts.mlda import MLDA
-from cogarch.concepts.mmlda import DEFAULT_CONCEPTS, Coupling, MultilayerMLDA
+from cogarch.concepts.mmlda import Coupling, MultilayerMLDA
 from cogarch.concepts.modules import LowerConceptModule, TopConceptModule
 
 __all__ = [
-    "DEFAULT_CONCEPTS",
     "MLDA",
     "ConceptFactory",
     "ConceptModel",

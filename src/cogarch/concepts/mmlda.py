@@ -36,14 +36,6 @@ from cogarch.persistence import as_generator, load_directory, save_directory
 
 _KIND = "MultilayerMLDA"
 
-#: The paper's three lower concepts (§4.1): 4 objects, 4 motions, 3 rewards; sensors scaled to
-#: ω = 100 tokens and words to 50 (see :class:`cogarch.agent_config.AgentConfig`).
-DEFAULT_CONCEPTS: Mapping[str, ConceptSpec] = {
-    "object": ConceptSpec(4, ("vision", "words"), (100.0, 50.0)),
-    "motion": ConceptSpec(4, ("motion", "words"), (100.0, 50.0)),
-    "reward": ConceptSpec(3, ("reward", "words"), (100.0, 50.0)),
-}
-
 
 class Coupling(Protocol):
     """Extra modules joined to the mMLDA graph (the BHMM and its messages, for instance).
@@ -68,7 +60,7 @@ class MultilayerMLDA:
     Parameters
     ----------
     concepts:
-        Lower concepts by name (``DEFAULT_CONCEPTS``: object / motion / reward); each spec's
+        Lower concepts by name (the paper's are object, motion and reward); each spec's
         ``model`` names its registered concept model.
     n_top:
         Categories of the top-level concept (24 in the paper), or ``"auto"`` (at most
@@ -113,7 +105,7 @@ class MultilayerMLDA:
 
     def __init__(
         self,
-        concepts: Mapping[str, ConceptSpec] | None = None,
+        concepts: Mapping[str, ConceptSpec],
         *,
         n_top: int | str = 24,
         top_weight: float = 100.0,
@@ -158,7 +150,7 @@ class MultilayerMLDA:
     @property
     def concept_specs_(self) -> Mapping[str, ConceptSpec]:
         """The lower concepts in use."""
-        return dict(DEFAULT_CONCEPTS if self.concepts is None else self.concepts)
+        return dict(self.concepts)
 
     @property
     def top_spec_(self) -> ConceptSpec:

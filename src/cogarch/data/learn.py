@@ -26,6 +26,7 @@ from cogarch.data.report import render_report
 from cogarch.data.words import tokenized, vocabulary
 from cogarch.errors import DataError, InputError
 from cogarch.experience import Episode
+from cogarch.language import Vocabulary
 from cogarch.matching import matched_accuracy, matching
 from cogarch.names import TOP
 from cogarch.results_schema import RESULTS_VERSION, validate_results
@@ -72,15 +73,16 @@ def _agent_config(config: AgentConfig | Mapping[str, Any] | str | os.PathLike[st
     return AgentConfig.load(config)
 
 
-def _utterances(dataset: Dataset, root: Path, words: str | None) -> list[tuple[str, ...]] | None:
+def _utterances(dataset: Dataset, root: Path, agent: AgentConfig) -> list[tuple[str, ...]] | None:
     if dataset.utterances is None:
-        if words is not None:
+        if agent.word_modality is not None:
             raise DataError(
-                f"{root}: the concepts read the word modality {words!r}, but there is no "
+                f"{root}: the concepts read the word modality {agent.word_modality!r}, but "
+                f"there is no "
                 f"{UTTERANCES}"
             )
         return None
-    return tokenized(dataset.utterances, str(root / UTTERANCES))
+    return tokenized(dataset.utterances, str(root / UTTERANCES), agent.language.tokenizer)
 
 
 def learn(
@@ -110,11 +112,13 @@ def learn(
     with fresh_directory(out_dir, InputError) as tmp:
         report("phase", name="reading the dataset")
         dataset = read_dataset(root, agent.sensor_modalities(), list(sizes))
-        utterances = _utterances(dataset, root, agent.word_modality)
+        utterances = _utterances(dataset, root, agent)
         words = vocabulary(utterances or [])
         if agent.word_modality is not None and not words:
             raise DataError(f"{root / UTTERANCES}: no utterance at all; the concepts read words")
-        model = IntegratedModel(words, agent, random_state=seed)
+        model = IntegratedModel(
+            Vocabulary(words, agent.language.tokenizer), agent, random_state=seed
+        )
         slices = dataset.episode_slices()
         learn_s = []
         for index, rows in enumerate(slices):

@@ -50,7 +50,9 @@ def predict(run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str]) -
     if dataset.utterances is not None:
         where = str(root / UTTERANCES)
         utterances = known_words(
-            tokenized(dataset.utterances, where), model.vocabulary.words, where
+            tokenized(dataset.utterances, where, model.vocabulary.tokenizer),
+            model.vocabulary.words,
+            where,
         )
     episode = Episode(dict(dataset.observations), [] if utterances is None else list(utterances))
     posterior = model.categorize(episode)

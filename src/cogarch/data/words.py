@@ -1,9 +1,10 @@
-"""The utterances of a dataset as word lists (:func:`cogarch.language.tokenize`).
+"""The utterances of a dataset as word lists, by the configured tokenizer
+(:mod:`cogarch.language.tokenize`).
 
-Utterances may be romanized, MeCab-segmented or kana / kanji; each becomes its words in the
-romanized spelling of the paper's Table 2, joined by single spaces, so that the model reads one
-spelling whatever the file used. A tokenizer failure is a :class:`~cogarch.errors.DataError`
-naming the row and the utterance (column) of ``utterances.txt``.
+Each utterance becomes its words as the tokenizer spells them, joined by single spaces, so that
+the model reads one spelling whatever the file used. A tokenizer failure is a
+:class:`~cogarch.errors.DataError` naming the row and the utterance (column) of
+``utterances.txt``.
 """
 
 from __future__ import annotations
@@ -12,8 +13,8 @@ import warnings
 from collections.abc import Collection, Sequence
 
 from cogarch.data.checks import located
-from cogarch.errors import CogarchWarning, DataError
-from cogarch.language import MissingExtraError, tokenize
+from cogarch.errors import CogarchError, CogarchWarning, DataError
+from cogarch.language import tokenize
 
 __all__ = ["UnknownDataWordsWarning", "known_words", "tokenized", "vocabulary"]
 
@@ -22,15 +23,15 @@ class UnknownDataWordsWarning(CogarchWarning):
     """Words of the data that the learnt vocabulary lacks were left out."""
 
 
-def tokenized(rows: Sequence[tuple[str, ...]], where: str) -> list[tuple[str, ...]]:
-    """Each utterance of each row as its romanized words, space-separated."""
+def tokenized(rows: Sequence[tuple[str, ...]], where: str, tokenizer: str) -> list[tuple[str, ...]]:
+    """Each utterance of each row as its words by ``tokenizer``, space-separated."""
     out = []
     for row, utterances in enumerate(rows):
         words = []
         for column, text in enumerate(utterances):
             try:
-                tokens = tokenize(text)
-            except MissingExtraError as exc:
+                tokens = tokenize(text, None, tokenizer)
+            except CogarchError as exc:
                 raise DataError(f"{located(where, row, column)}: {exc}") from None
             except ValueError as exc:
                 raise DataError(f"{located(where, row, column)}: {text!r}: {exc}") from None

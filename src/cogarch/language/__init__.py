@@ -11,7 +11,13 @@ from cogarch.language.coupling import (
     word_information,
     word_weights,
 )
-from cogarch.language.tokenize import MissingExtraError, romanize, tokenize
+from cogarch.language.tokenize import (
+    Tokenizer,
+    UnicodeWords,
+    get_tokenizer,
+    register_tokenizer,
+    tokenize,
+)
 from cogarch.language.vocabulary import Encoded, Sentence, UnknownWordsWarning, Vocabulary
 
 __all__ = [
@@ -19,14 +25,16 @@ __all__ = [
     "BHMMModule",
     "Encoded",
     "Language",
-    "MissingExtraError",
     "Sentence",
+    "Tokenizer",
+    "UnicodeWords",
     "UnknownWordsWarning",
     "Vocabulary",
     "Weighting",
     "concept_scores",
+    "get_tokenizer",
     "mutual_information",
-    "romanize",
+    "register_tokenizer",
     "tokenize",
     "word_concepts",
     "word_information",

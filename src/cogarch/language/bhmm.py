@@ -58,7 +58,6 @@ from scipy.special import gammaln
 
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, initialise, type_moves
-from cogarch.names import CONCEPTS
 from cogarch.persistence import (
     as_generator,
     generator_from_state,
@@ -159,7 +158,7 @@ class BHMM:
         n_iter: int = 100,
         n_type_moves: int = 2,
         n_rejuvenate: int = 50,
-        concepts: Sequence[str] = CONCEPTS,
+        concepts: Sequence[str] = (),
         random_state: int | np.random.Generator | None = None,
     ) -> None:
         self.n_states = n_states
@@ -184,7 +183,8 @@ class BHMM:
 
     @property
     def concept_states(self) -> dict[str, int]:
-        """The designated state of each concept: ``{"object": 1, "motion": 2, "reward": 3}``."""
+        """The designated state of each concept, in order from 1 (the paper's object, motion and
+        reward concepts: states 1, 2 and 3)."""
         return {name: i + 1 for i, name in enumerate(self.concepts)}
 
     @property

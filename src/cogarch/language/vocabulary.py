@@ -17,11 +17,11 @@ from typing import Any
 import numpy as np
 
 from cogarch.errors import CogarchWarning, InputError, ModelFileError
-from cogarch.language.tokenize import tokenize
+from cogarch.language.tokenize import DEFAULT_TOKENIZER, tokenize
 
 __all__ = ["Encoded", "Sentence", "UnknownWordsWarning", "Vocabulary"]
 
-#: An utterance: raw text (tokenized by :func:`~cogarch.language.tokenize`) or a word list.
+#: An utterance: raw text (read by the vocabulary's tokenizer) or a word list.
 Sentence = str | Sequence[str]
 
 
@@ -37,9 +37,11 @@ class Encoded:
     unknown: tuple[str, ...]
 
 
-def _words(sentence: Sentence, known: Collection[str] | None = None) -> list[str]:
+def _words(
+    sentence: Sentence, known: Collection[str] | None = None, tokenizer: str = DEFAULT_TOKENIZER
+) -> list[str]:
     if isinstance(sentence, str):
-        return tokenize(sentence, known)
+        return tokenize(sentence, known, tokenizer)
     words = list(sentence)
     for word in words:
         if not isinstance(word, str) or not word or word != word.strip() or " " in word:
@@ -48,20 +50,27 @@ def _words(sentence: Sentence, known: Collection[str] | None = None) -> list[str
 
 
 class Vocabulary:
-    """An ordered set of words; a word's id is its position (first-seen order)."""
+    """An ordered set of words; a word's id is its position (first-seen order).
 
-    def __init__(self, words: Iterable[str] = ()) -> None:
+    ``tokenizer`` names the registered tokenizer that reads text
+    (:mod:`cogarch.language.tokenize`); it is saved with the words.
+    """
+
+    def __init__(self, words: Iterable[str] = (), tokenizer: str = DEFAULT_TOKENIZER) -> None:
+        self.tokenizer = tokenizer
         self._ids: dict[str, int] = {}
         self._words: list[str] = []
         for word in words:
             self.add(word)
 
     @classmethod
-    def from_sentences(cls, sentences: Iterable[Sentence]) -> Vocabulary:
+    def from_sentences(
+        cls, sentences: Iterable[Sentence], tokenizer: str = DEFAULT_TOKENIZER
+    ) -> Vocabulary:
         """The vocabulary of every word of ``sentences``, in first-seen order."""
-        vocabulary = cls()
+        vocabulary = cls(tokenizer=tokenizer)
         for sentence in sentences:
-            for word in _words(sentence):
+            for word in _words(sentence, None, tokenizer):
                 vocabulary.add(word)
         return vocabulary
 
@@ -80,7 +89,11 @@ class Vocabulary:
         return word in self._ids
 
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, Vocabulary) and self._words == other._words
+        return (
+            isinstance(other, Vocabulary)
+            and self._words == other._words
+            and self.tokenizer == other.tokenizer
+        )
 
     def __repr__(self) -> str:
         return f"Vocabulary({len(self)} words)"
@@ -107,6 +120,11 @@ class Vocabulary:
         """Word ids → words."""
         return [self.word(int(i)) for i in ids]
 
+    def tokenize(self, text: str) -> list[str]:
+        """``text``'s words as this vocabulary's tokenizer reads them, its words the known
+        spellings (unknown words are kept, for :meth:`encode` to report)."""
+        return tokenize(text, self._ids, self.tokenizer)
+
     def encode(self, sentence: Sentence) -> Encoded:
         """Word ids of the known words of ``sentence`` (in order) and its unknown words.
 
@@ -115,7 +133,7 @@ class Vocabulary:
         :class:`UnknownWordsWarning`. Raises :class:`~cogarch.errors.InputError` if the
         sentence is empty or has no known word.
         """
-        words = _words(sentence, self._ids)
+        words = _words(sentence, self._ids, self.tokenizer)
         if not words:
             raise InputError(f"empty utterance {sentence!r}")
         ids = [self._ids[w] for w in words if w in self._ids]
@@ -141,7 +159,7 @@ class Vocabulary:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able form (for ``model.json``)."""
-        return {"words": list(self._words)}
+        return {"words": list(self._words), "tokenizer": self.tokenizer}
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> Vocabulary:
@@ -149,4 +167,7 @@ class Vocabulary:
         words = data.get("words") if isinstance(data, Mapping) else None
         if not isinstance(words, list) or len(set(map(str, words))) != len(words):
             raise ModelFileError("corrupt vocabulary: expected {'words': [distinct strings]}")
-        return cls(words)
+        tokenizer = data.get("tokenizer", DEFAULT_TOKENIZER)
+        if not isinstance(tokenizer, str):
+            raise ModelFileError("corrupt vocabulary: 'tokenizer' must be a name")
+        return cls(words, tokenizer)

@@ -1,7 +1,7 @@
 """A sweep's figures: each run's metrics from its ``results.json``, summarised per condition.
 
 Every metric is one number of one run, read from the results by a path, with the paper's value
-beside it where the paper gives one (:mod:`cogarch.experiment.paper_numbers`). Per condition
+beside it where the paper gives one (:mod:`cogarch.tabletop.experiment.paper_numbers`). Per condition
 and metric, ``sweep.json`` holds the mean, the sample standard deviation (``null`` for one
 run), min, max and the value of every seed. A metric a run's results do not hold (an
 evaluation of a newer or optional part) is left out for that run.
@@ -16,10 +16,10 @@ from dataclasses import dataclass
 from typing import Any, Final
 
 from cogarch.errors import InputError
-from cogarch.experiment.paper_numbers import FIG10B, TABLE1, TABLE2_MODEL1, TABLE2_N
-from cogarch.names import CONCEPTS
 from cogarch.persistence import write_atomically
 from cogarch.sweep.runner import PLAN_FILE, Sweep
+from cogarch.tabletop.experiment.paper_numbers import FIG10B, TABLE1, TABLE2_MODEL1, TABLE2_N
+from cogarch.tabletop.names import CONCEPTS
 
 __all__ = ["METRICS", "Metric", "run_metrics", "summarize", "sweep_summary", "write_summary"]
 

@@ -1,7 +1,7 @@
 """What a sweep runs: named conditions × seeds, each a full experiment configuration.
 
 A grid file (TOML or JSON) holds one table ``conditions``; each condition is a table of
-overrides of the experiment's configuration (:class:`~cogarch.experiment.protocol.
+overrides of the experiment's configuration (:class:`~cogarch.tabletop.experiment.protocol.
 ExperimentConfig` without its ``seed``: ``agent``, ``episodes``, ``steps`` and whatever else the
 protocol takes), merged key by key onto the sweep's base::
 
@@ -24,7 +24,7 @@ from typing import Any, Final
 
 from cogarch.config import load_mapping, merge_mapping
 from cogarch.errors import ConfigError, InputError
-from cogarch.experiment.protocol import ExperimentConfig
+from cogarch.tabletop.experiment.protocol import ExperimentConfig
 
 __all__ = ["DEFAULT_CONDITION", "SweepPlan", "load_grid", "parse_seeds"]
 

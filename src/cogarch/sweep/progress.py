@@ -5,8 +5,8 @@ from __future__ import annotations
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn
 
-from cogarch.experiment.progress import StderrBars
 from cogarch.sweep.runner import RunOutcome
+from cogarch.tabletop.experiment.progress import StderrBars
 
 __all__ = ["SweepProgress"]
 

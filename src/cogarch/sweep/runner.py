@@ -1,7 +1,7 @@
 """Run a sweep's experiments as Ray tasks, one per (condition, seed), streaming the outcomes.
 
-Each task runs exactly what ``cogarch experiment`` runs (:class:`~cogarch.experiment.protocol.
-Experiment` with the run's :class:`~cogarch.experiment.protocol.ExperimentConfig`), in its own run
+Each task runs exactly what ``cogarch experiment`` runs (:class:`~cogarch.tabletop.experiment.protocol.
+Experiment` with the run's :class:`~cogarch.tabletop.experiment.protocol.ExperimentConfig`), in its own run
 directory ``DIR/runs/<condition>/<seed>/``, with BLAS, OpenMP and numba limited to one thread:
 the seed is the run's own, so a run's ``results.json`` is the same alone, in a sweep, on one
 worker or many (timings aside). A task always resumes from its checkpoints, so a killed sweep
@@ -60,7 +60,7 @@ class RunOutcome:
 def execute_run(run_dir: str, config: dict[str, Any]) -> tuple[float, str]:
     """The body of one task: run (or resume) the experiment in ``run_dir``; (seconds, error),
     the error empty when the run finished. Any exception of the run is its error."""
-    from cogarch.experiment.protocol import Experiment, ExperimentConfig
+    from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 
     start = time.perf_counter()
     try:

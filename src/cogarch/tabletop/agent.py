@@ -1,0 +1,42 @@
+"""The robot of the paper's experiment as a configuration of the platform's agent (Fig. 4).
+
+Three lower concepts (object, motion, reward), each its sensor plus the words, under a top
+concept of 24 categories (the :class:`~cogarch.agent_config.TopConfig` default); the motion and
+the reward's sign are labelled modalities; the robot takes a toy by picking it up (Fig. 5B) and
+reads its partner's Japanese with the ``"japanese"`` tokenizer.
+"""
+
+from __future__ import annotations
+
+from typing import Final
+
+from cogarch.agent_config import ActionConfig, AgentConfig, ConceptConfig, LanguageConfig
+from cogarch.tabletop.names import MOTIONS, REWARD_SIGNS
+
+__all__ = ["AGENT", "PAPER_CONCEPTS"]
+
+#: Fig. 4's lower concepts: ω = 100 for sensors, 50 for words (the paper does not give them).
+#: The motion concept's words weigh 10: with the motion sensed as a joint histogram, words at
+#: 50, where the nouns outnumber the verbs, pulled the motion concept to a partition that
+#: merges grasp with shake (train accuracy 0.72 against 0.92 at 10 on the tuning seeds 0-4;
+#: docs/tuning.md, "Batch start of the concepts").
+PAPER_CONCEPTS: Final = {
+    "object": ConceptConfig(4, {"vision": 100.0, "words": 50.0}),
+    "motion": ConceptConfig(4, {"motion": 100.0, "words": 10.0}),
+    "reward": ConceptConfig(3, {"reward": 100.0, "words": 50.0}),
+}
+
+#: The tabletop robot: the paper's concepts, labelled motion and reward, Eqs. 1–2 through the
+#: motion and object concepts, the words read as Japanese.
+AGENT: Final = AgentConfig(
+    concepts=PAPER_CONCEPTS,
+    language=LanguageConfig(tokenizer="japanese"),
+    action=ActionConfig(
+        motion_concept="motion",
+        motion_modality="motion",
+        object_concept="object",
+        object_modality="vision",
+        take_motion="pick_up",
+    ),
+    labels={"motion": MOTIONS, "reward": REWARD_SIGNS},
+)

@@ -1,0 +1,85 @@
+"""Progress bars on stderr (rich): the experiment's episodes, steps and learning phases."""
+
+from __future__ import annotations
+
+from types import TracebackType
+from typing import Any, Self
+
+from rich.console import Console
+from rich.progress import (
+    BarColumn,
+    Progress,
+    ProgressColumn,
+    Task,
+    TextColumn,
+    TimeElapsedColumn,
+)
+from rich.text import Text
+
+
+class StderrBars:
+    """Rich bars on stderr as a context manager, for a command's progress.
+
+    On stderr, so that stdout carries only the command's results. If the command fails, the
+    bars are removed (transient) and not printed once more at the end, so that the error is the
+    only thing left on stderr (``cogarch``'s one-line errors).
+    """
+
+    def __init__(self, *columns: ProgressColumn | str) -> None:
+        self._bars = Progress(*columns, console=Console(stderr=True), transient=False)
+
+    def __enter__(self) -> Self:
+        self._bars.start()
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        value: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        if kind is not None:  # the error alone: erase the bars on a terminal, else print none
+            if self._bars.console.is_terminal:
+                self._bars.live.transient = True
+            else:
+                self._bars.console.quiet = True
+        self._bars.stop()
+
+
+class CountColumn(ProgressColumn):
+    """``completed/total`` of a bar that has a total; nothing for one that has none (a phase)."""
+
+    def render(self, task: Task) -> Text:
+        return Text("" if task.total is None else f"{task.completed:.0f}/{task.total:.0f}")
+
+
+class RichProgress(StderrBars):
+    """A :data:`~cogarch.tabletop.experiment.protocol.Progress` callback drawing the experiment's bars:
+    episodes, steps and the learning phases."""
+
+    def __init__(self, episodes: int, steps: int) -> None:
+        super().__init__(
+            TextColumn("{task.description:<28}"),
+            BarColumn(),
+            CountColumn(),
+            TimeElapsedColumn(),
+        )
+        self._episodes = self._bars.add_task("episodes", total=episodes + 1)
+        self._steps = self._bars.add_task("steps", total=steps)
+        self._phase = self._bars.add_task("starting", total=None)
+
+    def __call__(self, event: str, **details: Any) -> None:
+        if event == "step":
+            self._bars.advance(self._steps)
+        elif event == "episode":
+            self._bars.update(self._episodes, completed=details["index"])
+            self._bars.reset(self._steps)
+            self._bars.update(self._phase, description=f"episode {details['index'] + 1}")
+        elif event == "phase":
+            total = self._bars.tasks[0].total
+            if details["name"] == "test episode":
+                self._bars.update(self._episodes, completed=total - 1)
+                self._bars.reset(self._steps)
+            elif details["name"].startswith("offline"):  # every episode is done
+                self._bars.update(self._episodes, completed=total)
+            self._bars.update(self._phase, description=details["name"])

@@ -1,0 +1,102 @@
+"""From an instruction to a goal concept: what the sentence asks the robot to do (paper §6).
+
+An instruction ("boru wo hure", shake the ball) is understood like any sentence (Fig. 5C,
+:func:`~cogarch.inference.understand`): from its words alone the mMLDA predicts the object
+category and the motion. Its verb may be a form the robot never heard ("hure", "katazukete");
+each unknown word is replaced by a heard form of the same verb where there is one
+(:func:`~cogarch.tabletop.language.inflection.known_form`).
+
+An instruction must name an object and a motion. A word *names* a concept when it tells much
+about that concept's category: its information ``1 − H(K | v) / H(K)``
+(:func:`~cogarch.language.coupling.word_information`, over the words heard at every learnt step
+weighted by the step's category posterior) is at least the configured ``link_threshold``, the
+bar the BHMM's states must pass to be linked to a concept. Object nouns name the object; verbs
+name the motion ("tsukame" as much as "nigiru"); particles, "ii" and "sore" name neither. A
+sentence without a word for the object or for the motion is an
+:class:`~cogarch.errors.InputError`.
+
+The goal is the understood object category and motion (:class:`~cogarch.tabletop.planning.plan.Goal`):
+the planner reaches it with a step of a top concept whose motion is the understood one, done
+on a toy of the understood category. (A top concept that means both need not exist: the 24 top
+concepts are fewer than the kinds of step, and a rare one, such as grasping a maraca, which the
+robot soon learns not to do, shares a concept with a commoner one.)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from cogarch.errors import InputError
+from cogarch.language.coupling import word_information
+from cogarch.names import TOP
+from cogarch.tabletop.language.inflection import known_form
+from cogarch.tabletop.planning.plan import Goal
+
+if TYPE_CHECKING:
+    from cogarch.agent import IntegratedModel
+
+__all__ = ["Instruction", "naming_words", "read_instruction"]
+
+
+@dataclass(frozen=True)
+class Instruction:
+    """An instruction as the robot understood it, and the goal it sets."""
+
+    sentence: str
+    words: tuple[str, ...]
+    """The words understood: known words, and unknown verb forms replaced by heard ones."""
+    read_as: dict[str, str]
+    """Each unknown word that was read as a heard form of the same verb, and that form."""
+    unknown: tuple[str, ...]
+    """Words of the sentence the robot does not know (left out)."""
+    goal: Goal
+    """The understood object category and motion: what the robot is to do."""
+    prior: np.ndarray
+    """The sentence's top-concept posterior from its words (Fig. 5C): what the robot would
+    expect next without a plan."""
+
+
+def naming_words(model: IntegratedModel, concept: str) -> np.ndarray:
+    """A ``(V,)`` mask of the vocabulary words that name ``concept`` (module docstring)."""
+    language = model.language_
+    if concept not in model.config.concepts:
+        raise InputError(f"unknown concept {concept!r}")
+    posterior = model.learnt_posteriors()[concept]
+    if language.bags_.shape[0] != posterior.shape[0]:
+        raise InputError("the model's words and its learnt steps disagree in number")
+    information = word_information([language.bags_.T @ posterior])[:, 0]
+    return information >= model.config.language.link_threshold
+
+
+def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
+    """Understand ``sentence`` as an instruction and set its goal (module docstring).
+
+    :class:`~cogarch.errors.InputError` for an empty sentence, one without a known word, or
+    one that names no object or no motion the robot knows.
+    """
+    if model.config.word_modality is None:
+        raise InputError("this model learnt no words, so it cannot read an instruction")
+    words = model.vocabulary.tokenize(sentence)
+    if not words:
+        raise InputError("the instruction is empty")
+    vocabulary = model.vocabulary
+    forms = [known_form(w, vocabulary.words) for w in words]
+    known = tuple(f for f in forms if f is not None)
+    unknown = tuple(w for w, f in zip(words, forms, strict=True) if f is None)
+    read_as = {w: f for w, f in zip(words, forms, strict=True) if f is not None and f != w}
+    unheard = f" (unknown words: {', '.join(unknown)})" if unknown else ""
+    if not known:
+        raise InputError(f"the robot knows no word of {sentence!r}{unheard}")
+    action = model.config.action
+    ids = [vocabulary.word_id(w) for w in known]
+    for concept, what in ((action.object_concept, "object"), (action.motion_concept, "motion")):
+        if not naming_words(model, concept)[ids].any():
+            raise InputError(f"{sentence!r} names no {what} the robot knows{unheard}")
+    text = " ".join(known)
+    (understood,) = model.understand(text)
+    goal = Goal(understood[action.object_concept].label, understood[action.motion_concept].label)
+    prior = model.sentence_posteriors([text])[TOP][0]
+    return Instruction(sentence, known, read_as, unknown, goal, prior)
