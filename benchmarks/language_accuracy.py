@@ -97,7 +97,7 @@ def run(seed: int, n_steps: int) -> dict:
         "reward": ConceptSpec(3, ("reward", "words"), (SENSOR_WEIGHT, WORD_WEIGHT)),
     }
     out: dict = {}
-    for name, bhmm in (("model1", BHMM(random_state=seed)), ("model2", None)):
+    for name, bhmm in (("model1", BHMM(concepts=CONCEPTS, random_state=seed)), ("model2", None)):
         start = time.perf_counter()
         language = Language(vocabulary, bhmm=bhmm)
         words = language.learn([utterances for *_, utterances in steps])

@@ -16,7 +16,7 @@ import dataclasses
 import numpy as np
 
 from cogarch.agent import IntegratedModel
-from cogarch.agent_config import AgentConfig, LanguageConfig, TopConfig
+from cogarch.agent_config import AgentConfig, TopConfig
 from cogarch.experience import Episode
 from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
@@ -49,7 +49,9 @@ def recorded_episode(rng: np.random.Generator, repeats: int = 6) -> Episode:
 def main(config: AgentConfig | None = None) -> dict[str, str]:
     rng = np.random.default_rng(0)
     words = sorted({w for *_, u in RECORDS for w in u.split()})  # the recogniser's vocabulary
-    default = dataclasses.replace(AGENT, top=TopConfig(8), language=LanguageConfig(n_states=10))
+    default = dataclasses.replace(
+        AGENT, top=TopConfig(8), language=dataclasses.replace(AGENT.language, n_states=10)
+    )
     model = IntegratedModel(words, config or default, 0)
     for _ in range(2):  # online: one learning call per episode (Algorithm 1)
         model.learn_episode(recorded_episode(rng))

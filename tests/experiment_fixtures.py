@@ -19,7 +19,7 @@ from typing import Any
 
 import pytest
 
-from cogarch.agent_config import LanguageConfig, SamplerConfig
+from cogarch.agent_config import SamplerConfig
 from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 
@@ -32,7 +32,7 @@ SMALL = ExperimentConfig(
         sampler=SamplerConfig(
             n_iter=10, n_rounds=2, n_init=1, n_recognition_iter=5, n_recognition_rounds=1
         ),
-        language=LanguageConfig(n_iter=10),
+        language=dataclasses.replace(AGENT.language, n_iter=10),
     ),
     instruction_layouts=0,
 )

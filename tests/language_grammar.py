@@ -15,7 +15,7 @@ from functools import cache
 
 import numpy as np
 
-from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS
+from cogarch.tabletop.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS
 
 #: The names of the values of the labelled modalities, in their index order (understanding).
 LABELS = {"motion": MOTIONS, "reward": REWARD_SIGNS}
@@ -175,8 +175,10 @@ def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
     from cogarch.language import BHMM, Language, Vocabulary
 
     steps = corpus(n_steps, seed)
-    vocabulary = Vocabulary.from_sentences(step.text for step in steps)
-    language = Language(vocabulary, bhmm=BHMM(random_state=seed) if use_bhmm else None)
+    vocabulary = Vocabulary.from_sentences((step.text for step in steps), tokenizer="japanese")
+    language = Language(
+        vocabulary, bhmm=BHMM(concepts=CONCEPTS, random_state=seed) if use_bhmm else None
+    )
     words = language.learn([[step.text] for step in steps])
     concepts = {
         "object": ConceptSpec(4, ("vision", "words"), (50.0, 20.0)),

@@ -27,7 +27,6 @@ from cogarch.agent import IntegratedModel
 from cogarch.agent_config import (
     AgentConfig,
     Credit,
-    LanguageConfig,
     PolicyConfig,
     SamplerConfig,
     TopConfig,
@@ -54,7 +53,7 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 CONFIG = dataclasses.replace(
     AGENT,
     top=TopConfig(N_TOP),
-    language=LanguageConfig(n_states=12, n_iter=10),
+    language=dataclasses.replace(AGENT.language, n_states=12, n_iter=10),
     sampler=SamplerConfig(
         n_iter=20, n_rounds=2, n_init=1, n_recognition_iter=5, n_recognition_rounds=1
     ),
@@ -240,7 +239,12 @@ def test_the_bhmm_links_every_synonym_to_its_concept():
     # for a motion sensed as a histogram, where they pulled the motion concept to the nouns;
     # here the motion is the paper's one-hot, and with 10 one of two model seeds links "kan"
     # to the reward concept (docs/tuning.md, "Batch start of the concepts").
-    paper = {"concepts": {"motion": {"modalities": {"words": 50.0}}}}
+    paper = {
+        "concepts": {
+            **CONFIG.to_dict()["concepts"],
+            "motion": {"n_categories": 4, "modalities": {"motion": 100.0, "words": 50.0}},
+        }
+    }
     model = new_model(changes=paper).fit([e for e, _ in runs])
     weights = {c: model.language_.word_weights(c) for c in ("object", "motion", "reward")}
     imperatives = set(LEXICON.implied_rewards)
@@ -645,8 +649,9 @@ def test_agent_config_unknown_keys_are_named(overrides, path):
 
 
 def test_agent_config_inconsistent_concepts_are_named():
-    with pytest.raises(ConfigError, match=r"^concepts\.object\.word_modality: 'words'"):
-        AgentConfig.from_dict({"concepts": {"object": {"modalities": {"vision": 1.0}}}})
+    concept = {"modalities": {"vision": 1.0}, "word_modality": "speech"}
+    with pytest.raises(ConfigError, match=r"^concepts\.object\.word_modality: 'speech'"):
+        AgentConfig.from_dict({"concepts": {"object": concept}})
     with pytest.raises(ConfigError, match=r"^concepts\.top: "):
         AgentConfig.from_dict({"concepts": {"top": {"modalities": {"vision": 1.0, "words": 1.0}}}})
     with pytest.raises(ConfigError, match=r"^language\.word_modality: 'speech'"):
@@ -662,7 +667,8 @@ def test_agent_config_from_dict_roundtrip():
     assert dataclasses.replace(config, language=CONFIG.language) == CONFIG
     assert AgentConfig.from_dict(CONFIG.to_dict()) == CONFIG
     assert AgentConfig.from_dict(AGENT.to_dict()) == AGENT
-    assert AgentConfig.from_dict({}) == AGENT
+    with pytest.raises(ConfigError, match=r"^concepts: at least one lower concept"):
+        AgentConfig.from_dict({})  # the platform declares no concepts: the task does
     assert {f.name for f in dataclasses.fields(AgentConfig)} == set(config.to_dict())
     assert json.loads(json.dumps(CONFIG.to_dict())) == CONFIG.to_dict()
 
@@ -693,6 +699,18 @@ n_recognition_rounds = 1
 [language]
 n_states = 12
 n_iter = 10
+tokenizer = "japanese"
+
+[action]
+motion_concept = "motion"
+motion_modality = "motion"
+object_concept = "object"
+object_modality = "vision"
+take_motion = "pick_up"
+
+[labels]
+motion = ["pick_up", "grasp", "shake", "clean_up"]
+reward = ["negative", "zero", "positive"]
 """
 
 
@@ -732,19 +750,36 @@ def test_a_bad_config_file_is_a_config_error_naming_the_file_and_the_key(tmp_pat
     assert message.startswith(f"{path}: {key}: "), message
 
 
-def test_overrides_merge_into_the_concepts_key_by_key():
+def test_sections_merge_key_by_key_and_a_concepts_table_replaces_the_concepts():
+    """One meaning of a configuration file in every command: ``[sampler] n_iter`` keeps the
+    other sampler settings, a ``[concepts]`` table declares every concept."""
     config = AGENT.with_changes(
-        {"concepts": {"object": {"n_categories": 5, "modalities": {"touch": 50.0}}}}
+        {
+            "sampler": {"n_iter": 7},
+            "concepts": {"object": {"n_categories": 5, "modalities": {"touch": 50.0}}},
+            "action": {"motion_concept": None, "object_concept": None},
+        }
     )
-    assert config.concepts["object"].n_categories == 5
-    assert config.concepts["object"].modalities == {"vision": 100.0, "words": 50.0, "touch": 50.0}
-    assert set(config.concepts) == {"object", "motion", "reward"}
-    assert config.concepts["motion"] == AGENT.concepts["motion"]
+    assert config.sampler == dataclasses.replace(AGENT.sampler, n_iter=7)
+    assert set(config.concepts) == {"object"}
+    assert config.concepts["object"].modalities == {"touch": 50.0}
+    assert config.concepts["object"].word_modality is None  # no words listed: none read
+    assert config.labels == AGENT.labels  # a table not given keeps the default's
 
 
 def test_a_zero_mass_leaves_a_modality_out(tmp_path):
     path = tmp_path / "vision_only.toml"
-    path.write_text("[concepts.object.modalities]\nwords = 0\n", encoding="utf-8")
+    text = "".join(
+        f"[concepts.{name}]\nn_categories = {c.n_categories}\nmodalities = "
+        + "{ "
+        + ", ".join(
+            f"{m} = {0.0 if (name, m) == ('object', 'words') else w}"
+            for m, w in c.modalities.items()
+        )
+        + " }\n"
+        for name, c in AGENT.concepts.items()
+    )
+    path.write_text(text, encoding="utf-8")
     config = AGENT.with_changes(load_mapping(path))
     assert config.concepts["object"].modalities == {"vision": 100.0}
     assert config.concepts["object"].word_modality is None

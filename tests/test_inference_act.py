@@ -65,6 +65,8 @@ def model(histogram: bool, seed: int = 0) -> tuple[IntegratedModel, np.ndarray]:
             "language": {"enabled": False},
             "sampler": {"n_iter": 30, "n_rounds": 2, "n_init": 2},
             "label_rows": {"motion": repertoire().tolist()} if histogram else {},
+            "labels": AGENT.to_dict()["labels"],
+            "action": AGENT.to_dict()["action"],
         }
     )
     m = IntegratedModel(["dummy"], config, random_state=seed)

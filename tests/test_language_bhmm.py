@@ -73,7 +73,9 @@ def test_gibbs_conditional_is_the_ratio_of_joints(seed: int) -> None:
 
 
 def test_log_likelihood_is_the_collapsed_joint() -> None:
-    model = BHMM(n_states=3, gamma=0.3, delta=0.2, n_iter=5, random_state=0).fit(TINY)
+    model = BHMM(concepts=CONCEPTS, n_states=3, gamma=0.3, delta=0.2, n_iter=5, random_state=0).fit(
+        TINY
+    )
     expected = brute_force_log_joint(TINY, model.state_sequences_, 3, 3, 0.3, 0.2)
     assert model.log_likelihood_[model.best_sweep_] == pytest.approx(expected, rel=1e-12)
     assert model.best_sweep_ == int(np.argmax(model.log_likelihood_))
@@ -120,7 +122,7 @@ def grammar_fit():
     vocabulary = Vocabulary.from_sentences(step.text for step in steps)
     sequences = [vocabulary.encode(step.text).ids for step in steps]
     counts = [category_counts(steps, vocabulary, c) for c in CONCEPTS]
-    model = BHMM(n_states=10, random_state=0)
+    model = BHMM(concepts=CONCEPTS, n_states=10, random_state=0)
     model.fit(sequences, len(vocabulary), concept_scores(counts))
     model.link_concepts(word_information(counts))
     return vocabulary, sequences, model
@@ -155,11 +157,16 @@ def test_estimates_are_distributions(grammar_fit) -> None:
 
 
 def test_same_seed_same_result() -> None:
-    fits = [BHMM(n_states=4, n_iter=10, random_state=7).fit(TINY * 5) for _ in range(2)]
+    fits = [
+        BHMM(concepts=CONCEPTS, n_states=4, n_iter=10, random_state=7).fit(TINY * 5)
+        for _ in range(2)
+    ]
     assert fits[0].log_likelihood_ == fits[1].log_likelihood_
     for a, b in zip(fits[0].state_sequences_, fits[1].state_sequences_, strict=True):
         np.testing.assert_array_equal(a, b)
-    generator_fit = BHMM(n_states=4, n_iter=10, random_state=np.random.default_rng(7))
+    generator_fit = BHMM(
+        concepts=CONCEPTS, n_states=4, n_iter=10, random_state=np.random.default_rng(7)
+    )
     assert generator_fit.fit(TINY * 5).log_likelihood_ == fits[0].log_likelihood_
 
 
@@ -201,9 +208,9 @@ def test_corrupt_or_foreign_model_is_a_clear_error(tmp_path, grammar_fit) -> Non
         ({}, ([[0, 5]], 3), "outside"),
         ({}, ([[0, 1.5]],), "integer"),
         ({}, ([[0, 1]], 2, np.ones((3, 3))), "shape"),
-        ({}, ([[0, 1]], 2, -np.ones((2, 3))), "non-negative"),
+        ({"concepts": CONCEPTS}, ([[0, 1]], 2, -np.ones((2, 3))), "non-negative"),
         ({"n_states": 0}, ([[0]],), "n_states"),
-        ({"n_states": 2}, ([[0]],), "at most"),
+        ({"n_states": 2, "concepts": CONCEPTS}, ([[0]],), "at most"),
         ({"delta": 0.0}, ([[0]],), "delta"),
         ({"n_iter": 0}, ([[0]],), "n_iter"),
         ({"n_type_moves": -1}, ([[0]],), "n_type_moves"),
@@ -222,6 +229,6 @@ def test_constructor_is_keyword_only() -> None:
 
 def test_unfitted_model_is_a_clear_error(tmp_path) -> None:
     with pytest.raises(ValueError, match="not fitted"):
-        BHMM().save(tmp_path / "m")
+        BHMM(concepts=CONCEPTS).save(tmp_path / "m")
     with pytest.raises(ValueError, match="not fitted"):
-        BHMM().states_of("object")
+        BHMM(concepts=CONCEPTS).states_of("object")

@@ -21,6 +21,7 @@ from cogarch.language import (
     word_weights,
 )
 from cogarch.language.coupling import FUNCTION_WORD
+from cogarch.tabletop.names import CONCEPTS
 from language_grammar import CONCEPT_OF, corpus, observations, trained
 
 COUNTS = np.array([[30.0, 0.0], [0.0, 20.0], [10.0, 10.0], [5.0, 4.0]])  # (V, K)
@@ -130,7 +131,7 @@ def test_algorithm1_runs_the_bhmm_every_round_and_reweights_the_words() -> None:
 def test_online_episodes_accumulate() -> None:
     steps = corpus(60, seed=3)
     vocabulary = Vocabulary.from_sentences(s.text for s in steps)
-    language = Language(vocabulary, bhmm=BHMM(n_iter=20, random_state=0))
+    language = Language(vocabulary, bhmm=BHMM(concepts=CONCEPTS, n_iter=20, random_state=0))
     spec = {
         "object": ConceptSpec(4, ("vision", "words"), (20.0, 10.0)),
         "motion": ConceptSpec(4, ("motion", "words"), (20.0, 10.0)),
@@ -183,9 +184,9 @@ def test_bad_language_configuration() -> None:
     with pytest.raises(ValueError, match="empty"):
         Language(Vocabulary())
     with pytest.raises(ValueError, match="weighting"):
-        Language(vocabulary, bhmm=BHMM(), weighting="both")
+        Language(vocabulary, bhmm=BHMM(concepts=CONCEPTS), weighting="both")
     with pytest.raises(TypeError):
-        Language(vocabulary, BHMM())  # type: ignore[misc]
+        Language(vocabulary, BHMM(concepts=CONCEPTS))  # type: ignore[misc]
     with pytest.raises(ValueError, match="list of utterances"):
         Language(vocabulary).learn(["boru"])
     with pytest.raises(ValueError, match="no BHMM"):

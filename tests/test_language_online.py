@@ -64,8 +64,10 @@ def many_to_one(model: BHMM, vocabulary, sequences) -> float:
 
 def test_first_partial_fit_is_fit(grammar) -> None:
     _, vocabulary, sequences = grammar
-    fitted = BHMM(n_states=6, n_iter=10, random_state=3).fit(sequences[:80], len(vocabulary))
-    online = BHMM(n_states=6, n_iter=10, random_state=3).partial_fit(
+    fitted = BHMM(concepts=CONCEPTS, n_states=6, n_iter=10, random_state=3).fit(
+        sequences[:80], len(vocabulary)
+    )
+    online = BHMM(concepts=CONCEPTS, n_states=6, n_iter=10, random_state=3).partial_fit(
         sequences[:80], len(vocabulary)
     )
     assert online.log_likelihood_ == fitted.log_likelihood_
@@ -75,7 +77,7 @@ def test_first_partial_fit_is_fit(grammar) -> None:
 
 def test_earlier_states_stay_without_rejuvenation(grammar) -> None:
     _, vocabulary, sequences = grammar
-    model = BHMM(n_states=8, n_iter=20, n_rejuvenate=0, random_state=1)
+    model = BHMM(concepts=CONCEPTS, n_states=8, n_iter=20, n_rejuvenate=0, random_state=1)
     model.fit(sequences[:100], len(vocabulary))
     before = np.concatenate(model.state_sequences_)
     model.partial_fit(sequences[100:150]).resample()
@@ -88,14 +90,16 @@ def test_earlier_states_stay_without_rejuvenation(grammar) -> None:
 def test_only_rejuvenated_sentences_change(grammar) -> None:
     _, vocabulary, sequences = grammar
     n_iter, n_rejuvenate = 4, 3
-    model = BHMM(n_states=8, n_iter=n_iter, n_rejuvenate=n_rejuvenate, random_state=2)
+    model = BHMM(
+        concepts=CONCEPTS, n_states=8, n_iter=n_iter, n_rejuvenate=n_rejuvenate, random_state=2
+    )
     model.fit(sequences[:100], len(vocabulary))
     before = model.state_sequences_
     model.partial_fit(sequences[100:150])
     after = model.state_sequences_[:100]
     changed = sum(not np.array_equal(a, b) for a, b in zip(before, after, strict=True))
     assert changed <= n_iter * n_rejuvenate
-    eager = BHMM(n_states=8, n_iter=n_iter, n_rejuvenate=100, random_state=2)
+    eager = BHMM(concepts=CONCEPTS, n_states=8, n_iter=n_iter, n_rejuvenate=100, random_state=2)
     eager.fit(sequences[:100], len(vocabulary)).partial_fit(sequences[100:150])
     assert (
         sum(
@@ -114,7 +118,7 @@ def test_counts_stay_exact_after_every_update(grammar) -> None:
         model.resample(n_iter=3)
         assert_counts_exact(model)
 
-    model = BHMM(n_states=10, n_iter=15, n_rejuvenate=20, random_state=0)
+    model = BHMM(concepts=CONCEPTS, n_states=10, n_iter=15, n_rejuvenate=20, random_state=0)
     learn_online(model, steps, vocabulary, sequences, 4, check)
     model.partial_fit([])  # an episode without utterances only rejuvenates
     assert_counts_exact(model)
@@ -124,9 +128,11 @@ def test_counts_stay_exact_after_every_update(grammar) -> None:
 def test_online_recovers_the_planted_grammar_as_well_as_fit(grammar) -> None:
     steps, vocabulary, sequences = grammar
     n = 4 * EPISODE
-    online = learn_online(BHMM(n_states=10, random_state=0), steps, vocabulary, sequences, 4)
+    online = learn_online(
+        BHMM(concepts=CONCEPTS, n_states=10, random_state=0), steps, vocabulary, sequences, 4
+    )
     counts = [category_counts(steps[:n], vocabulary, c) for c in CONCEPTS]
-    fitted = BHMM(n_states=10, random_state=0).fit(sequences[:n], len(vocabulary),
+    fitted = BHMM(concepts=CONCEPTS, n_states=10, random_state=0).fit(sequences[:n], len(vocabulary),
                                                    concept_scores(counts))  # fmt: skip
     fitted.link_concepts(word_information(counts))
     online_score = many_to_one(online, vocabulary, sequences[:n])
@@ -152,12 +158,16 @@ def test_cost_per_update_is_bounded(grammar) -> None:
         swept.append(model.tokens_swept_)
         bounds.append(n_iter * (new_tokens + n_rejuvenate * longest))
 
-    model = BHMM(n_states=8, n_iter=n_iter, n_rejuvenate=n_rejuvenate, random_state=0)
+    model = BHMM(
+        concepts=CONCEPTS, n_states=8, n_iter=n_iter, n_rejuvenate=n_rejuvenate, random_state=0
+    )
     learn_online(model, steps, vocabulary, sequences, 8, record)
     assert all(s <= b for s, b in zip(swept[1:], bounds[1:], strict=True))
     assert max(swept[1:]) <= 2 * n_iter * sum(len(s) for s in sequences[:EPISODE]) * 1.3
     all_tokens = sum(len(s) for s in sequences[: 8 * EPISODE])
-    refit = BHMM(n_states=8, n_iter=n_iter, random_state=0).fit(sequences[: 8 * EPISODE])
+    refit = BHMM(concepts=CONCEPTS, n_states=8, n_iter=n_iter, random_state=0).fit(
+        sequences[: 8 * EPISODE]
+    )
     assert refit.tokens_swept_ == n_iter * all_tokens > 3 * max(swept)
 
 
@@ -165,7 +175,11 @@ def test_same_seed_same_online_result(grammar) -> None:
     steps, vocabulary, sequences = grammar
     runs = [
         learn_online(
-            BHMM(n_states=8, n_iter=10, random_state=seed), steps, vocabulary, sequences, 3
+            BHMM(concepts=CONCEPTS, n_states=8, n_iter=10, random_state=seed),
+            steps,
+            vocabulary,
+            sequences,
+            3,
         )  # fmt: skip
         for seed in (5, 5, np.random.default_rng(5))
     ]
@@ -179,7 +193,9 @@ def test_same_seed_same_online_result(grammar) -> None:
 def test_save_load_mid_stream_continues_identically(tmp_path, grammar, seed) -> None:
     steps, vocabulary, sequences = grammar
     random_state = np.random.default_rng(4) if seed == "generator" else seed
-    model = BHMM(n_states=8, n_iter=10, n_rejuvenate=15, random_state=random_state)
+    model = BHMM(
+        concepts=CONCEPTS, n_states=8, n_iter=10, n_rejuvenate=15, random_state=random_state
+    )
     learn_online(model, steps, vocabulary, sequences, 2)
     model.save(tmp_path / "bhmm")
     loaded = BHMM.load(tmp_path / "bhmm")
@@ -251,7 +267,9 @@ def learn_episodes(language: Language, model: MultilayerMLDA, steps, episodes) -
 def test_language_learns_online_and_keeps_earlier_utterances(grammar) -> None:
     steps, vocabulary, _ = grammar
     language, model = (
-        Language(vocabulary, bhmm=BHMM(n_iter=10, n_rejuvenate=0, random_state=0)),
+        Language(
+            vocabulary, bhmm=BHMM(concepts=CONCEPTS, n_iter=10, n_rejuvenate=0, random_state=0)
+        ),
         mmlda(),
     )
     learn_episodes(language, model, steps, [0])
@@ -269,7 +287,9 @@ def test_language_learns_online_and_keeps_earlier_utterances(grammar) -> None:
 
 def test_language_refits_from_scratch_when_not_online(grammar) -> None:
     steps, vocabulary, _ = grammar
-    language = Language(vocabulary, bhmm=BHMM(n_iter=10, random_state=0), online=False)
+    language = Language(
+        vocabulary, bhmm=BHMM(concepts=CONCEPTS, n_iter=10, random_state=0), online=False
+    )
     learn_episodes(language, mmlda(), steps, [0, 1])
     n_tokens = sum(len(s) for s in language.sequences_)
     assert language.bhmm.tokens_swept_ == 10 * n_tokens  # every round sweeps everything
@@ -278,7 +298,9 @@ def test_language_refits_from_scratch_when_not_online(grammar) -> None:
 
 def test_language_save_load_mid_stream_continues_identically(tmp_path, grammar) -> None:
     steps, vocabulary, _ = grammar
-    language = Language(vocabulary, bhmm=BHMM(n_iter=10, n_rejuvenate=10, random_state=0))
+    language = Language(
+        vocabulary, bhmm=BHMM(concepts=CONCEPTS, n_iter=10, n_rejuvenate=10, random_state=0)
+    )
     learn_episodes(language, mmlda(), steps, [0])
     language.save(tmp_path / "language")
     loaded = Language.load(tmp_path / "language")
@@ -302,7 +324,7 @@ def test_the_first_refit_episodes_refit_then_the_online_rule_takes_over(grammar)
     steps, vocabulary, _ = grammar
 
     def language(**kwargs) -> Language:
-        bhmm = BHMM(n_iter=10, n_rejuvenate=0, random_state=0)
+        bhmm = BHMM(concepts=CONCEPTS, n_iter=10, n_rejuvenate=0, random_state=0)
         return Language(vocabulary, bhmm=bhmm, **kwargs)
 
     batch, refit = language(refit_episodes=2), language(online=False)
@@ -324,4 +346,4 @@ def test_the_first_refit_episodes_refit_then_the_online_rule_takes_over(grammar)
 def test_refit_episodes_must_be_a_count(grammar) -> None:
     _, vocabulary, _ = grammar
     with pytest.raises(InputError, match="refit_episodes must be >= 0"):
-        Language(vocabulary, bhmm=BHMM(), refit_episodes=-1)
+        Language(vocabulary, bhmm=BHMM(concepts=CONCEPTS), refit_episodes=-1)

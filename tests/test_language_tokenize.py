@@ -12,7 +12,7 @@ from cogarch.tabletop.language.japanese import MissingExtraError, romaji_to_kana
 from cogarch.tabletop.world.lexicon import LEXICON
 
 # the module, not the function of the same name that the package exports
-tokenize_module = importlib.import_module("cogarch.language.tokenize")
+tokenize_module = importlib.import_module("cogarch.tabletop.language.japanese")
 
 
 def test_romanized_text_is_split_on_whitespace() -> None:
@@ -153,7 +153,7 @@ def test_doubled_vowels_find_a_known_word_only() -> None:
 
 def test_unknown_words_are_kept_for_the_vocabulary_to_report() -> None:
     assert tokenize("robot wo nigitta x1", LEXICON_WORDS) == ["robot", "wo", "nigitta", "x1"]
-    vocabulary = Vocabulary(LEXICON.words)
+    vocabulary = Vocabulary(LEXICON.words, tokenizer="japanese")
     with pytest.warns(UnknownWordsWarning, match="robot"):
         encoded = vocabulary.encode("Robot o nigitta")
     assert encoded.unknown == ("robot",)

@@ -12,7 +12,8 @@ from cogarch.language import UnknownWordsWarning, Vocabulary
 
 @pytest.fixture
 def vocabulary() -> Vocabulary:
-    return Vocabulary.from_sentences(["boru wo tsukame", "boru wo huru no ha ii ne"])
+    sentences = ["boru wo tsukame", "boru wo huru no ha ii ne"]
+    return Vocabulary.from_sentences(sentences, tokenizer="japanese")
 
 
 def test_ids_in_first_seen_order(vocabulary: Vocabulary) -> None:

@@ -27,7 +27,7 @@ from typing import Any, Literal
 from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
 from cogarch.language.tokenize import DEFAULT_TOKENIZER
-from cogarch.names import AUTO, TOP
+from cogarch.names import AUTO, TOP, WORDS
 from cogarch.policy.reinforce import Averaging, Start
 
 __all__ = [
@@ -52,7 +52,8 @@ class ConceptConfig:
     ω tokens (Eq. 8's input; docs/tuning.md for the values); ω = 0 leaves the modality out (so
     an override file can remove one, e.g. the words of the object concept for a vision-only
     ablation). ``word_modality`` names the one that holds the words (re-weighted by Eq. 11),
-    or is ``None``, as it becomes when the words are left out. ``model`` names a registered
+    or is ``None``, as it becomes when the words are left out by ω = 0 or, for the default
+    ``"words"``, not listed (a concept without words). ``model`` names a registered
     concept model (:func:`cogarch.concepts.register_concept_model`; ``"mlda"`` by default).
     ``n_categories = "auto"`` lets the model find how many categories the data need, at most
     ``max_categories`` (the MLDA by a weak-limit HDP prior, :mod:`cogarch.concepts.weights`;
@@ -61,7 +62,7 @@ class ConceptConfig:
 
     n_categories: int | Literal["auto"] = bounded(4, low=1)
     modalities: dict[str, float] = bounded({}, low=0.0)
-    word_modality: str | None = "words"
+    word_modality: str | None = WORDS
     model: str = "mlda"
     max_categories: int = bounded(20, low=1)
 
@@ -69,8 +70,10 @@ class ConceptConfig:
         check(self)
         given = self.modalities
         object.__setattr__(self, "modalities", {m: w for m, w in given.items() if w > 0})
-        if self.word_modality in given and self.word_modality not in self.modalities:
-            object.__setattr__(self, "word_modality", None)  # the words left out by ω = 0
+        left_out = self.word_modality in given or self.word_modality == WORDS
+        if left_out and self.word_modality not in self.modalities:
+            # the words not listed (a concept without words), or left out by ω = 0
+            object.__setattr__(self, "word_modality", None)
         if not self.modalities:
             raise ConfigError("modalities: a concept needs at least one modality")
         if self.word_modality is not None and self.word_modality not in self.modalities:
@@ -162,7 +165,7 @@ class LanguageConfig:
     """
 
     enabled: bool = True
-    word_modality: str = "words"
+    word_modality: str = WORDS
     tokenizer: str = DEFAULT_TOKENIZER
     n_states: int = bounded(24, low=1)
     n_iter: int = bounded(100, low=1)

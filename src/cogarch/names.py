@@ -5,3 +5,5 @@ from typing import Final
 TOP: Final = "top"
 #: ``n_categories = AUTO``: the concept's model finds how many categories the data need.
 AUTO: Final = "auto"
+#: The default name of the modality that holds the words (``[language] word_modality``).
+WORDS: Final = "words"

@@ -8,12 +8,19 @@ reads its partner's Japanese with the ``"japanese"`` tokenizer.
 
 from __future__ import annotations
 
-from typing import Final
+from collections.abc import Mapping
+from typing import Any, Final
 
-from cogarch.agent_config import ActionConfig, AgentConfig, ConceptConfig, LanguageConfig
+from cogarch.agent_config import (
+    ActionConfig,
+    AgentConfig,
+    ConceptConfig,
+    LanguageConfig,
+    merge_agent,
+)
 from cogarch.tabletop.names import MOTIONS, REWARD_SIGNS
 
-__all__ = ["AGENT", "PAPER_CONCEPTS"]
+__all__ = ["AGENT", "PAPER_CONCEPTS", "onto_agent"]
 
 #: Fig. 4's lower concepts: ω = 100 for sensors, 50 for words (the paper does not give them).
 #: The motion concept's words weigh 10: with the motion sensed as a joint histogram, words at
@@ -40,3 +47,13 @@ AGENT: Final = AgentConfig(
     ),
     labels={"motion": MOTIONS, "reward": REWARD_SIGNS},
 )
+
+
+def onto_agent(data: Mapping[str, Any]) -> dict[str, Any]:
+    """``data`` (a task configuration's mapping) with its ``agent`` table read as changes to
+    :data:`AGENT`, merged as every configuration file is
+    (:func:`~cogarch.agent_config.merge_agent`)."""
+    agent = data.get("agent", {})
+    if not isinstance(agent, Mapping):
+        return dict(data)  # not a table: from_mapping names the bad key
+    return {**data, "agent": merge_agent(AGENT.to_dict(), dict(agent))}

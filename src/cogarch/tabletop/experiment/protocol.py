@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -24,13 +24,12 @@ from typing import Any
 import numpy as np
 
 from cogarch.agent import AgentConfig, IntegratedModel
-from cogarch.agent_config import merge_agent
 from cogarch.config import bounded, check, from_mapping, to_mapping
 from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.persistence import load_directory, save_directory, write_atomically
 from cogarch.results_schema import RESULTS_VERSION, validate_results
-from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.agent import AGENT, onto_agent
 from cogarch.tabletop.experiment import evaluate
 from cogarch.tabletop.experiment.instructions import evaluate_instructions
 from cogarch.tabletop.experiment.report import write_report
@@ -79,10 +78,7 @@ class ExperimentConfig:
         """Build from a mapping (``agent`` and ``partner`` mappings too); a bad key is a
         ConfigError. ``agent`` holds changes to the tabletop robot (:data:`AGENT`), merged as
         every configuration file is (:func:`~cogarch.agent_config.merge_agent`)."""
-        agent = data.get("agent", {})
-        if isinstance(agent, Mapping):
-            data = {**data, "agent": merge_agent(AGENT.to_dict(), dict(agent))}
-        return from_mapping(cls, data)
+        return from_mapping(cls, onto_agent(data))
 
 
 @dataclass

@@ -7,6 +7,7 @@ from typing import Any
 
 from cogarch.agent_config import AgentConfig
 from cogarch.config import bounded, check, from_mapping, to_mapping
+from cogarch.tabletop.agent import AGENT, onto_agent
 
 __all__ = ["TeachConfig"]
 
@@ -24,7 +25,7 @@ class TeachConfig:
     seed: int = bounded(0, low=0)
     steps_per_episode: int = bounded(10, low=2)
     ask_entropy: float = bounded(1.0, low=0.0)
-    agent: AgentConfig = field(default_factory=AgentConfig)
+    agent: AgentConfig = field(default_factory=lambda: AGENT)
 
     def __post_init__(self) -> None:
         check(self)
@@ -34,5 +35,6 @@ class TeachConfig:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TeachConfig:
-        """Build from a mapping (``agent`` a mapping too); a bad key is a ConfigError."""
-        return from_mapping(cls, data)
+        """Build from a mapping (``agent`` a mapping too: changes to the tabletop robot,
+        :func:`~cogarch.agent_config.merge_agent`); a bad key is a ConfigError."""
+        return from_mapping(cls, onto_agent(data))

@@ -15,7 +15,7 @@ import unicodedata
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from cogarch.errors import InputError
+from cogarch.errors import CogarchError, InputError
 from cogarch.language import Vocabulary
 
 __all__ = [
