@@ -721,10 +721,10 @@ def test_agent_config_from_toml_and_json_files_equals_the_python_one(tmp_path):
     json_file = tmp_path / "agent.json"
     json_file.write_text(json.dumps(CONFIG.to_dict()), encoding="utf-8")
     assert AgentConfig.load(json_file) == CONFIG
-    # a file that leaves sections out keeps their defaults
+    # a file that leaves sections out keeps the defaults' (here the tabletop robot's)
     partial = tmp_path / "partial.json"
     partial.write_text(json.dumps({"top": {"n_categories": 8}}), encoding="utf-8")
-    assert AgentConfig.load(partial) == dataclasses.replace(AGENT, top=TopConfig(8))
+    assert AgentConfig.load(partial, base=AGENT) == dataclasses.replace(AGENT, top=TopConfig(8))
 
 
 BAD_FILES = {

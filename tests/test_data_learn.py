@@ -162,17 +162,18 @@ def test_words_need_utterances(tmp_path: Path) -> None:
 
 
 def test_tokenizer_failures_name_row_and_utterance() -> None:
-    assert tokenized([(), ("boru  wo tsukame", "ii ne")], "u.txt") == [
+    assert tokenized([(), ("boru  wo tsukame", "ii ne")], "u.txt", "japanese") == [
         (),
         ("boru wo tsukame", "ii ne"),
     ]
     with pytest.raises(DataError, match=r"u.txt row 2, column 2: '。' holds no word"):
-        tokenized([("a",), ("boru", "。")], "u.txt")
+        tokenized([("a",), ("boru", "。")], "u.txt", "japanese")
 
 
 def test_kana_utterances_become_the_romanized_words() -> None:
     pytest.importorskip("fugashi")
-    assert tokenized([("ボールを振るのはいいね",)], "u.txt") == [("boru wo huru no ha ii ne",)]
+    words = tokenized([("ボールを振るのはいいね",)], "u.txt", "japanese")
+    assert words == [("boru wo huru no ha ii ne",)]
 
 
 def test_predict_one_row_per_input_row(run: tuple[Path, dict], tmp_path: Path) -> None:

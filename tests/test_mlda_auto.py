@@ -400,7 +400,7 @@ AUTO = {"n_categories": "auto", "max_categories": 8}
 
 
 def auto_config(**top) -> AgentConfig:
-    concepts = {c: AUTO for c in ("object", "motion", "reward")}
+    concepts = {c: {**AGENT.to_dict()["concepts"][c], **AUTO} for c in AGENT.concepts}
     return AGENT.with_changes(
         {
             "concepts": concepts,

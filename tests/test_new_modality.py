@@ -13,9 +13,10 @@ import json
 import numpy as np
 import pytest
 
-from cogarch.agent import AgentConfig, IntegratedModel
+from cogarch.agent import IntegratedModel
 from cogarch.errors import ConfigError
 from cogarch.experience import Episode
+from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 from cogarch.tabletop.world.objects import toy
 from cogarch.tabletop.world.sensors import StepFacts, register_sensor
@@ -40,7 +41,7 @@ register_sensor("touch")(lambda env: TouchSensor())
 
 
 def _config(seed: int) -> ExperimentConfig:
-    agent = AgentConfig.from_dict(
+    agent = AGENT.with_changes(
         {
             "concepts": {
                 "object": {
@@ -79,9 +80,8 @@ def touch_free(model: IntegratedModel) -> np.ndarray:
 
 
 def test_a_modality_without_a_sensor_is_named(tmp_path) -> None:
-    agent = AgentConfig.from_dict(
-        {"concepts": {"object": {"modalities": {"vision": 100.0, "smell": 10.0, "words": 5.0}}}}
-    )
+    smell = {"n_categories": 4, "modalities": {"vision": 100.0, "smell": 10.0, "words": 5.0}}
+    agent = AGENT.with_changes({"concepts": {**AGENT.to_dict()["concepts"], "object": smell}})
     config = ExperimentConfig(seed=0, episodes=1, steps=2, agent=agent)
     with pytest.raises(ConfigError, match="no sensor for modality 'smell'; known: .*touch"):
         Experiment(tmp_path / "run", config).run()

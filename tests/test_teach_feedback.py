@@ -6,6 +6,7 @@ import pytest
 
 from cogarch.errors import InputError
 from cogarch.language import Vocabulary
+from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.teach.feedback import (
     MAX_CHARACTERS,
     MAX_UTTERANCES,
@@ -14,7 +15,7 @@ from cogarch.tabletop.teach.feedback import (
 )
 from cogarch.tabletop.world.lexicon import LEXICON
 
-VOCABULARY = Vocabulary(LEXICON.words)
+VOCABULARY = Vocabulary(LEXICON.words, AGENT.language.tokenizer)
 
 
 def test_an_answer_is_taken_in_the_lexicon_spelling() -> None:

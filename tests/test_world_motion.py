@@ -128,7 +128,8 @@ def test_the_repertoire_reaches_the_agent(env: TabletopEnv) -> None:
     assert np.all(nominal.sum(axis=1) == 160) and len({r.tobytes() for r in nominal}) == 4
     config = sensed_config(AGENT, env)
     assert np.array_equal(np.asarray(config.label_rows["motion"]), nominal)
-    renamed = AGENT.with_changes({"labels": {"motion": ["a", "b", "c", "d"]}})
+    labels = {**AGENT.labels, "motion": ["a", "b", "c", "d"]}
+    renamed = AGENT.with_changes({"labels": labels, "action": {"take_motion": "a"}})
     with pytest.raises(ConfigError, match="labels.motion: the world's motion sensor"):
         sensed_config(renamed, env)
 
