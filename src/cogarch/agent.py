@@ -181,6 +181,7 @@ class IntegratedModel:
             modality=lang.word_modality,
             online=lang.online,
             refit_episodes=lang.refit_episodes,
+            restart_on_links=lang.restart_on_links,
         )
 
     # ------------------------------------------------------------------ learning

@@ -162,6 +162,10 @@ class LanguageConfig:
     instead of re-learning it on every sentence heard at every round; with ``online``, the
     first ``refit_episodes`` episodes are still re-learnt (o-LDA's batch initialisation,
     :class:`cogarch.language.Language`). docs/tuning.md measures the cost and quality of each.
+    ``restart_on_links``: learning from scratch, the concepts first learn without their words
+    and learn again from scratch whenever the words the BHMM links to them change, instead of
+    Algorithm 1's start from every word (:class:`cogarch.language.Language`;
+    docs/small_data.md).
     """
 
     enabled: bool = True
@@ -180,6 +184,7 @@ class LanguageConfig:
     online: bool = True
     n_rejuvenate: int = bounded(50, low=0)
     refit_episodes: int = bounded(5, low=0)
+    restart_on_links: bool = True
 
     def __post_init__(self) -> None:
         check(self)

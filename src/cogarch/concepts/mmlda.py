@@ -12,7 +12,7 @@ or recognition call. Sampler state is kept across rounds (warm start).
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any, Protocol
@@ -193,6 +193,8 @@ class MultilayerMLDA:
             name: lower_factory(name, spec, settings, streams[i])
             for i, (name, spec) in enumerate(specs.items())
         }
+        # the streams of the models that learn a concept again from scratch (LowerConceptModule)
+        self._restart_streams = {name: streams[i].spawn(1)[0] for i, name in enumerate(specs)}
         self.top_: ConceptModel = top_factory(TOP, self.top_spec_, settings, streams[-1])
         self.vocabulary_size_: int | None = None
         self._fitted = False  # the first learning call after a build learns from scratch
@@ -265,12 +267,32 @@ class MultilayerMLDA:
         self._check_words(data)
         graph, schedule, lower, top = self._graph(Phase.LEARN, couplings)
         online = getattr(self, "_fitted", False)
-        for module in lower.values():
-            module.learn(data, seat_only=online and module.spec.auto)
+        linked = {
+            target.partition(".")[0]
+            for coupling in couplings
+            for _, _, target in coupling.edges()
+            if target.partition(".")[2] == "word_links"
+        }
+        for name, module in lower.items():
+            restart = None if online or name not in linked else self._restarter(name)
+            module.learn(data, seat_only=online and module.spec.auto, restart=restart)
         top.learn()
         graph.run(schedule, self.n_rounds)
+        self.lower_.update({name: module.model for name, module in lower.items()})
         self._fitted = True
         return self
+
+    def _restarter(self, name: str) -> Callable[[], ConceptModel]:
+        """A factory of fresh models of lower concept ``name``, to learn it again from scratch
+        when the words linked to it change (:meth:`LowerConceptModule.learn`); each draws its
+        stream from the concept's restart stream."""
+        factory = self.lower_factory or registry_factory
+        spec, settings, stream = (
+            self.concept_specs_[name],
+            self.settings_,
+            self._restart_streams[name],
+        )
+        return lambda: factory(name, spec, settings, stream.spawn(1)[0])
 
     # ------------------------------------------------------------------ recognition
     def transform(

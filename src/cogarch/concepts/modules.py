@@ -6,6 +6,9 @@ Ports of a lower concept module (object, motion, reward):
   Eq. 10 prior; absent before the first top update (uniform);
 - in ``word_weights`` (weights, ``(V,)``, optional): the per-word factor of Eq. 11, so that the
   concept's word modality becomes ``w^{wC} = w^w · weight``; absent means ``w^{wC} = w^w``;
+- in ``word_links`` (weights, ``(V,)`` of 0 and 1, optional): the words linked to the concept
+  (:func:`cogarch.language.coupling.linked_words`); learning from scratch with a ``restart``
+  factory, the model learns again from scratch whenever they change (:meth:`learn`);
 - out ``posterior`` (categorical, ``(n, K_C)``): Eq. 8's ``ẑ^C`` of the documents being learnt or
   recognised (message P1C);
 - out ``word_counts`` (counts, ``(V, K_C)``): ``N_vk`` of the word modality, for P3C (sent
@@ -24,7 +27,7 @@ first update learns it with ``partial_fit``, later rounds resample with the new 
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from enum import StrEnum
 
 import numpy as np
@@ -61,10 +64,18 @@ class Task(StrEnum):
 class _Staged:
     """What a module is asked to do in the next graph run."""
 
-    def __init__(self, task: Task, data: list[np.ndarray | None], n_docs: int) -> None:
+    def __init__(
+        self,
+        task: Task,
+        data: list[np.ndarray | None],
+        n_docs: int,
+        restart: Callable[[], ConceptModel] | None = None,
+    ) -> None:
         self.task = task
         self.data = data
         self.n_docs = n_docs
+        self.restart = restart
+        self.links: np.ndarray | None = None  # the word links of the model's latest start
 
 
 class LowerConceptModule(Module):
@@ -82,6 +93,7 @@ class LowerConceptModule(Module):
         if spec.word_modality is not None and vocabulary_size is not None:
             v = vocabulary_size
             self.inputs["word_weights"] = Port("word_weights", "weights", (v,), required=False)
+            self.inputs["word_links"] = Port("word_links", "weights", (v,), required=False)
             self.outputs["word_counts"] = Port("word_counts", "counts", (v, k))
         self._staged: _Staged | None = None
         self._applied_weights: np.ndarray | None = None
@@ -95,7 +107,12 @@ class LowerConceptModule(Module):
             out.append(block)
         return out
 
-    def learn(self, data: Observations, seat_only: bool = False) -> None:
+    def learn(
+        self,
+        data: Observations,
+        seat_only: bool = False,
+        restart: Callable[[], ConceptModel] | None = None,
+    ) -> None:
         """Stage an episode's observations: the next update learns them (partial_fit).
 
         With ``seat_only`` (an online episode of a concept with ``n_categories = "auto"``),
@@ -104,9 +121,21 @@ class LowerConceptModule(Module):
         top's message (Eq. 10) nor the Eq. 11 word weights, with which the earlier rows were
         learnt: sampled then, a sentence's words that those weights give to other concepts
         are explained by no category in use, and open categories of their own.
+
+        ``restart`` (learning from scratch, a concept with words: a fresh, unfitted model of
+        the concept) replaces Algorithm 1's start ``w^{wC} ← w^w``: the first update learns
+        the rows without their words (no word is known yet to be the concept's), and whenever
+        the ``word_links`` received differ from those of the model's latest start, the
+        concept is learnt again from scratch by a model from ``restart``, on the words as the
+        Eq. 11 weights give them and without the top's message, which the top learnt from the
+        categories being replaced (Eq. 10 multiplies it into every token, so it would hold
+        each row where it was). The later updates resample as usual.
         """
+        if restart is not None and self.spec.word_modality is None:
+            raise InputError(f"concept {self.name!r} has no words to restart on")
         task = Task.SEAT if seat_only else Task.LEARN
-        self._staged = _Staged(task, self._select(data, allow_missing=False), n_docs(data))
+        rows = self._select(data, allow_missing=False)
+        self._staged = _Staged(task, rows, n_docs(data), restart)
         self._applied_weights = None
 
     def recognize(self, data: Observations) -> None:
@@ -147,9 +176,21 @@ class LowerConceptModule(Module):
             if prior is None and all(block is None for block in data):
                 prior = np.ones((staged.n_docs, self.spec.n_slots))
             return {"posterior": self.model.transform(data, prior)}
+        links = inbox["word_links"].data > 0 if "word_links" in inbox else None
         if staged.task is Task.LEARN:
+            if staged.restart is not None:  # no word is the concept's yet
+                n_words = np.shape(staged.data[self.spec.word_index])[1]
+                staged.links, weights = np.zeros(n_words, dtype=np.bool_), np.zeros(n_words)
             self.model.partial_fit(self._weighted(staged.data, weights), prior)
             staged.task = Task.RESAMPLE
+        elif (
+            staged.restart is not None
+            and links is not None
+            and not np.array_equal(links, staged.links)
+        ):
+            self.model = staged.restart()
+            self.model.partial_fit(self._weighted(staged.data, weights), None)
+            staged.links = links
         elif staged.task is Task.SEAT:
             self.model.partial_fit(self._weighted(staged.data, weights), prior, n_iter=0)
             staged.task = Task.RESAMPLE

@@ -369,10 +369,19 @@ class BHMM:
 
         1. The designated state of each concept (state c + 1) becomes the state whose tokens
            carry the most information about it in total, ``Σ_v N_sv information[v, c]``, one
-           state per concept (Hungarian method); the states are relabelled accordingly, which
-           does not change the joint (the states are exchangeable).
+           state per concept (Hungarian method), among the states that no other concept
+           claims: a state claims ``argmax_c ρ_c(s)`` when that is ≥ ``threshold`` (the rule of
+           step 2), and may only be designated to that concept. The states are relabelled
+           accordingly, which does not change the joint (the states are exchangeable).
         2. Every other state is linked to ``argmax_c ρ_c(s)`` if that is ≥ ``threshold``, and is
            a function-word state otherwise.
+
+        Without the claim in step 1, a concept whose words say little yet (one whose sensor
+        carries no information, before its words are weighted) is designated whichever state
+        carries the most information about its still arbitrary categories, which may be a
+        second state of another concept's words (a concept's nouns spread over two states):
+        that concept then loses half its words, and the first keeps learning from words that
+        are not its own (docs/small_data.md).
         """
         self._check_fitted()
         shape = (self.n_words_, len(self.concepts))
@@ -385,18 +394,22 @@ class BHMM:
             raise InputError(f"threshold must lie in [0, 1], got {threshold!r}")
         hidden = slice(1, self.n_states + 1)
         mass = self.emission_counts_[hidden] @ info  # (S, C): information carried by a state
-        _, chosen = linear_sum_assignment(mass.T, maximize=True)
+        n_tokens = self.emission_counts_[hidden].sum(axis=1, keepdims=True)
+        rho = np.divide(mass, n_tokens, out=np.zeros_like(mass), where=n_tokens > 0)
+        claims = np.where(rho.max(axis=1) >= threshold, rho.argmax(axis=1), FUNCTION_STATE)
+        concepts = np.arange(len(self.concepts))
+        other = (claims[:, None] != FUNCTION_STATE) & (claims[:, None] != concepts[None, :])
+        # a state claimed by another concept ranks below every unclaimed one
+        score = np.where(other, mass - mass.max() - 1.0, mass)
+        _, chosen = linear_sum_assignment(score.T, maximize=True)
         rest = np.setdiff1d(np.arange(self.n_states), chosen)
         order = np.concatenate([[BOS], 1 + chosen, 1 + rest, [self.eos]])
         self._states = np.argsort(order)[self._states]  # new label of old state order[i] is i
         n_trans, n_out, n_emit, n_state = self._chain
         self._chain = (n_trans[np.ix_(order, order)], n_out[order], n_emit[order], n_state[order])
         self._publish()
-        mass = mass[order[hidden] - 1]
-        n_tokens = self.emission_counts_[hidden].sum(axis=1, keepdims=True)
-        rho = np.divide(mass, n_tokens, out=np.zeros_like(mass), where=n_tokens > 0)
-        linked = np.where(rho.max(axis=1) >= threshold, rho.argmax(axis=1), FUNCTION_STATE)
-        linked[: len(self.concepts)] = np.arange(len(self.concepts))
+        linked = claims[order[hidden] - 1]
+        linked[: len(self.concepts)] = concepts
         self.state_concepts_ = np.concatenate([[FUNCTION_STATE], linked, [FUNCTION_STATE]])
         return self
 

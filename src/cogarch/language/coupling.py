@@ -16,6 +16,16 @@ continue that sample warm (:meth:`BHMM.resample`); with ``online=False`` every r
 the BHMM from scratch on every utterance so far, from the P3C initialisation (as the author's
 code re-initialises it at every outer iteration). In recognition the module only sends the
 Eq. 11 weights of the learnt BHMM, before the lower modules update.
+
+Learning from scratch (``restart_on_links``, the default), the module also sends each lower
+module the words it links to that module's concept (:func:`linked_words`), and Algorithm 1's
+start ``w^{wC} ← w^w`` is replaced: the lower concept models first learn without their words,
+and learn again from scratch, without the top's message, whenever the words linked to their
+concept change (:class:`~cogarch.concepts.modules.LowerConceptModule`). Started from every
+word of a sentence, a concept whose sensor says little takes the word structure that is most
+salient (another concept's words) and keeps it: its documents of a hundred tokens and more,
+and the top's message multiplied into each of their tokens (Eq. 10), hold every category
+where the first round put it (docs/small_data.md).
 ``Language(vocabulary, bhmm=None)`` is the paper's model 2 (no BHMM, ``w^{wC} = w^w`` in
 learning and recognition) from the same code.
 """
@@ -42,6 +52,7 @@ __all__ = [
     "Language",
     "Weighting",
     "concept_scores",
+    "linked_words",
     "mutual_information",
     "word_concepts",
     "word_information",
@@ -198,6 +209,17 @@ def word_weights(
     return (in_concept + delta) / (in_concept.sum() + bhmm.n_words_ * delta)
 
 
+def linked_words(bhmm: BHMM, concept: str) -> np.ndarray:
+    """The words the BHMM links to ``concept``: most of their tokens are in its states.
+
+    A ``(V,)`` array of 0 and 1, ``1`` where ``Σ_{s∈S_C} N_sv > Σ_s N_sv / 2`` (S_C as in
+    :func:`word_weights`); a word no sentence holds is linked to no concept.
+    """
+    counts = bhmm.emission_counts_.astype(np.float64)
+    in_concept = counts[bhmm.states_of(concept)].sum(axis=0)
+    return (in_concept > counts[1 : bhmm.n_states + 1].sum(axis=0) / 2).astype(np.float64)
+
+
 class BHMMModule(Module):
     """The BHMM on the message-passing graph (Algorithm 1's "update BHMM", P3C in, P4C out).
 
@@ -205,7 +227,8 @@ class BHMMModule(Module):
     counts ``N_vk`` (P3C); in ``C_posterior`` (categorical, ``(n, K_C)``, optional): its category
     posteriors of the episode's documents (the P1C message, also sent to the top), with which the
     words' information about C is measured (:meth:`Language.fit_bhmm`); out ``C`` (weights,
-    ``(V,)``): the Eq. 11 factor :func:`word_weights` (P4C).
+    ``(V,)``): the Eq. 11 factor :func:`word_weights` (P4C); with ``restart_on_links``, out
+    ``C_links`` (weights, ``(V,)``, 0 or 1): :func:`linked_words`.
     """
 
     def __init__(self, language: Language, phase: Phase | str, name: str = "bhmm") -> None:
@@ -219,6 +242,9 @@ class BHMMModule(Module):
             posterior = f"{c}_posterior"
             self.inputs[posterior] = Port(posterior, "categorical", (None, None), required=False)
         self.outputs = {c: Port(c, "weights", (v,)) for c in language.concepts}
+        if language.restart_on_links:
+            for c in language.concepts:
+                self.outputs[f"{c}_links"] = Port(f"{c}_links", "weights", (v,))
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         language = self.language
@@ -233,7 +259,10 @@ class BHMMModule(Module):
             )
         if not language.bhmm.is_fitted:
             return {}  # nothing learnt yet: the lower modules keep w^{wC} = w^w
-        return {c: language.word_weights(c) for c in language.concepts}
+        sent = {c: language.word_weights(c) for c in language.concepts}
+        if language.restart_on_links:
+            sent.update({f"{c}_links": linked_words(language.bhmm, c) for c in language.concepts})
+        return sent
 
 
 class Language:
@@ -266,6 +295,11 @@ class Language:
         latent Dirichlet allocation"): an online sampler's early assignments are made while the
         concepts are still poor and are never revisited, and a few episodes of sentences cost
         little to re-learn. docs/tuning.md measures it.
+    restart_on_links:
+        Learning from scratch, the lower concept models first learn without their words and
+        learn again from scratch whenever the words the BHMM links to their concept change
+        (:func:`linked_words`, sent with P4C); False keeps Algorithm 1's start, every concept
+        reading every word (``w^{wC} ← w^w``) until the first P4C message. docs/small_data.md.
 
     Attributes: ``sequences_`` (every utterance learnt, as word ids), ``bags_`` (the bag of
     words of every document learnt), ``posteriors_`` (per concept, the latest category
@@ -285,6 +319,7 @@ class Language:
         modality: str = "words",
         online: bool = True,
         refit_episodes: int = 0,
+        restart_on_links: bool = True,
     ) -> None:
         if len(vocabulary) == 0:
             raise InputError("the vocabulary is empty")
@@ -301,6 +336,7 @@ class Language:
         if refit_episodes < 0:
             raise InputError(f"refit_episodes must be >= 0, got {refit_episodes}")
         self.refit_episodes = int(refit_episodes)
+        self.restart_on_links = bool(restart_on_links)
         self._n_episodes = 0  # learning calls so far (the refit_episodes first ones refit)
         self.sequences_: list[np.ndarray] = []
         self._n_learnt = 0  # utterances given to the BHMM (online)
@@ -359,7 +395,9 @@ class Language:
 
         ``word_counts`` are the lower MLDAs' ``N_vk`` (P3C: the mutual information of
         :func:`concept_scores` initialises the BHMM); ``posteriors`` their category posteriors of
-        the latest documents learnt. Online, the first call after :meth:`learn` adds the staged
+        the latest documents learnt. A concept that holds no word token (it learnt without its
+        words, the first round with ``restart_on_links``) gives P3C its expected counts
+        ``Σ_j w^w_jv P(k | j)`` instead. Online, the first call after :meth:`learn` adds the staged
         utterances (:meth:`BHMM.partial_fit`, which initialises only words never heard before
         from P3C) and later calls continue warm (:meth:`BHMM.resample`); otherwise the BHMM is
         re-learnt on every utterance (:meth:`BHMM.fit`). The states are then linked to the
@@ -374,16 +412,17 @@ class Language:
         if not self.sequences_:
             return  # no utterance yet: nothing to learn, the words keep w^{wC} = w^w
         n_words = len(self.vocabulary)
+        expected = [self.bags_.T @ self.posteriors_[c] for c in self.concepts]
+        counts = [n if np.sum(n) > 0 else e for n, e in zip(word_counts, expected, strict=True)]
         if not self.online or self._n_episodes <= self.refit_episodes:
-            bhmm.fit(self.sequences_, n_words, concept_scores(word_counts, self.threshold))
+            bhmm.fit(self.sequences_, n_words, concept_scores(counts, self.threshold))
             self._n_learnt, self._staged = len(self.sequences_), False
         elif self._staged:
             new = self.sequences_[self._n_learnt :]
-            bhmm.partial_fit(new, n_words, concept_scores(word_counts, self.threshold))
+            bhmm.partial_fit(new, n_words, concept_scores(counts, self.threshold))
             self._n_learnt, self._staged = len(self.sequences_), False
         else:
             bhmm.resample()
-        expected = [self.bags_.T @ self.posteriors_[c] for c in self.concepts]
         bhmm.link_concepts(word_information(expected), self.link_threshold)
         self.log_likelihood_.append(bhmm.log_likelihood_[bhmm.best_sweep_])
 
@@ -419,16 +458,18 @@ class Language:
         return [] if self.bhmm is None else [BHMMModule(self, phase)]
 
     def edges(self) -> Sequence[tuple[str, str, str]]:
-        """P3C (lower word counts and posteriors → BHMM) and P4C (BHMM → lower word weights)."""
-        return [
-            edge
-            for c in self.concepts
-            for edge in (
+        """P3C (lower word counts and posteriors → BHMM) and P4C (BHMM → lower word weights,
+        and with ``restart_on_links`` the words linked to each concept)."""
+        edges = []
+        for c in self.concepts:
+            edges += [
                 (f"P3{c}", f"{c}.word_counts", f"bhmm.{c}"),
                 (f"P1{c}_bhmm", f"{c}.posterior", f"bhmm.{c}_posterior"),
                 (f"P4{c}", f"bhmm.{c}", f"{c}.word_weights"),
-            )
-        ]
+            ]
+            if self.restart_on_links:
+                edges.append((f"P4{c}_links", f"bhmm.{c}_links", f"{c}.word_links"))
+        return edges
 
     def schedule(self, phase: Phase | str) -> Sequence[str]:
         """The BHMM module updates after the top (learning) or before the lower modules."""
@@ -447,6 +488,7 @@ class Language:
                 "modality": self.modality,
                 "online": bool(self.online),
                 "refit_episodes": self.refit_episodes,
+                "restart_on_links": self.restart_on_links,
             },
             "n_episodes": self._n_episodes,
             "n_learnt": self._n_learnt,
