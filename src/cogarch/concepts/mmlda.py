@@ -261,6 +261,10 @@ class MultilayerMLDA:
 
         A lower concept with ``n_categories = "auto"`` only seats the episode's documents in
         the first round and samples them from the second (:meth:`LowerConceptModule.learn`).
+        Learning from scratch, a concept to which a coupling sends the words linked to it (the
+        language module's, :class:`~cogarch.language.Language` ``restart_on_links``) first
+        learns without its words and learns again from scratch, by a fresh model of its kind,
+        whenever those links change (:meth:`LowerConceptModule.learn`).
         """
         if not hasattr(self, "lower_"):
             self._build()

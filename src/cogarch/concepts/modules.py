@@ -131,8 +131,6 @@ class LowerConceptModule(Module):
         categories being replaced (Eq. 10 multiplies it into every token, so it would hold
         each row where it was). The later updates resample as usual.
         """
-        if restart is not None and self.spec.word_modality is None:
-            raise InputError(f"concept {self.name!r} has no words to restart on")
         task = Task.SEAT if seat_only else Task.LEARN
         rows = self._select(data, allow_missing=False)
         self._staged = _Staged(task, rows, n_docs(data), restart)
