@@ -117,17 +117,17 @@ def test_instruct_plans_acts_and_is_judged_by_the_world(small_run, readable):
 
 
 def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
-    # a word that names the object concept and not the motion (which words do depends on
-    # what the small run heard)
+    # a word that names the object concept and not the motion, and one that names no object
+    # (which words do depends on what the small run heard)
     objects, motions = naming_words(model, "object"), naming_words(model, "motion")
     (object_words,) = np.nonzero(objects & ~motions)
-    (motion_words,) = np.nonzero(motions & ~objects)
-    assert object_words.size and motion_words.size
+    (other_words,) = np.nonzero(~objects)
+    assert object_words.size and other_words.size
     thing = model.vocabulary.word(int(object_words[0]))
     unknown_verb = cogarch("instruct", small_run.out, f"{thing} wo nagete")
     assert_one_line_error(unknown_verb, "names no motion the robot knows (unknown words: nagete)")
-    verb = model.vocabulary.word(int(motion_words[0]))
-    assert_one_line_error(cogarch("instruct", small_run.out, verb), "names no object")
+    other = model.vocabulary.word(int(other_words[0]))
+    assert_one_line_error(cogarch("instruct", small_run.out, other), "names no object")
     assert_one_line_error(cogarch("instruct", small_run.out, "   "), "empty")
 
 

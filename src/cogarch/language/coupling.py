@@ -210,7 +210,8 @@ def word_weights(
 
 
 def linked_words(bhmm: BHMM, concept: str) -> np.ndarray:
-    """The words the BHMM links to ``concept``: most of their tokens are in its states.
+    """The words the BHMM links to ``concept``: most of their tokens are in its states (the
+    states whose emissions give P4C, §3.4.3).
 
     A ``(V,)`` array of 0 and 1, ``1`` where ``Σ_{s∈S_C} N_sv > Σ_s N_sv / 2`` (S_C as in
     :func:`word_weights`); a word no sentence holds is linked to no concept.
