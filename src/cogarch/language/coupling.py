@@ -26,6 +26,7 @@ word of a sentence, a concept whose sensor says little takes the word structure 
 salient (another concept's words) and keeps it: its documents of a hundred tokens and more,
 and the top's message multiplied into each of their tokens (Eq. 10), hold every category
 where the first round put it (docs/small_data.md).
+
 ``Language(vocabulary, bhmm=None)`` is the paper's model 2 (no BHMM, ``w^{wC} = w^w`` in
 learning and recognition) from the same code.
 """
