@@ -1,8 +1,8 @@
 """Learning time per episode over a long online run: does it stay flat as the data grows?
 
 Runs the paper's protocol for 100 training episodes (``cogarch experiment --episodes 100 --seed
-5``, through :class:`cogarch.tabletop.experiment.protocol.Experiment`) in a fresh directory and prints
-the learning seconds per episode (``timing.learn_s_per_episode`` of ``results.json``) at
+5``, through :class:`cogarch.tabletop.experiment.protocol.Experiment`) in a fresh directory and
+prints the learning seconds per episode (``timing.learn_s_per_episode`` of ``results.json``) at
 episodes 10 and 100 and their ratio (target ≤ 1.5: the online BHMM and MLDAs sample only the
 new data and a bounded number of earlier sentences per sweep). Each figure is the median of the
 five episodes ending there, as single episodes vary with the machine's load; the single values

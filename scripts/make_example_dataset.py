@@ -2,8 +2,8 @@
 
 A random policy acts in :class:`~cogarch.tabletop.world.TabletopEnv` (not holding: pick up a random
 object on the desk; holding: a random one of the four motions), following the step rule of
-:func:`cogarch.tabletop.experiment.protocol.run_episode`: the vision row of a step is the features of
-the object handled. The data files of the directory are replaced (each atomically); its
+:func:`cogarch.tabletop.experiment.protocol.run_episode`: the vision row of a step is the features
+of the object handled. The data files of the directory are replaced (each atomically); its
 README.md and agent.toml are kept.
 
     python scripts/make_example_dataset.py [--out DIR] [--episodes 4] [--steps 30] [--seed 0]

@@ -26,7 +26,8 @@ from cogarch.tabletop.world.objects import CATALOGUE, PALETTE
 from cogarch.tabletop.world.partner import Feedback, Partner, parse, reward_for, table2_sentences
 from cogarch.tabletop.world.partner_config import DEFAULT_SPEECH, PartnerConfig
 
-# Fresh held object (nothing done yet): the table of cogarch/tabletop/world/partner.py, written out anew.
+# Fresh held object (nothing done yet): the table of cogarch/tabletop/world/partner.py, written
+# out anew.
 FRESH = {
     ("stuffed_toy", "grasp"): 1,
     ("stuffed_toy", "shake"): -1,

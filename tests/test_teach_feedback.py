@@ -1,4 +1,5 @@
-"""The checks of a person's answer (cogarch.tabletop.teach.feedback): what is taken, what is refused."""
+"""The checks of a person's answer (cogarch.tabletop.teach.feedback): what is taken, what is
+refused."""
 
 from __future__ import annotations
 

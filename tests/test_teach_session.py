@@ -1,4 +1,5 @@
-"""The teaching loop in process (cogarch.tabletop.teach.session): learn, ask, record, resume, export.
+"""The teaching loop in process (cogarch.tabletop.teach.session): learn, ask, record, resume,
+export.
 
 One session of 4-step episodes is taught 6 steps (one episode learnt, two steps into the next)
 and closed; the tests read its run directory, resume it (as saved, and with its model deleted,

@@ -1,4 +1,5 @@
-"""The robot's voice (cogarch.tabletop.teach.speech): kana for espeak-ng, a WAV without a sound device."""
+"""The robot's voice (cogarch.tabletop.teach.speech): kana for espeak-ng, a WAV without a sound
+device."""
 
 from __future__ import annotations
 

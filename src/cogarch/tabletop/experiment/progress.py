@@ -54,8 +54,8 @@ class CountColumn(ProgressColumn):
 
 
 class RichProgress(StderrBars):
-    """A :data:`~cogarch.tabletop.experiment.protocol.Progress` callback drawing the experiment's bars:
-    episodes, steps and the learning phases."""
+    """A :data:`~cogarch.tabletop.experiment.protocol.Progress` callback drawing the experiment's
+    bars: episodes, steps and the learning phases."""
 
     def __init__(self, episodes: int, steps: int) -> None:
         super().__init__(

@@ -4,8 +4,8 @@
 ``out_dir/figures/`` and writes ``out_dir/report.html`` with every table and figure of the
 paper's evaluation (Table 1, Figs. 8–13, Table 2, and the instruction following of §6), the
 paper's numbers
-(:mod:`cogarch.tabletop.experiment.paper_numbers`) beside the run's, the figures embedded as base64 data
-URIs and the style inline: the page references nothing outside itself.
+(:mod:`cogarch.tabletop.experiment.paper_numbers`) beside the run's, the figures embedded as base64
+data URIs and the style inline: the page references nothing outside itself.
 
 The markup lives in the Jinja2 template ``templates/report.html.j2``, rendered with autoescaping
 on, so all text from the data is HTML-escaped. This module only turns the results into the

@@ -15,11 +15,12 @@ name the motion ("tsukame" as much as "nigiru"); particles, "ii" and "sore" name
 sentence without a word for the object or for the motion is an
 :class:`~cogarch.errors.InputError`.
 
-The goal is the understood object category and motion (:class:`~cogarch.tabletop.planning.plan.Goal`):
-the planner reaches it with a step of a top concept whose motion is the understood one, done
-on a toy of the understood category. (A top concept that means both need not exist: the 24 top
-concepts are fewer than the kinds of step, and a rare one, such as grasping a maraca, which the
-robot soon learns not to do, shares a concept with a commoner one.)
+The goal is the understood object category and motion
+(:class:`~cogarch.tabletop.planning.plan.Goal`): the planner reaches it with a step of a top
+concept whose motion is the understood one, done on a toy of the understood category. (A top
+concept that means both need not exist: the 24 top concepts are fewer than the kinds of step, and a
+rare one, such as grasping a maraca, which the robot soon learns not to do, shares a concept with a
+commoner one.)
 """
 
 from __future__ import annotations

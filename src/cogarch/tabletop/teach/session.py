@@ -1,15 +1,16 @@
 """The teaching loop: the robot acts, a person answers, the robot learns after each episode.
 
 The experiment's protocol (paper §4.1, Fig. 7B) with a person as the partner. Each step the
-robot decides with its current policy (:func:`~cogarch.tabletop.experiment.protocol.decide`, Fig. 5B) and
-acts in the simulated world; the person sees the camera image with the chosen toy, the motion
-and what the robot says about it, and answers with a reward (+1 / 0 / −1, typed as in the
-paper) and zero or more utterances. The answer is recorded at once (:mod:`cogarch.tabletop.teach.store`),
-the reward is what the robot senses as ``w^R`` and learns from (Eq. 6), and the robot infers
-``ẑ_t`` and predicts ``z̄_{t+1}`` (:func:`~cogarch.tabletop.experiment.protocol.predict_next`). After
-``steps_per_episode`` steps it learns the episode online (Algorithm 1) and says what it now
-knows (:mod:`cogarch.tabletop.teach.knowledge`). When it picks up a toy whose object concept is
-uncertain it asks :data:`QUESTION`; the answer is an utterance like any other.
+robot decides with its current policy (:func:`~cogarch.tabletop.experiment.protocol.decide`, Fig.
+5B) and acts in the simulated world; the person sees the camera image with the chosen toy, the
+motion and what the robot says about it, and answers with a reward (+1 / 0 / −1, typed as in the
+paper) and zero or more utterances. The answer is recorded at once
+(:mod:`cogarch.tabletop.teach.store`), the reward is what the robot senses as ``w^R`` and learns
+from (Eq. 6), and the robot infers ``ẑ_t`` and predicts ``z̄_{t+1}``
+(:func:`~cogarch.tabletop.experiment.protocol.predict_next`). After ``steps_per_episode`` steps it
+learns the episode online (Algorithm 1) and says what it now knows
+(:mod:`cogarch.tabletop.teach.knowledge`). When it picks up a toy whose object concept is uncertain
+it asks :data:`QUESTION`; the answer is an utterance like any other.
 
 Resume. The world is deterministic given the seed and the actions, and so is the robot given its
 saved state and what it heard, so a session is rebuilt from the database: the world replays

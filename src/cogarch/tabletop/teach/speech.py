@@ -1,9 +1,9 @@
 """The robot's voice: espeak-ng speaks its sentences and questions (``cogarch teach --voice``).
 
 The romanized words are written in katakana for espeak-ng's Japanese voice
-(:func:`~cogarch.tabletop.language.japanese.romaji_to_kana`; the particles は / へ as pronounced, ワ / エ).
-With a sound device (an ALSA playback device or a PulseAudio / PipeWire socket) the sentence is
-played; without one it is written as a WAV file into ``RUN/speech/``. Speaking runs on one
+(:func:`~cogarch.tabletop.language.japanese.romaji_to_kana`; the particles は / へ as pronounced, ワ
+/ エ). With a sound device (an ALSA playback device or a PulseAudio / PipeWire socket) the sentence
+is played; without one it is written as a WAV file into ``RUN/speech/``. Speaking runs on one
 background thread, so that the person's next step does not wait for it.
 """
 

@@ -13,11 +13,11 @@ One page (``GET /``) shows what the robot saw and did and what it says; it updat
   knows.
 
 Every state-changing request carries the token issued with the page (header
-``X-Teach-Token``); the server checks everything it is sent (:mod:`cogarch.tabletop.teach.feedback`) and
-answers a bad request with a 4xx status and ``{"error": "..."}``, changing nothing. Utterances
-come back as JSON strings, which the page shows as text (``textContent``), never as HTML. The
-page's Content-Security-Policy allows only its own script and style, and only the hosts the
-server listens on are accepted (no DNS rebinding).
+``X-Teach-Token``); the server checks everything it is sent
+(:mod:`cogarch.tabletop.teach.feedback`) and answers a bad request with a 4xx status and
+``{"error": "..."}``, changing nothing. Utterances come back as JSON strings, which the page shows
+as text (``textContent``), never as HTML. The page's Content-Security-Policy allows only its own
+script and style, and only the hosts the server listens on are accepted (no DNS rebinding).
 """
 
 from __future__ import annotations

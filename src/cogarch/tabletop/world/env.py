@@ -12,10 +12,10 @@ One step of the paper's interaction (Fig. 7B):
   nothing (and the partner says nothing), ``grasp`` and ``shake`` keep the object in the hand,
   ``clean_up`` puts it in the box.
 
-After the motion the partner (:class:`~cogarch.tabletop.world.partner.Partner`) gives a reward, which is
-the environment's reward, and speaks; the robot then looks at the desk again. Desk protocol:
-when a clean-up empties the desk, the other learning group is laid out (data1 <-> data2); a test
-desk is laid out again with the test group.
+After the motion the partner (:class:`~cogarch.tabletop.world.partner.Partner`) gives a reward,
+which is the environment's reward, and speaks; the robot then looks at the desk again. Desk
+protocol: when a clean-up empties the desk, the other learning group is laid out (data1 <-> data2);
+a test desk is laid out again with the test group.
 
 Observation (a ``Dict`` space; ``D = feature_dim``, ``N = max_candidates``):
 
@@ -26,9 +26,9 @@ Observation (a ``Dict`` space; ``D = feature_dim``, ``N = max_candidates``):
   not holding; while it is held, w^O_t = w^O_{t-1});
 - ``holding`` int: 1 while an object is held.
 
-``info`` carries ``observations`` (the row of every sensor modality, :mod:`cogarch.tabletop.world.sensors`;
-the motion's is a histogram of ``trajectory``, what the arm's encoders recorded of the motion
-executed, with execution noise),
+``info`` carries ``observations`` (the row of every sensor modality,
+:mod:`cogarch.tabletop.world.sensors`; the motion's is a histogram of ``trajectory``, what the
+arm's encoders recorded of the motion executed, with execution noise),
 ``reward_sign`` (canonical), ``utterances`` (tuple of str: what the robot's speech recogniser
 heard), and, for evaluation only, the ground truth: ``spoken`` (what the partner said),
 ``object_id``, ``category`` and ``motion`` of the step, ``truth`` (the true category of each of

@@ -16,8 +16,8 @@ Every test toy differs from every training toy in at least two of shape, size, c
 (:meth:`Toy.differences`), as the paper's test objects were new objects of the same kinds.
 
 Every toy is described in its own frame: origin at the centre of its footprint on the table, z up.
-Geometry is given as primitive :class:`Part` records; :mod:`cogarch.tabletop.world.scene` turns them into
-pybullet visual shapes. Nothing here imports pybullet.
+Geometry is given as primitive :class:`Part` records; :mod:`cogarch.tabletop.world.scene` turns
+them into pybullet visual shapes. Nothing here imports pybullet.
 """
 
 from __future__ import annotations

@@ -22,8 +22,8 @@ expected number of errors per spoken word is therefore ``word_error_rate``; the 
 noise, slightly less when two errors happen to align as one.
 
 :data:`VOCABULARY` is what the recogniser can output: the partner's lexicon
-(:mod:`cogarch.tabletop.world.lexicon`), words that sound like its words but that the partner never says
-(:data:`NEAR_MISSES`) and fillers (:data:`FILLERS`). It is the robot's vocabulary (the word
+(:mod:`cogarch.tabletop.world.lexicon`), words that sound like its words but that the partner never
+says (:data:`NEAR_MISSES`) and fillers (:data:`FILLERS`). It is the robot's vocabulary (the word
 modality's dimension).
 """
 
