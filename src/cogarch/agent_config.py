@@ -26,8 +26,7 @@ from typing import Any, Literal
 
 from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
-from cogarch.language.tokenize import DEFAULT_TOKENIZER
-from cogarch.names import AUTO, TOP, WORDS
+from cogarch.names import AUTO, DEFAULT_TOKENIZER, TOP, WORDS
 from cogarch.policy.reinforce import Averaging, Start
 
 __all__ = [

@@ -7,3 +7,5 @@ TOP: Final = "top"
 AUTO: Final = "auto"
 #: The default name of the modality that holds the words (``[language] word_modality``).
 WORDS: Final = "words"
+#: The default tokenizer (``[language] tokenizer``; :mod:`cogarch.language.tokenize`).
+DEFAULT_TOKENIZER: Final = "unicode"
