@@ -11,8 +11,8 @@ and ``predict`` read a sentence as learning did.
   ("that's", "tea-time"). English, German, romanised text read as written.
 - Other tokenizers come from a package that registers them, either on import or through the
   entry-point group ``cogarch.tokenizers`` (``name = "module:factory"``), which is looked up
-  when a name is not registered yet: the tabletop task's ``"japanese"`` (romaji, kana and
-  kanji in the lexicon's romanised spelling) is found that way.
+  when a name is not registered yet (:class:`cogarch.plugins.Registry`): the tabletop task's
+  ``"japanese"`` (romaji, kana and kanji in the lexicon's romanised spelling) is found that way.
 
 ``known`` is the vocabulary's words when a sentence is read by a learnt model; a tokenizer may
 use it to map a spelling variant to the known word (the Japanese one maps "booru" to "boru").
@@ -23,11 +23,10 @@ from __future__ import annotations
 import re
 import unicodedata
 from collections.abc import Callable, Collection
-from importlib.metadata import entry_points
 from typing import Final, Protocol
 
-from cogarch.errors import ConfigError
 from cogarch.names import DEFAULT_TOKENIZER
+from cogarch.plugins import Registry
 
 __all__ = [
     "DEFAULT_TOKENIZER",
@@ -49,47 +48,24 @@ class Tokenizer(Protocol):
     def __call__(self, text: str, known: Collection[str] | None = None) -> list[str]: ...
 
 
-_REGISTRY: dict[str, Callable[[], Tokenizer]] = {}
-_INSTANCES: dict[str, Tokenizer] = {}
+_TOKENIZERS: Final = Registry[Tokenizer](ENTRY_POINT_GROUP, "tokenizer", "language.tokenizer")
 
 
 def register_tokenizer(name: str) -> Callable[[Callable[[], Tokenizer]], Callable[[], Tokenizer]]:
     """Decorator: make a tokenizer factory (a class or function of no arguments) available as
     ``[language] tokenizer = name``."""
-
-    def decorate(factory: Callable[[], Tokenizer]) -> Callable[[], Tokenizer]:
-        _REGISTRY[name] = factory
-        _INSTANCES.pop(name, None)
-        return factory
-
-    return decorate
-
-
-def _from_entry_points(name: str) -> Callable[[], Tokenizer] | None:
-    for point in entry_points(group=ENTRY_POINT_GROUP):
-        if point.name == name:
-            factory: Callable[[], Tokenizer] = point.load()
-            _REGISTRY.setdefault(name, factory)
-            return _REGISTRY[name]
-    return None
+    return _TOKENIZERS.register(name)
 
 
 def registered_tokenizers() -> tuple[str, ...]:
     """The names of every tokenizer registered or declared by an installed package."""
-    names = set(_REGISTRY) | {p.name for p in entry_points(group=ENTRY_POINT_GROUP)}
-    return tuple(sorted(names))
+    return _TOKENIZERS.names()
 
 
 def get_tokenizer(name: str) -> Tokenizer:
     """The tokenizer registered as ``name`` (one instance per name); a
     :class:`~cogarch.errors.ConfigError` naming the known ones if there is none."""
-    if name not in _INSTANCES:
-        factory = _REGISTRY.get(name) or _from_entry_points(name)
-        if factory is None:
-            known = ", ".join(registered_tokenizers())
-            raise ConfigError(f"language.tokenizer: unknown tokenizer {name!r} (known: {known})")
-        _INSTANCES[name] = factory()
-    return _INSTANCES[name]
+    return _TOKENIZERS.get(name)
 
 
 def tokenize(
