@@ -2,48 +2,12 @@
 
 from __future__ import annotations
 
-from types import TracebackType
-from typing import Any, Self
+from typing import Any
 
-from rich.console import Console
-from rich.progress import (
-    BarColumn,
-    Progress,
-    ProgressColumn,
-    Task,
-    TextColumn,
-    TimeElapsedColumn,
-)
+from rich.progress import BarColumn, ProgressColumn, Task, TextColumn, TimeElapsedColumn
 from rich.text import Text
 
-
-class StderrBars:
-    """Rich bars on stderr as a context manager, for a command's progress.
-
-    On stderr, so that stdout carries only the command's results. If the command fails, the
-    bars are removed (transient) and not printed once more at the end, so that the error is the
-    only thing left on stderr (``cogarch``'s one-line errors).
-    """
-
-    def __init__(self, *columns: ProgressColumn | str) -> None:
-        self._bars = Progress(*columns, console=Console(stderr=True), transient=False)
-
-    def __enter__(self) -> Self:
-        self._bars.start()
-        return self
-
-    def __exit__(
-        self,
-        kind: type[BaseException] | None,
-        value: BaseException | None,
-        traceback: TracebackType | None,
-    ) -> None:
-        if kind is not None:  # the error alone: erase the bars on a terminal, else print none
-            if self._bars.console.is_terminal:
-                self._bars.live.transient = True
-            else:
-                self._bars.console.quiet = True
-        self._bars.stop()
+from cogarch.stderr import StderrBars
 
 
 class CountColumn(ProgressColumn):
