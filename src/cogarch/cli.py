@@ -4,9 +4,11 @@
   [--agent FILE] [--partner FILE] [--instructions 3]``
 - ``cogarch understand DIR "sentence"`` → one JSON object on stdout
 - ``cogarch describe DIR --object ID --motion NAME`` → the robot's sentence
-- ``cogarch sweep --out DIR --seeds 100-109 [--grid FILE] [--agent FILE] [--address ADDR]
-  [--workers N] [--resume]`` → ``DIR/runs/<condition>/<seed>/``, ``sweep.json``, ``sweep.html``
-- ``cogarch sweep-report DIR`` rebuilds ``sweep.json`` and ``sweep.html`` from the runs
+- ``cogarch sweep --out DIR --seeds 100-109 [--task tabletop] [--grid FILE] [--agent FILE]
+  [--address ADDR] [--workers N] [--resume]`` → ``DIR/runs/<condition>/<seed>/``,
+  ``sweep.json``, ``sweep.html``
+- ``cogarch sweep-report DIR [--task NAME]`` rebuilds ``sweep.json`` and ``sweep.html`` from the
+  runs
 - ``cogarch teach --out RUN [--web | --terminal] [--resume] [--voice]``; ``cogarch teach
   --export RUN DIR``
 - ``cogarch instruct DIR "sentence" [--seed N] [--holding TOY] [--json]`` → plan and follow
@@ -28,7 +30,7 @@ import sys
 import warnings
 from importlib.metadata import version as installed_version
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, TextIO
+from typing import TYPE_CHECKING, Annotated, Any, Final, TextIO
 
 import typer
 from typer.exceptions import TyperException
@@ -355,22 +357,38 @@ def predict(
     (to_csv if output_format == "csv" else to_json)(rows, sys.stdout)
 
 
+#: The sweep task of ``cogarch sweep`` without ``--task`` (:mod:`cogarch.tabletop.sweep_task`).
+TABLETOP_TASK: Final = "tabletop"
+
+
+def _sweep_tasks() -> None:
+    """Register the tabletop's sweep task (an installed package declares it too; a source tree
+    on PYTHONPATH only has the registration on import)."""
+    _import_world()
+    import cogarch.tabletop.sweep_task  # noqa: F401
+
+
 @app.command()
 def sweep(
     out: Annotated[Path, typer.Option(help="sweep directory (runs, sweep.json, sweep.html)")],
     seeds: Annotated[str, typer.Option(help="seeds, e.g. 100-109 or 0,2,5-7")],
+    task: Annotated[str, typer.Option(help="the sweep task to run")] = TABLETOP_TASK,
     grid: Annotated[
         Path | None,
         typer.Option(
-            exists=True, dir_okay=False, help="TOML or JSON [conditions.NAME] tables of overrides"
+            exists=True, dir_okay=False, help=r"TOML or JSON \[conditions.NAME] tables of overrides"
         ),
     ] = None,
     agent: Annotated[
         Path | None,
         typer.Option(exists=True, dir_okay=False, help="AgentConfig overrides for every run"),
     ] = None,
-    episodes: Annotated[int, typer.Option(min=1, help="training episodes of every run")] = 10,
-    steps: Annotated[int, typer.Option(min=2, help="steps per episode of every run")] = 50,
+    episodes: Annotated[
+        int | None, typer.Option(min=1, help="training episodes of every run (default: the task's)")
+    ] = None,
+    steps: Annotated[
+        int | None, typer.Option(min=2, help="steps per episode of every run (default: the task's)")
+    ] = None,
     address: Annotated[
         str | None, typer.Option(help="join this Ray cluster instead of starting a local Ray")
     ] = None,
@@ -381,18 +399,22 @@ def sweep(
         bool, typer.Option(help="skip finished runs and continue killed ones")
     ] = False,
 ) -> None:
-    """Run the experiment for every condition × seed on Ray, and summarise them."""
-    _import_world()
+    """Run the task (the experiment) for every condition × seed on Ray, and summarise them.
+    --episodes, --steps and --agent are overrides of the task's configuration, as a grid's."""
+    _sweep_tasks()
+    from cogarch.config import load_mapping
     from cogarch.sweep.plan import SweepPlan, load_grid, parse_seeds
-    from cogarch.tabletop.experiment.protocol import ExperimentConfig
 
-    base = ExperimentConfig(episodes=episodes, steps=steps, agent=_agent_config(agent))
+    given = {"episodes": episodes, "steps": steps}
+    base: dict[str, Any] = {key: value for key, value in given.items() if value is not None}
+    if agent is not None:
+        base["agent"] = load_mapping(agent)
     conditions = None if grid is None else load_grid(grid)
-    plan = SweepPlan.make(parse_seeds(seeds), base, conditions, source=str(grid))
+    plan = SweepPlan.make(task, parse_seeds(seeds), conditions, base=base, source=str(grid))
     from cogarch.sweep.aggregate import write_summary
     from cogarch.sweep.progress import SweepProgress
     from cogarch.sweep.report import write_html
-    from cogarch.sweep.runner import Sweep
+    from cogarch.sweep.runner import ERROR_FILE, Sweep
 
     directory = Sweep(out)
     directory.start(plan, resume)
@@ -406,9 +428,10 @@ def sweep(
     summary = write_summary(directory)
     write_html(directory, summary)
     failed = [o for o in outcomes if o.status == "failed"]
+    tracebacks = f" (tracebacks: {out}/runs/<condition>/<seed>/{ERROR_FILE})"
     typer.echo(
         f"{len(outcomes) - len(failed)} of {len(outcomes)} runs finished"
-        + (f", {len(failed)} failed" if failed else "")
+        + (f", {len(failed)} failed{tracebacks}" if failed else "")
         + f"; summary: {out / 'sweep.json'}, {out / 'sweep.html'}"
     )
     if failed:
@@ -418,18 +441,22 @@ def sweep(
 @app.command("sweep-report")
 def sweep_report(
     out: Annotated[Path, typer.Argument(help="a sweep directory")],
+    task: Annotated[
+        str | None,
+        typer.Option(help="the sweep's task (default: the one its plan names)"),
+    ] = None,
     markdown: Annotated[
         bool, typer.Option("--markdown", help="also print the table as Markdown")
     ] = False,
 ) -> None:
     """Rebuild sweep.json and sweep.html from a sweep's run directories."""
-    _import_world()
+    _sweep_tasks()
     from cogarch.sweep.aggregate import write_summary
     from cogarch.sweep.report import render_markdown, write_html
     from cogarch.sweep.runner import Sweep
 
     directory = Sweep(out)
-    summary = write_summary(directory)
+    summary = write_summary(directory, task)
     write_html(directory, summary)
     if markdown:
         typer.echo(render_markdown(summary), nl=False)

@@ -1,9 +1,12 @@
-"""Many seeds and conditions of the experiment on Ray (``cogarch sweep``).
+"""Many seeds and conditions of a task on Ray (``cogarch sweep``).
 
+- :mod:`~cogarch.sweep.task`: what a sweep needs of a task (:class:`~cogarch.sweep.task.
+  SweepTask`: its configuration, its run, its metrics), found by name; the tabletop
+  experiment is one (:mod:`cogarch.tabletop.sweep_task`);
 - :mod:`~cogarch.sweep.plan`: the grid of conditions and the seeds, validated before anything
   runs;
 - :mod:`~cogarch.sweep.runner`: one Ray task per (condition, seed), each an ordinary run
-  directory made by :class:`~cogarch.tabletop.experiment.protocol.Experiment`;
+  directory made by the task's run;
 - :mod:`~cogarch.sweep.aggregate`: per metric and condition, mean, sd, min, max and the values
   per seed (``sweep.json``);
 - :mod:`~cogarch.sweep.report`: the self-contained ``sweep.html``.

@@ -1,9 +1,10 @@
-"""What a sweep runs: named conditions × seeds, each a full experiment configuration.
+"""What a sweep runs: a task's named conditions × seeds, each a full configuration of it.
 
 A grid file (TOML or JSON) holds one table ``conditions``; each condition is a table of
-overrides of the experiment's configuration (:class:`~cogarch.tabletop.experiment.protocol.
-ExperimentConfig` without its ``seed``: ``agent``, ``episodes``, ``steps`` and whatever else the
-protocol takes), merged key by key onto the sweep's base::
+overrides of the task's configuration (:meth:`~cogarch.sweep.task.SweepTask.config`, all of it
+but its ``seed``; the tabletop experiment's, for instance, takes ``agent``, ``episodes``,
+``steps``), merged key by key onto the sweep's base (the task's whole configuration with the
+command's overrides)::
 
     [conditions.model1]                # the defaults
 
@@ -24,7 +25,7 @@ from typing import Any, Final
 
 from cogarch.config import load_mapping, merge_mapping
 from cogarch.errors import ConfigError, InputError
-from cogarch.tabletop.experiment.protocol import ExperimentConfig
+from cogarch.sweep.task import SEED_KEY, get_task
 
 __all__ = ["DEFAULT_CONDITION", "SweepPlan", "load_grid", "parse_seeds"]
 
@@ -73,53 +74,63 @@ def load_grid(path: str | Path) -> dict[str, dict[str, Any]]:
             )
         if not isinstance(overrides, Mapping):
             raise ConfigError(f"{path}: conditions.{name}: must be a table of overrides")
-        if "seed" in overrides:
+        if SEED_KEY in overrides:
             raise ConfigError(f"{path}: conditions.{name}.seed: seeds come from --seeds")
     return {name: dict(overrides) for name, overrides in conditions.items()}
 
 
 @dataclass(frozen=True)
 class SweepPlan:
-    """The seeds and, per condition, the whole experiment configuration but for the seed."""
+    """The task, the seeds and, per condition, the task's whole configuration but the seed."""
 
+    task: str
     seeds: tuple[int, ...]
     conditions: dict[str, dict[str, Any]]
 
     @classmethod
     def make(
         cls,
+        task: str,
         seeds: tuple[int, ...],
-        base: ExperimentConfig,
         grid: Mapping[str, Mapping[str, Any]] | None = None,
+        *,
+        base: Mapping[str, Any] | None = None,
         source: str = "grid",
     ) -> SweepPlan:
-        """Merge each condition of ``grid`` onto ``base`` and validate it (ConfigError naming
-        ``source``, the condition and the key); no grid is the one condition ``default``."""
+        """Each condition of ``grid`` merged key by key onto the whole configuration of the
+        task with the ``base`` overrides (:meth:`~cogarch.sweep.task.SweepTask.config`), and
+        validated: a ConfigError naming ``source``, the condition and the key (a bad ``base``
+        names its key alone), an InputError for an unknown task. No grid is the one condition
+        ``default``."""
+        runner = get_task(task)
+        whole = runner.config(base or {}).to_dict()
         grid = {DEFAULT_CONDITION: {}} if grid is None else grid
-        base_mapping = base.to_dict()
-        del base_mapping["seed"]
         conditions = {}
         for name, overrides in grid.items():
-            merged = merge_mapping(base_mapping, overrides)
             try:
-                config = ExperimentConfig.from_dict({**merged, "seed": 0})
+                config = runner.config(merge_mapping(whole, overrides)).to_dict()
             except ConfigError as exc:
                 raise ConfigError(f"{source}: conditions.{name}.{exc}") from None
-            conditions[name] = {k: v for k, v in config.to_dict().items() if k != "seed"}
-        return cls(tuple(seeds), conditions)
+            if SEED_KEY not in config:
+                raise TypeError(f"task {task!r}: its configuration has no {SEED_KEY!r}")
+            del config[SEED_KEY]
+            conditions[name] = config
+        return cls(task, tuple(seeds), conditions)
 
-    def config(self, condition: str, seed: int) -> ExperimentConfig:
-        """The experiment configuration of one run."""
-        return ExperimentConfig.from_dict({**self.conditions[condition], "seed": seed})
+    def config(self, condition: str, seed: int) -> dict[str, Any]:
+        """The task's configuration of one run, as a mapping."""
+        return {**self.conditions[condition], SEED_KEY: seed}
 
     def runs(self) -> list[tuple[str, int]]:
         """Every (condition, seed), conditions in the grid's order, seeds in the given order."""
         return [(name, seed) for name in self.conditions for seed in self.seeds]
 
     def to_dict(self) -> dict[str, Any]:
-        return {"seeds": list(self.seeds), "conditions": self.conditions}
+        return {"task": self.task, "seeds": list(self.seeds), "conditions": self.conditions}
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> SweepPlan:
-        """The plan as :meth:`to_dict` wrote it."""
-        return cls(tuple(int(s) for s in data["seeds"]), dict(data["conditions"]))
+    def from_dict(cls, data: Mapping[str, Any], task: str | None = None) -> SweepPlan:
+        """The plan as :meth:`to_dict` wrote it; one without a task (written before plans named
+        their task) is read as a plan of ``task`` (a ``KeyError`` without one)."""
+        named = data["task"] if task is None or "task" in data else task
+        return cls(str(named), tuple(int(s) for s in data["seeds"]), dict(data["conditions"]))

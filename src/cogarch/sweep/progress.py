@@ -5,8 +5,8 @@ from __future__ import annotations
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn
 
+from cogarch.stderr import StderrBars
 from cogarch.sweep.runner import RunOutcome
-from cogarch.tabletop.experiment.progress import StderrBars
 
 __all__ = ["SweepProgress"]
 
@@ -31,7 +31,11 @@ class SweepProgress(StderrBars):
     def outcome(self, outcome: RunOutcome) -> None:
         run = f"{outcome.condition}/{outcome.seed}"
         if outcome.status == "failed":
-            self._bars.console.print(f"[red]failed[/red] {escape(run)}: {escape(outcome.error)}")
+            where = "" if outcome.error_file is None else f" (traceback: {outcome.error_file})"
+            self._bars.console.print(
+                f"[red]failed[/red] {escape(run)}: {escape(outcome.error + where)}",
+                soft_wrap=True,  # one line, the path whole
+            )
         elif outcome.status == "finished":
             self._bars.console.print(f"finished {escape(run)} in {outcome.seconds:.0f} s")
         self._bars.advance(self._task)

@@ -2,8 +2,9 @@
 
 A table metric × condition (mean ± sd over the seeds, and the number of runs), the paper's value
 beside each metric, and a strip plot of every metric across the seeds (one dot per run, the
-condition's mean as a bar, the paper's value dashed), embedded as a PNG data URI. Rendered from
-``templates/sweep.html.j2`` with autoescaping (:func:`cogarch.templates.template`).
+condition's mean as a bar, the paper's value dashed), embedded as a PNG data URI, and each failed
+run's one-line error with a link to its traceback. Rendered from ``templates/sweep.html.j2``
+with autoescaping (:func:`cogarch.templates.template`).
 """
 
 from __future__ import annotations

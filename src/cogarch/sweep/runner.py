@@ -1,16 +1,18 @@
-"""Run a sweep's experiments as Ray tasks, one per (condition, seed), streaming the outcomes.
+"""Run a sweep's runs as Ray tasks, one per (condition, seed), streaming the outcomes.
 
-Each task runs exactly what ``cogarch experiment`` runs (:class:`~cogarch.tabletop.experiment.protocol.
-Experiment` with the run's :class:`~cogarch.tabletop.experiment.protocol.ExperimentConfig`), in its own run
+Each Ray task runs the sweep task's run (:meth:`~cogarch.sweep.task.SweepTask.run`; for the
+tabletop, exactly what ``cogarch experiment`` runs) with the run's configuration, in its own run
 directory ``DIR/runs/<condition>/<seed>/``, with BLAS, OpenMP and numba limited to one thread:
 the seed is the run's own, so a run's ``results.json`` is the same alone, in a sweep, on one
-worker or many (timings aside). A task always resumes from its checkpoints, so a killed sweep
-run again with ``--resume`` continues each unfinished run where it stopped and skips the finished
-ones.
+worker or many (timings aside). A run always resumes from what its directory holds, so a killed
+sweep run again with ``--resume`` continues each unfinished run where it stopped and skips the
+finished ones.
 
 Without an address, a local Ray starts with ``workers`` CPUs and stops at the end; with one, the
-sweep joins that cluster, whose nodes must have cogarch installed and see ``DIR`` (a shared file
-system). A run that raises is reported with its error; the others go on.
+sweep joins that cluster, whose nodes must have cogarch (and the task's package) installed and
+see ``DIR`` (a shared file system). A run that raises is reported with a one-line error
+(``sweep-errors.json``) and leaves its traceback in ``error.txt`` in its run directory; the
+others go on.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from __future__ import annotations
 import json
 import os
 import time
+import traceback
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,11 +30,14 @@ from cogarch.errors import InputError
 from cogarch.persistence import write_atomically
 from cogarch.stderr import quiet_stderr
 from cogarch.sweep.plan import SweepPlan
+from cogarch.sweep.task import RESULTS_FILE, get_task, task_module
 
-__all__ = ["PLAN_FILE", "RunOutcome", "Sweep", "execute_run"]
+__all__ = ["ERROR_FILE", "PLAN_FILE", "RunOutcome", "Sweep", "execute_run"]
 
 PLAN_FILE: Final = "sweep-plan.json"
 ERRORS_FILE: Final = "sweep-errors.json"
+ERROR_FILE: Final = "error.txt"
+"""In a failed run's directory: the full traceback (or the death of its worker)."""
 RUNS_DIR: Final = "runs"
 
 ONE_THREAD: Final = {
@@ -48,25 +54,45 @@ Status = Literal["finished", "skipped", "failed"]
 
 @dataclass(frozen=True)
 class RunOutcome:
-    """How one (condition, seed) ended: finished now, finished before (skipped) or failed."""
+    """How one (condition, seed) ended: finished now, finished before (skipped) or failed (its
+    one-line error, and the file that keeps its traceback when one could be written)."""
 
     condition: str
     seed: int
     status: Status
     seconds: float = 0.0
     error: str = ""
+    error_file: Path | None = None
 
 
-def execute_run(run_dir: str, config: dict[str, Any]) -> tuple[float, str]:
-    """The body of one task: run (or resume) the experiment in ``run_dir``; (seconds, error),
-    the error empty when the run finished. Any exception of the run is its error."""
-    from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
+def one_line(exc: BaseException) -> str:
+    """``"Type: message"`` on one line (the message's whitespace runs made single spaces)."""
+    return " ".join(f"{type(exc).__name__}: {exc}".split())
 
-    start = time.perf_counter()
+
+def keep_error(run_dir: Path, text: str) -> str:
+    """Write ``text`` to the run's :data:`ERROR_FILE` atomically; ``""``, or why it could not
+    be written (the run's directory is a file, say) as a note for the one-line error."""
     try:
-        Experiment(run_dir, ExperimentConfig.from_dict(config)).run(resume=True)
+        write_atomically(run_dir / ERROR_FILE, text.encode("utf-8"))
+    except OSError as exc:
+        return f" (no {ERROR_FILE} kept: {one_line(exc)})"
+    return ""
+
+
+def execute_run(task: str, module: str, run_dir: str, config: dict[str, Any]) -> tuple[float, str]:
+    """The body of one Ray task: run (or resume) the run of ``config`` in ``run_dir`` by the
+    sweep task ``task`` (whose factory is in ``module``); (seconds, error), the error empty
+    when the run finished. Any exception of the run is its error, its traceback kept in the
+    run's :data:`ERROR_FILE` (removed when the run is tried again)."""
+    start = time.perf_counter()
+    directory = Path(run_dir)
+    try:
+        (directory / ERROR_FILE).unlink(missing_ok=True)
+        get_task(task, module).run(directory, config)
     except Exception as exc:  # noqa: BLE001 - a failing run is reported, the sweep goes on
-        return time.perf_counter() - start, f"{type(exc).__name__}: {exc}"
+        note = keep_error(directory, traceback.format_exc())
+        return time.perf_counter() - start, one_line(exc) + note
     return time.perf_counter() - start, ""
 
 
@@ -80,16 +106,31 @@ class Sweep:
         return self.out / RUNS_DIR / condition / str(seed)
 
     def is_finished(self, condition: str, seed: int) -> bool:
-        return (self.run_dir(condition, seed) / "results.json").is_file()
+        return (self.run_dir(condition, seed) / RESULTS_FILE).is_file()
 
-    def saved_plan(self) -> SweepPlan | None:
+    def error_file(self, condition: str, seed: int) -> Path | None:
+        """The traceback a failed run left, if it left one."""
+        path = self.run_dir(condition, seed) / ERROR_FILE
+        return path if path.is_file() else None
+
+    def saved_plan(self, task: str | None = None) -> SweepPlan | None:
+        """The plan the directory holds, if any. ``task``: the task expected (an InputError if
+        the plan names another), and that of a plan written before plans named their task."""
         path = self.out / PLAN_FILE
         if not path.is_file():
             return None
         try:
-            return SweepPlan.from_dict(json.loads(path.read_text()))
+            data = json.loads(path.read_text())
+            if task is None and "task" not in data:
+                raise InputError(f"{path} names no task (made before plans did): give its task")
+            plan = SweepPlan.from_dict(data, task)
+        except InputError:
+            raise
         except (ValueError, KeyError, TypeError) as exc:
-            raise InputError(f"{path}: not a sweep plan ({exc})") from None
+            raise InputError(f"{path}: not a sweep plan ({type(exc).__name__}: {exc})") from None
+        if task is not None and plan.task != task:
+            raise InputError(f"{self.out} holds a sweep of the task {plan.task!r}, not {task!r}")
+        return plan
 
     def errors(self) -> dict[str, str]:
         """``"<condition>/<seed>"`` → the error of each run whose last attempt failed."""
@@ -101,13 +142,14 @@ class Sweep:
         any sweep)."""
         if self.out.exists() and not self.out.is_dir():
             raise InputError(f"--out {self.out} is a file; give a directory")
-        saved = self.saved_plan()
+        saved = self.saved_plan(plan.task)
         if saved is not None and not resume:
             raise InputError(f"{self.out} already holds a sweep; use --resume or another --out")
         if saved is not None and saved != plan:
             raise InputError(
-                f"{self.out} holds a sweep of other seeds or conditions; resume it with the same "
-                "--seeds, --grid, --agent, --episodes and --steps, or use another --out"
+                f"{self.out} holds a sweep of another task, seeds or conditions; resume it with "
+                "the same --task, --seeds, --grid, --agent, --episodes and --steps, or use "
+                "another --out"
             )
         if saved is None:
             write_atomically(self.out / PLAN_FILE, json.dumps(plan.to_dict(), indent=1).encode())
@@ -143,27 +185,32 @@ class Sweep:
             on_start(0, len(skipped))
             yield from skipped
             return
+        module = task_module(plan.task)
         ray = _start_ray(address, workers)
         try:
             on_start(len(todo), len(skipped))
             yield from skipped
             limit = workers or max(1, int(ray.cluster_resources().get("CPU", 1)))
-            task = ray.remote(num_cpus=1, max_retries=0)(execute_run)
+            remote = ray.remote(num_cpus=1, max_retries=0)(execute_run)
             pending: dict[Any, tuple[str, int]] = {}
             while todo or pending:
                 while todo and len(pending) < limit:
                     condition, seed = todo.pop(0)
-                    config = plan.config(condition, seed).to_dict()
-                    ref = task.remote(str(self.run_dir(condition, seed)), config)
+                    run_dir = str(self.run_dir(condition, seed))
+                    ref = remote.remote(plan.task, module, run_dir, plan.config(condition, seed))
                     pending[ref] = (condition, seed)
                 (done,), _ = ray.wait(list(pending), num_returns=1)
                 condition, seed = pending.pop(done)
                 try:
                     seconds, error = ray.get(done)
                 except ray.exceptions.RayError as exc:  # the worker died (killed, out of memory)
-                    seconds, error = 0.0, f"{type(exc).__name__}: {exc}"
-                status: Status = "failed" if error else "finished"
-                outcome = RunOutcome(condition, seed, status, seconds, error)
+                    run_dir = self.run_dir(condition, seed)
+                    seconds, error = 0.0, one_line(exc) + keep_error(run_dir, str(exc))
+                if error:
+                    where = self.error_file(condition, seed)
+                    outcome = RunOutcome(condition, seed, "failed", seconds, error, where)
+                else:
+                    outcome = RunOutcome(condition, seed, "finished", seconds)
                 self.record(outcome)
                 yield outcome
         finally:
