@@ -9,6 +9,7 @@ from cogarch.agent_config import AgentConfig
 from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.experiment.protocol import ExperimentConfig
+from cogarch.tabletop.sweep_task import TabletopTask  # noqa: F401 - registers "tabletop"
 from cogarch.tabletop.world.partner import parse
 
 EXAMPLE = Path(__file__).parents[1] / "examples" / "recorded_data.py"
@@ -32,10 +33,10 @@ def test_every_example_grid_makes_a_sweep_plan() -> None:
     assert {g.name for g in GRIDS} >= {"long_run_grid.toml", "robustness_grid.toml"}
     default = ExperimentConfig()
     for grid in GRIDS:
-        plan = SweepPlan.make((0,), default, load_grid(grid))
+        plan = SweepPlan.make("tabletop", (0,), load_grid(grid))
         assert plan.conditions and "default" not in plan.conditions, grid.name
-    long = SweepPlan.make((100,), default, load_grid(EXAMPLE.parent / "long_run_grid.toml"))
-    config = long.config("default30", 100)
+    long = SweepPlan.make("tabletop", (100,), load_grid(EXAMPLE.parent / "long_run_grid.toml"))
+    config = ExperimentConfig.from_dict(long.config("default30", 100))
     assert (config.episodes, config.instruction_layouts) == (30, 0)
     assert config.agent == default.agent and config.partner == default.partner
 
@@ -43,9 +44,9 @@ def test_every_example_grid_makes_a_sweep_plan() -> None:
 def test_the_auto_grid_is_the_auto_categories_agent() -> None:
     """The nonparametric sweep runs the agent of examples/auto_categories.toml beside the
     default."""
-    plan = SweepPlan.make((100,), ExperimentConfig(), load_grid(EXAMPLE.parent / "auto_grid.toml"))
-    config = plan.config("auto", 100)
+    plan = SweepPlan.make("tabletop", (100,), load_grid(EXAMPLE.parent / "auto_grid.toml"))
+    config = ExperimentConfig.from_dict(plan.config("auto", 100))
     auto = AgentConfig.load(EXAMPLE.parent / "auto_categories.toml", base=AGENT)
     assert config.agent == auto and config.instruction_layouts == 0
-    fixed = plan.config("fixed", 100)  # the default beside it
+    fixed = ExperimentConfig.from_dict(plan.config("fixed", 100))  # the default beside it
     assert fixed.agent == AGENT and fixed.instruction_layouts == 0

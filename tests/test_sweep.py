@@ -1,4 +1,5 @@
-"""``cogarch sweep`` on a local Ray: runs equal to single runs, resume after a kill, failures.
+"""``cogarch sweep`` of the tabletop task on a local Ray: runs equal to single runs, resume after
+a kill, failures. (The sweep of any task, without the tabletop: tests/test_sweep_task.py.)
 
 One small sweep (the shared small configuration, 2 conditions × seeds 0 and 1) is started with
 one worker and killed (the whole process group, Ray's processes with it) while its second run
@@ -23,7 +24,8 @@ import pytest
 
 from cogarch.sweep.aggregate import run_metrics, summarize
 from cogarch.sweep.plan import SweepPlan, parse_seeds
-from cogarch.tabletop.experiment.protocol import Experiment
+from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
+from cogarch.tabletop.sweep_task import METRICS
 from test_cli import COGARCH, assert_one_line_error, cogarch
 
 pytest_plugins = ["experiment_fixtures"]
@@ -118,9 +120,11 @@ def test_a_failing_run_is_reported_and_the_others_finish(sweep):
     assert "3 of 4 runs finished, 1 failed" in resumed.stdout
     (line,) = [x for x in resumed.stderr.splitlines() if x.startswith("failed")]
     assert line.startswith("failed model2/1: ") and "Error" in line
+    assert "no error.txt kept" in line  # its run directory is a file: nowhere to keep it
     summary = json.loads((out / "sweep.json").read_text())
     (failure,) = summary["failed"]
     assert (failure["condition"], failure["seed"]) == ("model2", 1)
+    assert failure["traceback"] is None
     assert summary["conditions"]["model2"]["finished"] == [0]
     assert summary["conditions"]["model2"]["unfinished"] == [1]
     assert "model2 / seed 1 failed" in (out / "sweep.html").read_text()
@@ -130,7 +134,9 @@ def test_the_summary_holds_each_seeds_value_and_their_spread(sweep):
     out, _, _ = sweep
     summary = json.loads((out / "sweep.json").read_text())
     per_seed = [
-        run_metrics(json.loads((out / "runs" / "model1" / str(s) / "results.json").read_text()))
+        run_metrics(
+            json.loads((out / "runs" / "model1" / str(s) / "results.json").read_text()), METRICS
+        )
         for s in (0, 1)
     ]
     stats = summary["conditions"]["model1"]["metrics"]["accuracy.train.object"]
@@ -202,13 +208,13 @@ def test_sweep_report_of_a_directory_without_a_sweep_gives_one_line(tmp_path):
 
 def test_seeds_and_conditions_make_every_run(small_run):
     assert parse_seeds("100-102, 7") == (100, 101, 102, 7)
-    plan = SweepPlan.make(
-        (1, 2), small_run.config, {"a": {}, "b": {"agent": {"language": {"enabled": False}}}}
-    )
+    grid = {"a": {}, "b": {"agent": {"language": {"enabled": False}}}}
+    plan = SweepPlan.make("tabletop", (1, 2), grid, base=small_run.config.to_dict())
     assert plan.runs() == [("a", 1), ("a", 2), ("b", 1), ("b", 2)]
-    assert plan.config("a", 2) == replace(small_run.config, seed=2)
-    assert plan.config("b", 1).agent.language.enabled is False
-    assert plan.config("b", 1).agent.sampler == small_run.config.agent.sampler
+    assert ExperimentConfig.from_dict(plan.config("a", 2)) == replace(small_run.config, seed=2)
+    b = ExperimentConfig.from_dict(plan.config("b", 1))
+    assert b.agent.language.enabled is False
+    assert b.agent.sampler == small_run.config.agent.sampler
     assert SweepPlan.from_dict(json.loads(json.dumps(plan.to_dict()))) == plan
 
 
