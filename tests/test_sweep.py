@@ -202,6 +202,15 @@ def test_bad_seeds_give_one_line(tmp_path, seeds, match):
     assert_one_line_error(result, match)
 
 
+def test_a_bad_agent_file_gives_one_line_naming_the_file(tmp_path):
+    path = tmp_path / "agent.toml"
+    path.write_text("[sampler]\nn_itr = 3\n")
+    result = cogarch("sweep", "--out", tmp_path / "out", "--seeds", "0", "--agent", path)
+    line = assert_one_line_error(result, "sampler.n_itr: unknown key")
+    assert f"{path}: sampler.n_itr" in line
+    assert not (tmp_path / "out").exists()
+
+
 def test_sweep_report_of_a_directory_without_a_sweep_gives_one_line(tmp_path):
     assert_one_line_error(cogarch("sweep-report", tmp_path), "holds no sweep")
 

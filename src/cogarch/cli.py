@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Final, TextIO
 import typer
 from typer.exceptions import TyperException
 
-from cogarch.errors import CogarchError, CogarchWarning, InputError, ModelFileError
+from cogarch.errors import CogarchError, CogarchWarning, ConfigError, InputError, ModelFileError
 from cogarch.stderr import quiet_stderr
 from cogarch.tabletop.names import MOTIONS
 
@@ -410,7 +410,12 @@ def sweep(
     if agent is not None:
         base["agent"] = load_mapping(agent)
     conditions = None if grid is None else load_grid(grid)
-    plan = SweepPlan.make(task, parse_seeds(seeds), conditions, base=base, source=str(grid))
+    try:
+        plan = SweepPlan.make(task, parse_seeds(seeds), conditions, base=base, source=str(grid))
+    except ConfigError as exc:  # a bad --agent key: name the file it came from
+        if agent is None or not str(exc).startswith("agent."):
+            raise
+        raise ConfigError(f"{agent}: {str(exc).removeprefix('agent.')}") from None
     from cogarch.sweep.aggregate import write_summary
     from cogarch.sweep.progress import SweepProgress
     from cogarch.sweep.report import write_html
