@@ -1,9 +1,10 @@
-"""Regenerate the schema of ``results.json`` and its documentation from their declaration.
+"""Regenerate the schema of ``results.json`` and its documentation from the results' dataclasses.
 
-Writes ``src/cogarch/schema/results.schema.json`` (the JSON Schema generated from the
-dataclasses of ``cogarch.results_schema``) and ``docs/results.md`` (a table of every key path,
-its type and meaning, per kind of results). ``--check`` writes nothing and exits with status 1
-if either file differs from what it would write.
+Writes ``src/cogarch/schema/results.schema.json`` (the JSON Schema generated from the dataclass
+of every kind of results: the platform's ``learn`` (``cogarch.results_schema``) and the tabletop
+task's ``experiment`` and ``teach``) and ``docs/results.md`` (a table of every key path, its
+type and meaning, per kind). ``--check`` writes nothing and exits with status 1 if either file
+differs from what it would write.
 
     python scripts/results_docs.py [--check]
 """
@@ -14,23 +15,29 @@ import argparse
 import sys
 from pathlib import Path
 
+from cogarch.persistence import write_atomically
 from cogarch.results_schema import (
     SCHEMA_RESOURCE,
+    LearnResults,
     results_json_schema,
     results_markdown,
     schema_text,
 )
-from cogarch.tabletop.experiment.figures import write_atomically
+from cogarch.tabletop.experiment.results import DOC_NOTES, ExperimentResults
+from cogarch.tabletop.teach.results import TeachResults
 
 ROOT = Path(__file__).resolve().parent.parent
+
+#: Every kind of results, in the order of the documentation.
+KINDS = (ExperimentResults, LearnResults, TeachResults)
 
 
 def outputs() -> dict[Path, str]:
     """Each generated file (relative to the repository) and its text."""
-    schema = results_json_schema()
+    schema = results_json_schema(KINDS)
     return {
         Path("src", "cogarch", *SCHEMA_RESOURCE): schema_text(schema),
-        Path("docs", "results.md"): results_markdown(schema),
+        Path("docs", "results.md"): results_markdown(schema, DOC_NOTES),
     }
 
 

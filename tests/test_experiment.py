@@ -404,8 +404,8 @@ def test_a_category_no_training_step_fell_in_still_has_a_name():
     test = {"object": onehot[[3, 1]], "motion": onehot[[3, 2]], "reward": np.eye(3)[[0, 1]]}
     table, names = evaluate.table1(MODEL, train, truth, test, truth)
     assert all(len(names[c]) == k for c, k in (("object", 4), ("motion", 4), ("reward", 3)))
-    assert table["train"] == {"object": 1.0, "motion": 1.0, "reward": 1.0}
-    assert table["test"]["object"] in (0.5, 1.0) and table["test"]["reward"] == 0.5
+    assert table.train == {"object": 1.0, "motion": 1.0, "reward": 1.0}
+    assert table.test["object"] in (0.5, 1.0) and table.test["reward"] == 0.5
 
 
 def test_table1_names_on_training_and_scores_the_test_with_those_names():
@@ -427,11 +427,11 @@ def test_table1_names_on_training_and_scores_the_test_with_those_names():
     }
     test = {"object": onehot[[1, 1]], "motion": onehot[[2, 2]], "reward": np.eye(3)[[0, 0]]}
     table, names = evaluate.table1(MODEL, train, train_truth, test, test_truth)
-    assert table["train"] == {"object": 1.0, "motion": 1.0, "reward": 1.0}
-    assert table["test"] == {"object": 0.5, "motion": 1.0, "reward": 1.0}
+    assert table.train == {"object": 1.0, "motion": 1.0, "reward": 1.0}
+    assert table.test == {"object": 0.5, "motion": 1.0, "reward": 1.0}
     assert names["object"][:2] == ["maraca", "ball"]
     assert names["motion"] == ["clean_up", "shake", "grasp", "pick_up"]
-    assert table["one_to_one"] == table["train"]  # no more categories than labels
+    assert table.one_to_one == table.train  # no more categories than labels
 
 
 def test_one_to_one_accuracy_counts_a_category_beyond_the_labels_as_wrong():
@@ -440,8 +440,8 @@ def test_one_to_one_accuracy_counts_a_category_beyond_the_labels_as_wrong():
     onehot = np.eye(4)
     train = {"object": onehot[[0, 1, 2, 3]], "motion": onehot[[0, 0, 0, 0]]}
     table, _ = evaluate.table1(MODEL, train, truth, train, truth)
-    assert table["train"]["object"] == 1.0 and table["one_to_one"]["object"] == 0.5
-    assert table["one_to_one"]["motion"] == table["train"]["motion"] == 1.0
+    assert table.train["object"] == 1.0 and table.one_to_one["object"] == 0.5
+    assert table.one_to_one["motion"] == table.train["motion"] == 1.0
 
 
 def test_judge_on_the_partners_sentences():
@@ -524,21 +524,22 @@ def test_evaluations_on_the_learnt_model(small_run):
     model = IntegratedModel.load(small_run.out / "model")
     sentences = table2_sentences()[:6]
     u = evaluate.understanding(model, sentences, heard={sentences[2][0], "boru wo tsukame"})
-    assert u["n"] == 6 and len(u["sentences"]) == 6
-    assert all(_fraction(u[c]) for c in CONCEPTS)
-    assert [s["heard"] for s in u["sentences"]] == [False, False, True, False, False, False]
-    assert u["heard"]["n"] == 1 and u["unheard"]["n"] == 5
+    assert u.n == 6 and len(u.sentences) == 6
+    assert all(_fraction(getattr(u, c)) for c in CONCEPTS)
+    assert [s.heard for s in u.sentences] == [False, False, True, False, False, False]
+    assert u.heard.n == 1 and u.unheard.n == 5
 
     meta, arrays = load_directory(small_run.out / "checkpoints" / "episode_001", "Checkpoint")
     log = EpisodeLog.from_state(meta["logs"][0], arrays, "e0_")
     g = evaluate.generation(model, log.episode, log.truth, parse)
-    assert g["n"] == len(log.episode)
+    assert g.n == len(log.episode)
     for concept in CONCEPTS:
-        assert sum(g[concept].values()) == g["n"]
-        assert sum(e[concept] == "correct" for e in g["examples"]) == g[concept]["correct"]
-    for example in g["examples"]:
-        assert example["sentence"].strip()
-        assert example["observation"]["object"] in CATEGORIES
+        counts = getattr(g, concept)
+        assert counts.correct + counts.wrong + counts.missing == g.n
+        assert sum(getattr(e, concept) == "correct" for e in g.examples) == counts.correct
+    for example in g.examples:
+        assert example.sentence.strip()
+        assert example.observation.object in CATEGORIES
 
     # the world's truth of motion and reward is what the robot's motion and reward rows record:
     # the motion as the joint histogram of what the arm did (none when it did nothing), nearest
@@ -558,11 +559,11 @@ def test_evaluations_on_the_learnt_model(small_run):
     np.testing.assert_array_equal(observations["reward"].sum(axis=1), 1.0)
 
     space = evaluate.concept_space(model, sentences)
-    assert np.asarray(space["points"]).shape == (6, 3)
-    assert space["object"] == [o for _, o, _, _ in sentences]
+    assert np.asarray(space.points).shape == (6, 3)
+    assert space.object == [o for _, o, _, _ in sentences]
 
     graph = evaluate.bhmm_graph(model.language_.bhmm, model.vocabulary.words, n_top_words=3)
-    assert len(graph["states"]) == model.language_.bhmm.n_states
-    assert all(len(s["top_words"]) == 3 for s in graph["states"])
+    assert len(graph.states) == model.language_.bhmm.n_states
+    assert all(len(s.top_words) == 3 for s in graph.states)
     words = set(model.vocabulary.words)
-    assert all(w in words for s in graph["states"] for w, _ in s["top_words"])
+    assert all(w in words for s in graph.states for w, _ in s.top_words)

@@ -18,6 +18,7 @@ import pytest
 from cogarch.agent import IntegratedModel
 from cogarch.errors import InputError
 from cogarch.results_schema import validate_results
+from cogarch.schema.codec import to_json
 from cogarch.tabletop.experiment.instructions import (
     IMPERATIVES,
     evaluate_instructions,
@@ -167,7 +168,7 @@ def test_the_evaluation_is_rates_over_its_trials_and_is_reported(
     small_run, model, readable, world, tmp_path
 ):
     sentences = readable[:1]
-    got = evaluate_instructions(world, model, [0], max_steps=3, sentences=sentences)
+    got = to_json(evaluate_instructions(world, model, [0], max_steps=3, sentences=sentences))
     assert got["layouts"] == [0] and got["max_steps"] == 3
     n = len(sentences) * 2  # one layout, two starts
     for method in ("planner", "baseline"):

@@ -1,35 +1,55 @@
-"""The declared schema of results.json: a real run validates, bad files are named by key path,
-and the shipped JSON Schema and docs/results.md are the ones generated from the declaration."""
+"""The results' dataclasses: a real run is written from them and reads back into them, bad files
+are named by key path, and the shipped JSON Schema and docs/results.md are the ones generated
+from them."""
 
 from __future__ import annotations
 
 import copy
 import dataclasses
+import importlib.util
 import json
 import subprocess
 import sys
 from collections.abc import Callable
 from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import jsonschema
+import numpy as np
 import pytest
 
+import cogarch.results_schema as results_schema
 from cogarch.errors import DataError, ModelFileError
 from cogarch.results_schema import (
     RESULTS_VERSION,
+    LearnData,
+    LearnResults,
+    Timing,
     load_results,
-    results_json_schema,
-    results_markdown,
-    schema_text,
+    results_kinds,
     shipped_schema,
     validate_results,
+    write_results,
 )
+from cogarch.schema.codec import from_json, to_json
 from cogarch.schema.generate import json_schema
+from cogarch.schema.shapes import record_fields
+from cogarch.tabletop.experiment.results import ExperimentResults, ExperimentTiming
+from cogarch.tabletop.teach.results import TeachResults
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def docs_script() -> ModuleType:
+    """scripts/results_docs.py, imported (it composes the kinds of both layers)."""
+    spec = importlib.util.spec_from_file_location("results_docs", ROOT / "scripts/results_docs.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 @pytest.fixture
@@ -69,11 +89,28 @@ def json_schema_errors(value: Any) -> list[str]:
 def test_a_real_run_validates_and_names_its_version_and_kind(small_run, results):
     assert small_run.results["version"] == RESULTS_VERSION
     assert small_run.results["kind"] == "experiment"
-    validate_results(small_run.results)
+    read = validate_results(small_run.results)
+    assert isinstance(read, ExperimentResults)
+    assert isinstance(read.timing, ExperimentTiming) and read.timing.total_s > 0
     assert json_schema_errors(small_run.results) == []
     without_kind = {k: v for k, v in small_run.results.items() if k != "kind"}
     with pytest.raises(DataError, match=r"^results\.json: kind: missing$"):
         validate_results(without_kind)
+
+
+def test_the_file_reads_back_into_the_dataclasses_it_was_written_from(small_run, tmp_path):
+    """results.json is the serialised dataclasses: reading it and writing it again gives the
+    same file, key order included."""
+    read = validate_results(small_run.results)
+    assert to_json(read) == small_run.results
+    assert list(to_json(read)) == list(small_run.results)
+    written = write_results(read, tmp_path)
+    text = (small_run.out / "results.json").read_text()
+    assert (tmp_path / "results.json").read_text() == text
+    assert written == small_run.results
+    assert read.bhmm_graph.transitions and all(
+        isinstance(edge, tuple) for edge in read.bhmm_graph.transitions
+    )
 
 
 def test_the_keys_that_only_model1_has_are_optional(results):
@@ -82,7 +119,7 @@ def test_the_keys_that_only_model1_has_are_optional(results):
     assert "bhmm" not in results["log_likelihood"]["model2"]
     results["log_likelihood"]["model1"].pop("bhmm")
     results["bhmm_graph"]["states"][0]["concept"] = None
-    validate_results(results)
+    assert validate_results(results).bhmm_graph.states[0].concept is None
     assert json_schema_errors(results) == []
 
 
@@ -137,6 +174,14 @@ BAD = {
         "results.json: generation.examples[0].object: expected one of 'correct', 'wrong', "
         "'missing', got 'maybe'",
     ),
+    "not a string nor null": (
+        _set("bhmm_graph", "states", 0, "concept", value=1),
+        "results.json: bhmm_graph.states[0].concept: expected a string or null, got 1",
+    ),
+    "a list for an object": (
+        _set("log_likelihood", "model1", value=[1.0]),
+        "results.json: log_likelihood.model1: expected an object, got [1.0]",
+    ),
     "short tuple": (
         _set("bhmm_graph", "transitions", 2, value=[1, 2]),
         "results.json: bhmm_graph.transitions[2]: expected exactly 3 items, got 2",
@@ -168,18 +213,64 @@ def test_a_bad_value_is_named_by_its_key_path(results, case):
 
 
 def test_free_form_mappings_take_any_key(results):
-    """Label probabilities and the configuration are mappings, not fixed keys."""
+    """Label probabilities, the configuration and every per-concept part are mappings keyed by
+    name, not fixed keys: a concept of another name is as good as the paper's."""
     results["understanding"]["online"]["sentences"][0]["probabilities"]["object"]["ball"] = 0.0
     results["config"]["agent"]["future_switch"] = True
-    validate_results(results)
+    results["concept_accuracy"]["train"]["taste"] = 0.5
+    results["log_likelihood"]["model2"]["taste"] = [-3.0, -2.5]
+    results["n_categories_in_use"]["taste"] = 2
+    read = validate_results(results)
+    assert read.concept_accuracy.train["taste"] == 0.5
     assert json_schema_errors(results) == []
 
 
 @pytest.mark.parametrize("with_labels", [False, True])
 def test_the_results_of_learn_validate(with_labels):
     learnt = learn_results(with_labels)
-    validate_results(learnt)
+    read = validate_results(learnt)
+    assert isinstance(read, LearnResults)
+    assert (read.concept_accuracy is not None) == with_labels
+    assert to_json(read) == learnt  # an absent key stays absent
     assert json_schema_errors(learnt) == []
+
+
+def test_learn_results_are_written_from_their_dataclass_with_any_concept_names(tmp_path):
+    built = LearnResults(
+        config={},
+        data=LearnData(
+            n_rows=3, n_episodes=1, modalities={"smell": 5}, has_utterances=False, has_labels=True
+        ),
+        n_categories={"aroma": 3, "top": 6},
+        concept_accuracy={"aroma": 2 / 3},
+        log_likelihood={"aroma": [-4.0], "top": [-1.0]},
+        timing=Timing(total_s=0.5, learn_s_per_episode=[0.25]),
+    )
+    written = write_results(built, tmp_path)
+    assert written["version"] == RESULTS_VERSION and written["kind"] == "learn"
+    assert "category_names" not in written and "n_categories_in_use" not in written
+    assert load_results(tmp_path) == written
+    assert validate_results(written) == built
+
+
+def test_a_value_the_code_built_wrong_is_a_bug_named_by_its_path():
+    """A NumPy integer where an int is declared (json.dumps would choke on it) is caught as the
+    dataclass is written, not in the file."""
+    built = LearnResults(
+        config={},
+        data=LearnData(
+            n_rows=np.int64(3), n_episodes=1, modalities={}, has_utterances=False, has_labels=False
+        ),
+        n_categories={},
+        log_likelihood={},
+        timing=Timing(total_s=0.5, learn_s_per_episode=[]),
+    )
+    with pytest.raises(TypeError, match=r"^LearnResults: data\.n_rows: expected an integer"):
+        to_json(built)
+    with pytest.raises(TypeError, match=r"version: expected 1, got 2"):
+        to_json(
+            dataclasses.replace(built, data=dataclasses.replace(built.data, n_rows=3), version=2)
+        )
 
 
 def test_the_results_of_learn_are_checked_as_learn():
@@ -216,23 +307,80 @@ def test_load_results_reads_checks_the_version_and_validates(results, tmp_path):
         load_results(tmp_path / "nowhere.json")
 
 
-def test_the_shipped_schema_is_the_generated_one():
-    shipped = (ROOT / "src" / "cogarch" / "schema" / "results.schema.json").read_text()
-    assert shipped == schema_text(results_json_schema()), "run scripts/results_docs.py"
-    assert shipped_schema() == results_json_schema()
+def test_the_shipped_schema_and_the_docs_are_the_generated_ones():
+    for rel, text in docs_script().outputs().items():
+        assert (ROOT / rel).read_text() == text, f"{rel}: run scripts/results_docs.py"
     jsonschema.Draft202012Validator.check_schema(shipped_schema())
-
-
-def test_the_docs_are_the_generated_ones():
     docs = (ROOT / "docs" / "results.md").read_text()
-    assert docs == results_markdown(results_json_schema()), "run scripts/results_docs.py"
-    assert "| `log_likelihood.{model1,model2}.bhmm` | list[number] | no |" in docs
+    assert "| `concept_accuracy.train` | {key: number} | yes |" in docs
+    assert "| `timing.total_s` | number | yes |" in docs
     check = subprocess.run(
         [sys.executable, str(ROOT / "scripts" / "results_docs.py"), "--check"],
         capture_output=True,
         text=True,
     )
     assert check.returncode == 0, check.stdout
+
+
+def test_the_schema_holds_every_registered_kind():
+    kinds = [
+        definition["properties"]["kind"]["const"]
+        for definition in (
+            shipped_schema()["$defs"][ref["$ref"].removeprefix("#/$defs/")]
+            for ref in shipped_schema()["oneOf"]
+        )
+    ]
+    assert sorted(kinds) == list(results_kinds()) == ["experiment", "learn", "teach"]
+    assert [cls.kind for cls in docs_script().KINDS] == kinds
+
+
+def test_a_kind_declared_by_an_entry_point_is_found_when_first_asked(monkeypatch):
+    """A package declares its kinds in the entry-point group cogarch.results; the class is
+    loaded the first time a file of that kind is read."""
+
+    @dataclasses.dataclass(frozen=True, kw_only=True)
+    class TastingResults(results_schema.Results):
+        """Results of a tasting robot."""
+
+        kind: str = "tasting"
+        """What wrote the file."""
+        dishes: int
+        """How many dishes it tasted."""
+
+    class Point:
+        name = "tasting"
+
+        def load(self) -> type:
+            return TastingResults
+
+    monkeypatch.setattr(results_schema, "_KINDS", dict(results_schema._KINDS))
+    monkeypatch.setattr(results_schema, "entry_points", lambda group: [Point()])
+    assert "tasting" in results_kinds()
+    read = validate_results({"version": RESULTS_VERSION, "kind": "tasting", "dishes": 3})
+    assert read == TastingResults(dishes=3)
+    with pytest.raises(DataError, match=r"^results\.json: dishes: expected an integer"):
+        validate_results({"version": RESULTS_VERSION, "kind": "tasting", "dishes": "3"})
+
+
+def test_a_field_inherits_its_description_and_a_redeclared_one_keeps_its_own():
+    fields = {f.name: f for f in record_fields(ExperimentTiming)}
+    assert list(fields) == [
+        "total_s",
+        "learn_s_per_episode",
+        "decision_ms_median",
+        "instructions_s",
+    ]
+    assert fields["total_s"].doc == {f.name: f for f in record_fields(Timing)}["total_s"].doc
+    assert "training episode" in fields["learn_s_per_episode"].doc
+    assert {f.name: f for f in record_fields(TeachResults)}["version"].required
+
+
+def test_from_json_reads_any_declared_annotation():
+    assert from_json(tuple[int, str], [1, "a"], "x") == (1, "a")
+    with pytest.raises(DataError, match=r"^x: \[1\]: expected a string, got 2$"):
+        from_json(tuple[int, str], [1, 2], "x")
+    with pytest.raises(DataError, match=r"^x: expected a list, got 'ab'$"):
+        from_json(list[str], "ab", "x")
 
 
 def test_every_field_must_have_a_docstring():

@@ -9,7 +9,6 @@ temporary sibling directory and renamed at the end: a failed learn leaves nothin
 
 from __future__ import annotations
 
-import json
 import os
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -29,7 +28,7 @@ from cogarch.experience import Episode
 from cogarch.language import Vocabulary
 from cogarch.matching import matched_accuracy, matching
 from cogarch.names import TOP
-from cogarch.results_schema import RESULTS_VERSION, validate_results
+from cogarch.results_schema import LearnData, LearnResults, Timing, write_results
 
 __all__ = ["Progress", "concept_accuracy", "learn"]
 
@@ -95,13 +94,9 @@ def learn(
     """Learn the dataset ``data_dir`` with ``config`` (a file, mapping or configuration).
 
     Writes the run directory ``out_dir`` (which must not exist, or be empty: else an
-    :class:`~cogarch.errors.InputError`) and returns its results dictionary: ``version``,
-    ``kind`` ("learn"), ``config``, ``data`` (n_rows, n_episodes, modalities {name: dim},
-    has_utterances, has_labels), ``n_categories`` {concept: K, "top": K} (K_max under
-    ``"auto"``), ``n_categories_in_use`` {concept: categories in use}, ``concept_accuracy``
-    {concept: accuracy} and ``category_names`` {concept: [label of each category]} when the
-    dataset has labels, ``log_likelihood`` {module: per sweep} and
-    ``timing`` (total_s, learn_s_per_episode).
+    :class:`~cogarch.errors.InputError`) and returns its ``results.json`` as written: a
+    :class:`~cogarch.results_schema.LearnResults` (``concept_accuracy`` and ``category_names``
+    when the dataset has labels).
     """
     start = time.perf_counter()
     report = progress or _silent
@@ -129,33 +124,29 @@ def learn(
             model.learn_episode(Episode(observations, heard))  # no rewards: no policy step
             learn_s.append(time.perf_counter() - began)
         report("phase", name="evaluating")
-        results: dict[str, Any] = {
-            "version": RESULTS_VERSION,
-            "kind": "learn",
-            "config": agent.to_dict(),
-            "data": {
-                "n_rows": dataset.n_rows,
-                "n_episodes": len(slices),
-                "modalities": dataset.dims,
-                "has_utterances": dataset.utterances is not None,
-                "has_labels": dataset.labels is not None,
-            },
-            "n_categories": sizes,
-        }
-        results["n_categories_in_use"] = model.concepts_.n_categories_in_use_
+        accuracy, names = None, None
         if dataset.labels is not None:
             accuracy, names = concept_accuracy(dataset.labels, model.learnt_posteriors())
-            results["concept_accuracy"], results["category_names"] = accuracy, names
             for concept, labels in names.items():
                 model.name_categories(concept, labels)
-        results["log_likelihood"] = model.log_likelihood_
         report("phase", name="writing the run")
         model.save(tmp / "model")
-        results["timing"] = {
-            "total_s": time.perf_counter() - start,
-            "learn_s_per_episode": learn_s,
-        }
-        validate_results(results)
-        (tmp / "results.json").write_text(json.dumps(results, indent=1), encoding="utf-8")
-        (tmp / "report.html").write_text(render_report(results), encoding="utf-8")
-    return results
+        results = LearnResults(
+            config=agent.to_dict(),
+            data=LearnData(
+                n_rows=dataset.n_rows,
+                n_episodes=len(slices),
+                modalities=dataset.dims,
+                has_utterances=dataset.utterances is not None,
+                has_labels=dataset.labels is not None,
+            ),
+            n_categories=sizes,
+            n_categories_in_use=model.concepts_.n_categories_in_use_,
+            concept_accuracy=accuracy,
+            category_names=names,
+            log_likelihood=model.log_likelihood_,
+            timing=Timing(total_s=time.perf_counter() - start, learn_s_per_episode=learn_s),
+        )
+        written = write_results(results, tmp)
+        (tmp / "report.html").write_text(render_report(written), encoding="utf-8")
+    return written

@@ -1,9 +1,13 @@
-"""JSON Schemas of cogarch's output files, generated from dataclasses, and a validator for them.
+"""The JSON files cogarch writes, declared as dataclasses: their JSON Schemas, docs and checks.
 
-- :mod:`cogarch.schema.generate` — a JSON Schema from dataclasses and their field docstrings;
-- :mod:`cogarch.schema.validate` — checks a value against such a schema, naming the bad key path;
+- :mod:`cogarch.schema.shapes` — what a dataclass declares of a JSON value (each field's shape,
+  whether it may be absent, its description);
+- :mod:`cogarch.schema.codec` — a dataclass to JSON and back, checked against its declaration,
+  naming the bad key path;
+- :mod:`cogarch.schema.generate` — a JSON Schema from the dataclasses;
 - :mod:`cogarch.schema.markdown` — a table of key paths, types and meanings from a schema.
 
-The schemas themselves are declared where their files are written (``cogarch.results_schema``
-for ``results.json``) and shipped here as ``*.schema.json``.
+The declarations themselves live where their files are written (``cogarch.results_schema`` for
+the shared parts of ``results.json``) and the generated schemas are shipped here as
+``*.schema.json``.
 """

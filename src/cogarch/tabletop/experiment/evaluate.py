@@ -21,6 +21,24 @@ from cogarch.experience import Episode
 from cogarch.inference.understand import labelled_modality
 from cogarch.language import BHMM
 from cogarch.matching import hungarian_accuracy, matched_accuracy, matching
+from cogarch.tabletop.experiment.results import (
+    BhmmGraph,
+    BhmmState,
+    ConceptAccuracy,
+    ConceptProjections,
+    ConceptSpace,
+    GeneratedSentence,
+    Generation,
+    JudgementCounts,
+    LabelProbabilities,
+    Labels,
+    ObjectAccuracy,
+    PickupScores,
+    SplitScores,
+    Understanding,
+    UnderstandingCounts,
+    UnderstoodSentence,
+)
 from cogarch.tabletop.names import CONCEPTS
 
 Parse = Callable[[str], Any]
@@ -56,7 +74,7 @@ def table1(
     train_truth: dict[str, list[str]],
     test: dict[str, np.ndarray],
     test_truth: dict[str, list[str]],
-) -> tuple[dict[str, dict[str, float]], dict[str, list[str]]]:
+) -> tuple[ConceptAccuracy, dict[str, list[str]]]:
     """Table 1: accuracy on the training steps and on the test episode.
 
     The categories are named once, on the training steps, and the test episode is scored with
@@ -66,15 +84,15 @@ def table1(
     with the one-to-one naming alone, where such a category's steps count as wrong.
     """
     names = concept_names(model, train, train_truth)
-    result: dict[str, dict[str, float]] = {"train": {}, "test": {}, "one_to_one": {}}
+    scores: dict[str, dict[str, float]] = {"train": {}, "test": {}, "one_to_one": {}}
     for concept in names:
         predicted = train[concept].argmax(axis=1)
-        result["one_to_one"][concept] = hungarian_accuracy(train_truth[concept], predicted)
-        result["train"][concept] = matched_accuracy(train_truth[concept], predicted, names[concept])
-        result["test"][concept] = matched_accuracy(
+        scores["one_to_one"][concept] = hungarian_accuracy(train_truth[concept], predicted)
+        scores["train"][concept] = matched_accuracy(train_truth[concept], predicted, names[concept])
+        scores["test"][concept] = matched_accuracy(
             test_truth[concept], test[concept].argmax(axis=1), names[concept]
         )
-    return result, names
+    return ConceptAccuracy(**scores), names
 
 
 def holdings(was_holding: Sequence[bool]) -> np.ndarray:
@@ -113,20 +131,22 @@ def object_accuracy(
     model: IntegratedModel,
     splits: Mapping[str, tuple[Sequence[Episode], np.ndarray, Sequence[str], Sequence[bool]]],
     names: Sequence[str],
-) -> dict[str, dict[str, float]]:
+) -> ObjectAccuracy:
     """The object concept of Table 1 counted once per pick-up, and from vision alone.
 
     ``splits`` maps ``train`` / ``test`` to the split's episodes in order, their object
     posteriors (learnt, or recognised for the test), the true categories and whether the robot
     held a toy before each step. Categories keep the names of the training steps (Table 1's)."""
-    result: dict[str, dict[str, float]] = {"per_pickup": {}, "vision_only": {}}
+    per_pickup: dict[str, Any] = {}
+    vision_only: dict[str, float] = {}
     for split, (episodes, posterior, truth, was_holding) in splits.items():
         accuracy, n = per_pickup_accuracy(truth, posterior, was_holding, names)
-        result["per_pickup"][split] = accuracy
-        result["per_pickup"][f"n_{split}"] = n
+        per_pickup |= {split: accuracy, f"n_{split}": n}
         sensed = np.concatenate([sensed_posterior(model, e, "object") for e in episodes])
-        result["vision_only"][split] = matched_accuracy(truth, sensed.argmax(axis=1), names)
-    return result
+        vision_only[split] = matched_accuracy(truth, sensed.argmax(axis=1), names)
+    return ObjectAccuracy(
+        per_pickup=PickupScores(**per_pickup), vision_only=SplitScores(**vision_only)
+    )
 
 
 def name_unlabelled(model: IntegratedModel, names: dict[str, list[str]]) -> None:
@@ -141,7 +161,7 @@ def understanding(
     model: IntegratedModel,
     sentences: Sequence[tuple[str, str, str, str]],
     heard: Collection[str] = (),
-) -> dict[str, Any]:
+) -> Understanding:
     """Table 2 / Fig. 12: each sentence → predicted object, motion and reward, and accuracy.
 
     ``heard`` holds the utterances the robot heard in training: each sentence is marked as
@@ -156,27 +176,31 @@ def understanding(
     for (sentence, *labels), u in zip(sentences, results, strict=True):
         truth = {c: label for c, label in zip(CONCEPTS, labels, strict=True) if c in concepts}
         rows.append(
-            {
-                "sentence": sentence,
-                "heard": sentence in heard,
-                "truth": truth,
-                "predicted": {c: u[c].label for c in concepts},
-                "probabilities": {c: u[c].by_label() for c in concepts},
-            }
+            UnderstoodSentence(
+                sentence=sentence,
+                heard=sentence in heard,
+                truth=Labels(**truth),
+                predicted=Labels(**{c: u[c].label for c in concepts}),
+                probabilities=LabelProbabilities(**{c: u[c].by_label() for c in concepts}),
+            )
         )
 
-    def correct(subset: list[dict[str, Any]]) -> dict[str, int]:
-        hits = {c: sum(r["predicted"][c] == r["truth"][c] for r in subset) for c in concepts}
-        return {**hits, "n": len(subset)}
+    def hits(subset: list[UnderstoodSentence]) -> dict[str, int]:
+        return {
+            c: sum(getattr(r.predicted, c) == getattr(r.truth, c) for r in subset) for c in concepts
+        }
+
+    def correct(subset: list[UnderstoodSentence]) -> UnderstandingCounts:
+        return UnderstandingCounts(**hits(subset), n=len(subset))
 
     n = len(sentences)
-    return {
-        **{c: hits / n for c, hits in correct(rows).items() if c != "n"},
-        "n": n,
-        "heard": correct([r for r in rows if r["heard"]]),
-        "unheard": correct([r for r in rows if not r["heard"]]),
-        "sentences": rows,
-    }
+    return Understanding(
+        **{c: k / n for c, k in hits(rows).items()},
+        n=n,
+        heard=correct([r for r in rows if r.heard]),
+        unheard=correct([r for r in rows if not r.heard]),
+        sentences=rows,
+    )
 
 
 def _judgement(said: frozenset[str], truth: str, disagreeing: bool = False) -> str:
@@ -207,7 +231,7 @@ def judge(sentence: str, truth: dict[str, str], parse: Parse) -> dict[str, Any]:
 
 def generation(
     model: IntegratedModel, episode: Episode, truth: dict[str, list[str]], parse: Parse
-) -> dict[str, Any]:
+) -> Generation:
     """Fig. 10: one sentence per step of ``episode`` from its sensor rows (w^O, w^M, w^R in the
     paper's set-up), judged by ``parse``."""
     examples = []
@@ -216,18 +240,25 @@ def generation(
         description = model.describe({m: episode.observations[m][t] for m in sensors})
         step_truth = {c: truth[c][t] for c in CONCEPTS}
         examples.append(
-            {"observation": step_truth, **judge(description.sentence, step_truth, parse)}
+            GeneratedSentence(
+                observation=Labels(**step_truth), **judge(description.sentence, step_truth, parse)
+            )
         )
-    summary: dict[str, Any] = {
-        "n": len(examples),
-        "grammatical": sum(e["grammatical"] for e in examples),
+    counts = {
+        concept: JudgementCounts(
+            **{
+                k: sum(getattr(e, concept) == k for e in examples)
+                for k in ("correct", "wrong", "missing")
+            }
+        )
+        for concept in CONCEPTS
     }
-    for concept in CONCEPTS:
-        summary[concept] = {
-            k: sum(e[concept] == k for e in examples) for k in ("correct", "wrong", "missing")
-        }
-    summary["examples"] = examples
-    return summary
+    return Generation(
+        n=len(examples),
+        grammatical=sum(e.grammatical for e in examples),
+        **counts,
+        examples=examples,
+    )
 
 
 def pca3(points: np.ndarray) -> np.ndarray:
@@ -242,7 +273,7 @@ def pca3(points: np.ndarray) -> np.ndarray:
 
 def concept_space(
     model: IntegratedModel, sentences: Sequence[tuple[str, str, str, str]]
-) -> dict[str, Any]:
+) -> ConceptSpace:
     """Fig. 13: the concept posteriors ``z*`` of the sentences (words only), PCA to 3-D.
 
     ``z*`` of a sentence is its object, motion and reward posteriors side by side (4 + 4 + 3
@@ -255,17 +286,17 @@ def concept_space(
     """
     posterior = model.sentence_posteriors([s for s, *_ in sentences])
     z_star = np.hstack([posterior[c] for c in CONCEPTS])
-    return {
-        "points": pca3(z_star).tolist(),
-        "by_concept": {c: pca3(posterior[c]).tolist() for c in CONCEPTS},
-        "sentences": [s for s, *_ in sentences],
-        "object": [o for _, o, _, _ in sentences],
-        "motion": [m for _, _, m, _ in sentences],
-        "reward": [r for *_, r in sentences],
-    }
+    return ConceptSpace(
+        points=pca3(z_star).tolist(),
+        by_concept=ConceptProjections(**{c: pca3(posterior[c]).tolist() for c in CONCEPTS}),
+        sentences=[s for s, *_ in sentences],
+        object=[o for _, o, _, _ in sentences],
+        motion=[m for _, _, m, _ in sentences],
+        reward=[r for *_, r in sentences],
+    )
 
 
-def bhmm_graph(bhmm: BHMM, words: Sequence[str], n_top_words: int = 5) -> dict[str, Any]:
+def bhmm_graph(bhmm: BHMM, words: Sequence[str], n_top_words: int = 5) -> BhmmGraph:
     """Fig. 9: every hidden state with its most probable words, and the transition matrix."""
     emission = bhmm.emission_
     states = []
@@ -273,17 +304,17 @@ def bhmm_graph(bhmm: BHMM, words: Sequence[str], n_top_words: int = 5) -> dict[s
         order = np.argsort(-emission[s])[:n_top_words]
         linked = int(bhmm.state_concepts_[s])
         states.append(
-            {
-                "id": s,
-                "concept": bhmm.concepts[linked] if linked >= 0 else None,
-                "top_words": [[words[v], float(emission[s, v])] for v in order],
-            }
+            BhmmState(
+                id=s,
+                concept=bhmm.concepts[linked] if linked >= 0 else None,
+                top_words=[(words[v], float(emission[s, v])) for v in order],
+            )
         )
     transition = bhmm.transition_
     edges = [
-        [int(i), int(j), float(transition[i, j])]
+        (int(i), int(j), float(transition[i, j]))
         for i in range(transition.shape[0])
         for j in range(transition.shape[1])
         if transition[i, j] >= 0.01
     ]
-    return {"states": states, "transitions": edges, "bos": 0, "eos": bhmm.eos}
+    return BhmmGraph(states=states, transitions=edges, bos=0, eos=bhmm.eos)

@@ -30,6 +30,13 @@ import numpy as np
 
 from cogarch.agent import IntegratedModel
 from cogarch.errors import InputError
+from cogarch.tabletop.experiment.results import (
+    FollowingScores,
+    InstructionFollowing,
+    InstructionResult,
+    StartScores,
+    UnderstoodInstruction,
+)
 from cogarch.tabletop.names import CATEGORIES, MOTIONS
 from cogarch.tabletop.planning.instruct import Instruction, read_instruction
 from cogarch.tabletop.planning.plan import (
@@ -214,14 +221,19 @@ def _row(
     motion: str,
     instruction: Instruction | None,
     hits: dict[str, list[bool]],
-) -> dict[str, Any]:
+) -> InstructionResult:
     """One instruction's line of the results: what it asks, what was understood, success."""
-    row: dict[str, Any] = {"sentence": sentence, "object": category, "motion": motion}
-    row |= {method: float(np.mean(h)) for method, h in hits.items()}
+    understood = None
     if instruction is not None:
         goal = instruction.goal
-        row["understood"] = {"object": goal.object, "motion": goal.motion}
-    return row
+        understood = UnderstoodInstruction(object=goal.object, motion=goal.motion)
+    return InstructionResult(
+        sentence=sentence,
+        object=category,
+        motion=motion,
+        **{method: float(np.mean(h)) for method, h in hits.items()},
+        understood=understood,
+    )
 
 
 def evaluate_instructions(
@@ -230,7 +242,7 @@ def evaluate_instructions(
     layouts: Sequence[int],
     max_steps: int,
     sentences: Sequence[tuple[str, str, str]] | None = None,
-) -> dict[str, Any]:
+) -> InstructionFollowing:
     """Success of the planner and of the policy-only baseline on every instruction (module
     docstring), for the desk layouts of ``layouts`` (reset seeds of the test group).
     ``sentences`` (``(sentence, category, motion)``) default to :func:`instruction_sentences`."""
@@ -270,24 +282,24 @@ def evaluate_instructions(
                         lengths[method].append(len(outcome.steps))
         rows.append(_row(sentence, category, motion, instruction, row_hits))
 
-    def summary(method: str) -> dict[str, Any]:
+    def summary(method: str) -> FollowingScores:
         every = [h for s in STARTS for h in hits[method][s]]
-        return {
-            "success": float(np.mean(every)),
-            "n": len(every),
-            "by_start": {s: float(np.mean(hits[method][s])) for s in STARTS},
-            "mean_steps": float(np.mean(lengths[method])) if lengths[method] else None,
-        }
+        return FollowingScores(
+            success=float(np.mean(every)),
+            n=len(every),
+            by_start=StartScores(**{s: float(np.mean(hits[method][s])) for s in STARTS}),
+            mean_steps=float(np.mean(lengths[method])) if lengths[method] else None,
+        )
 
     understood = [
-        "understood" in r
-        and (r["understood"]["object"], r["understood"]["motion"]) == (r["object"], r["motion"])
+        r.understood is not None
+        and r.understood == UnderstoodInstruction(object=r.object, motion=r.motion)
         for r in rows
     ]
-    return {
-        "layouts": [int(s) for s in layouts],
-        "max_steps": max_steps,
-        "understood": float(np.mean(understood)),
+    return InstructionFollowing(
+        layouts=[int(s) for s in layouts],
+        max_steps=max_steps,
+        understood=float(np.mean(understood)),
         **{m: summary(m) for m in methods},
-        "sentences": rows,
-    }
+        sentences=rows,
+    )

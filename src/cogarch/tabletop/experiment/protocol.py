@@ -14,7 +14,6 @@ so a resumed run ends with the same ``results.json`` as an uninterrupted one, bu
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -27,12 +26,19 @@ from cogarch.agent import AgentConfig, IntegratedModel
 from cogarch.config import bounded, check, from_mapping, to_mapping
 from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.experience import Episode
-from cogarch.persistence import load_directory, save_directory, write_atomically
-from cogarch.results_schema import RESULTS_VERSION, validate_results
+from cogarch.persistence import load_directory, save_directory
+from cogarch.results_schema import write_results
 from cogarch.tabletop.agent import AGENT, onto_agent
 from cogarch.tabletop.experiment import evaluate
 from cogarch.tabletop.experiment.instructions import evaluate_instructions
 from cogarch.tabletop.experiment.report import write_report
+from cogarch.tabletop.experiment.results import (
+    ConceptSpaceByModel,
+    ExperimentResults,
+    ExperimentTiming,
+    LogLikelihoodByModel,
+    UnderstandingByModel,
+)
 from cogarch.tabletop.world import TabletopEnv
 from cogarch.tabletop.world.partner import parse, table2_sentences
 from cogarch.tabletop.world.partner_config import PartnerConfig
@@ -299,26 +305,25 @@ class Experiment:
         progress("phase", name="test episode")
         obs, _ = env.reset(options={"group": "test"})
         test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
-        results, offline = self._evaluate(model, agent, logs, test_log, progress)
+        evaluations, offline = self._evaluate(model, agent, logs, test_log, progress)
         instructions_start = time.perf_counter()
+        instructions = None
         if cfg.instruction_layouts:  # after _evaluate, which names the object categories
             progress("phase", name="instructions")
             layouts = range(cfg.instruction_layouts)
-            results["instructions"] = evaluate_instructions(
-                env, model, layouts, cfg.instruction_steps
-            )
+            instructions = evaluate_instructions(env, model, layouts, cfg.instruction_steps)
         instructions_s = time.perf_counter() - instructions_start
         env.close()
-        results["timing"] = {
-            "total_s": time.perf_counter() - t0,
-            "learn_s_per_episode": learn_s,
-            "decision_ms_median": float(
+        timing = ExperimentTiming(
+            total_s=time.perf_counter() - t0,
+            learn_s_per_episode=learn_s,
+            decision_ms_median=float(
                 np.median([d for log in [*logs, test_log] for d in log.decision_ms])
             ),
-            "instructions_s": instructions_s,
-        }
-        self._write(model, offline, test_log, results)
-        return results
+            instructions_s=instructions_s,
+        )
+        results = ExperimentResults(**evaluations, instructions=instructions, timing=timing)
+        return self._write(model, offline, test_log, results)
 
     def _evaluate(
         self,
@@ -328,8 +333,9 @@ class Experiment:
         test_log: EpisodeLog,
         progress: Progress,
     ) -> tuple[dict[str, Any], dict[str, IntegratedModel]]:
-        """Every evaluation of the paper; also returns the offline models 1 and 2 (``agent``:
-        the robot's configuration, with and without the BHMM)."""
+        """Every evaluation of the paper, as the fields of :class:`ExperimentResults` but for the
+        instructions and the timing; also returns the offline models 1 and 2 (``agent``: the
+        robot's configuration, with and without the BHMM)."""
         cfg = self.config
         train_truth = {c: [label for log in logs for label in log.truth[c]] for c in logs[0].truth}
         test_truth = test_log.truth
@@ -368,41 +374,45 @@ class Experiment:
             offline[key] = m
         progress("phase", name="evaluation")
         model1 = offline["model1"]
-        results = {
-            "version": RESULTS_VERSION,
-            "kind": "experiment",
+        evaluations = {
             "seed": cfg.seed,
             "config": cfg.to_dict(),
             "concept_accuracy": table1,
-            **({"object_accuracy": object_accuracy} if object_accuracy else {}),
+            "object_accuracy": object_accuracy,
             "n_categories_in_use": model.concepts_.n_categories_in_use_,
             "episode_rewards": [float(log.episode.reward.sum()) for log in logs],
             "test_episode_reward": float(test_log.episode.reward.sum()),
-            "understanding": {
-                k: evaluate.understanding(m, sentences, heard)
-                for k, m in {**offline, "online": model}.items()
-            },
+            "understanding": UnderstandingByModel(
+                **{
+                    k: evaluate.understanding(m, sentences, heard)
+                    for k, m in {**offline, "online": model}.items()
+                }
+            ),
             "generation": evaluate.generation(model1, test_log.episode, test_log.truth, parse),
-            "log_likelihood": {k: m.log_likelihood_ for k, m in offline.items()},
-            "concept_space": {k: evaluate.concept_space(m, sentences) for k, m in offline.items()},
+            "log_likelihood": LogLikelihoodByModel(
+                **{k: m.log_likelihood_ for k, m in offline.items()}
+            ),
+            "concept_space": ConceptSpaceByModel(
+                **{k: evaluate.concept_space(m, sentences) for k, m in offline.items()}
+            ),
             "bhmm_graph": evaluate.bhmm_graph(model1.language_.bhmm, model1.vocabulary.words),
         }
-        return results, offline
+        return evaluations, offline
 
     def _write(
         self,
         model: IntegratedModel,
         offline: dict[str, IntegratedModel],
         test_log: EpisodeLog,
-        results: dict[str, Any],
-    ) -> None:
+        results: ExperimentResults,
+    ) -> dict[str, Any]:
         """``model/`` (the robot), ``model1/`` and ``model2/`` (offline), ``test_episode/``,
-        ``results.json`` and the report."""
+        ``results.json`` and the report; returns the results as written."""
         model.save(self.out / "model")
         for key, m in offline.items():
             m.save(self.out / key)
         meta, arrays = test_log.to_state("")
         save_directory(self.out / "test_episode", _EPISODE_LOG, meta, arrays)
-        validate_results(results)
-        write_atomically(self.out / "results.json", json.dumps(results, indent=1).encode())
-        write_report(results, self.out)
+        written = write_results(results, self.out)
+        write_report(written, self.out)
+        return written

@@ -38,12 +38,16 @@ class StepReading:
 
 @dataclass(frozen=True)
 class DeskToy:
-    """A toy on the desk as the robot categorises it (``position`` 1 = leftmost)."""
+    """A toy on the desk as the robot categorises it after an episode (Fig. 5A)."""
 
     position: int
+    """The toy's place on the desk, counted from the left from 1."""
     category: int
+    """The most probable object category (0-based; the robot's own, unnamed)."""
     probability: float
+    """That category's posterior probability."""
     word: str | None
+    """The word the robot links most to that category (None without words)."""
 
 
 def _entropy(p: np.ndarray) -> float:

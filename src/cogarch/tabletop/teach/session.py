@@ -21,10 +21,9 @@ record). The session then continues from the last answered step, as if never sto
 
 from __future__ import annotations
 
-import json
 import time
 from collections.abc import Callable, Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -33,12 +32,12 @@ import numpy as np
 from cogarch.agent import IntegratedModel
 from cogarch.errors import InputError, ModelFileError
 from cogarch.experience import Episode
-from cogarch.persistence import write_atomically
-from cogarch.results_schema import RESULTS_VERSION, validate_results
+from cogarch.results_schema import write_results
 from cogarch.tabletop.experiment.protocol import decide, make_world, predict_next, sensed_config
 from cogarch.tabletop.teach.config import TeachConfig
 from cogarch.tabletop.teach.feedback import Feedback, parse_feedback
-from cogarch.tabletop.teach.knowledge import DeskToy, StepReading, desk_categories, read_step
+from cogarch.tabletop.teach.knowledge import StepReading, desk_categories, read_step
+from cogarch.tabletop.teach.results import EpisodeReport, TeachResults
 from cogarch.tabletop.teach.speech import Voice
 from cogarch.tabletop.teach.store import DATABASE, StepRecord, Store
 from cogarch.tabletop.world import TabletopEnv
@@ -79,27 +78,6 @@ class Pending:
     reading: StepReading
     asked: bool
     shown_at: float
-
-
-@dataclass(frozen=True)
-class EpisodeReport:
-    """What the robot says it knows after learning an episode (``episode`` counts from 1)."""
-
-    episode: int
-    reward: float
-    questions: int
-    unknown_words: list[str]
-    learn_s: float
-    sentence: str | None
-    confidence: float | None
-    desk: list[DeskToy] = field(default_factory=list)
-
-    def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> EpisodeReport:
-        return cls(**{**data, "desk": [DeskToy(**toy) for toy in data["desk"]]})
 
 
 @dataclass(frozen=True)
@@ -219,7 +197,10 @@ class Session:
         for record in records[: learnt * n]:  # the saved robot has learnt these: world only
             self._act(record.action)
         self.episode = learnt
-        self.reports = [EpisodeReport.from_dict(r) for _, r in self.store.episodes()[:learnt]]
+        self.reports = [
+            EpisodeReport.from_dict(r, f"{self.out / DATABASE}: episode {i + 1}")
+            for i, (_, r) in enumerate(self.store.episodes()[:learnt])
+        ]
         self._begin_step()
         self._replaying = True  # what the robot says while replaying was said before
         try:
@@ -374,19 +355,12 @@ class Session:
         """The rewards given so far in the current episode."""
         return float(sum(self._buffer.rewards))
 
-    def results(self) -> dict[str, Any]:
+    def results(self) -> TeachResults:
         """``results.json`` of the session (kind ``teach``)."""
-        return {
-            "version": RESULTS_VERSION,
-            "kind": "teach",
-            "config": self.config.to_dict(),
-            "episodes": [r.to_dict() for r in self.reports],
-        }
+        return TeachResults(config=self.config.to_dict(), episodes=list(self.reports))
 
     def _write_results(self) -> None:
-        results = self.results()
-        validate_results(results)
-        write_atomically(self.out / "results.json", json.dumps(results, indent=1).encode())
+        write_results(self.results(), self.out)
 
     def close(self) -> None:
         """Wait for the voice, close the world and the database."""
