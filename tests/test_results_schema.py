@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 
 import cogarch.results_schema as results_schema
+from cogarch import plugins
 from cogarch.errors import DataError, ModelFileError
 from cogarch.results_schema import (
     RESULTS_VERSION,
@@ -27,6 +28,7 @@ from cogarch.results_schema import (
     LearnResults,
     Timing,
     load_results,
+    results_class,
     results_kinds,
     shipped_schema,
     validate_results,
@@ -353,9 +355,13 @@ def test_a_kind_declared_by_an_entry_point_is_found_when_first_asked(monkeypatch
         def load(self) -> type:
             return TastingResults
 
-    monkeypatch.setattr(results_schema, "_KINDS", dict(results_schema._KINDS))
-    monkeypatch.setattr(results_schema, "entry_points", lambda group: [Point()])
+    points = {results_schema.ENTRY_POINT_GROUP: [Point()]}
+    monkeypatch.setattr(plugins, "entry_points", lambda group: points.get(group, []))
+    monkeypatch.setattr(results_schema._KINDS, "_factories", dict(results_schema._KINDS._factories))
     assert "tasting" in results_kinds()
+    assert results_class("tasting") is TastingResults
+    with pytest.raises(DataError, match=r"^kind: unknown kind of results 'report' \(known: "):
+        results_class("report")
     read = validate_results({"version": RESULTS_VERSION, "kind": "tasting", "dishes": 3})
     assert read == TastingResults(dishes=3)
     with pytest.raises(DataError, match=r"^results\.json: dishes: expected an integer"):

@@ -5,7 +5,8 @@ Every ``results.json`` is one dataclass, a :class:`Results`: its ``version`` (th
 :data:`RESULTS_VERSION`) and ``kind`` (what wrote it) first. A kind is registered with
 :func:`register_results` (on import, or through the entry-point group ``cogarch.results``,
 ``kind = "module:Class"``, looked up when a kind is not registered yet), so that a task built
-on the platform declares its own results beside the platform's:
+on the platform declares its own results beside the platform's
+(:class:`cogarch.plugins.Registry`):
 
 - ``"learn"`` — :class:`LearnResults`, written by ``cogarch learn`` (the architecture learnt
   from a robot's own data directory; :mod:`cogarch.data.learn`);
@@ -34,12 +35,12 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from importlib import resources
-from importlib.metadata import entry_points
 from pathlib import Path
 from typing import Any, Final, Literal, TypeVar
 
 from cogarch.errors import DataError, ModelFileError
 from cogarch.persistence import write_atomically
+from cogarch.plugins import Registry
 from cogarch.schema.codec import from_json, to_json
 from cogarch.schema.generate import json_schema
 from cogarch.schema.markdown import schema_markdown
@@ -136,7 +137,8 @@ class LearnData:
 
 R = TypeVar("R", bound=type[Results])
 
-_KINDS: dict[str, type[Results]] = {}
+#: The dataclass of each kind of results, registered or declared by an installed package.
+_KINDS: Final = Registry[Results](ENTRY_POINT_GROUP, "kind of results", "kind", DataError)
 
 
 def register_results(cls: R) -> R:
@@ -145,7 +147,7 @@ def register_results(cls: R) -> R:
     kind = cls.__dataclass_fields__["kind"].default
     if not isinstance(kind, str):
         raise TypeError(f"{cls.__name__}: declare kind: Literal['name'] = 'name'")
-    _KINDS[kind] = cls
+    _KINDS.register(kind)(cls)
     return cls
 
 
@@ -182,19 +184,16 @@ class LearnResults(Results):
 # --- the kinds ------------------------------------------------------------------------------
 
 
-def results_class(kind: str) -> type[Results] | None:
-    """The dataclass registered (or declared by an installed package) for ``kind``, if any."""
-    if kind not in _KINDS:
-        for point in entry_points(group=ENTRY_POINT_GROUP):
-            if point.name == kind:
-                register_results(point.load())
-    return _KINDS.get(kind)
+def results_class(kind: str) -> type[Results]:
+    """The dataclass registered (or declared by an installed package) for ``kind``; a
+    :class:`~cogarch.errors.DataError` naming the known kinds if there is none."""
+    cls: type[Results] = _KINDS.factory(kind)  # type: ignore[assignment]
+    return cls
 
 
 def results_kinds() -> tuple[str, ...]:
     """Every kind registered or declared by an installed package, in name order."""
-    declared = {p.name for p in entry_points(group=ENTRY_POINT_GROUP)}
-    return tuple(sorted(set(_KINDS) | declared))
+    return _KINDS.names()
 
 
 # --- writing, checking and reading ------------------------------------------------------------
@@ -219,9 +218,7 @@ def validate_results(results: Any, source: str = RESULTS_FILE) -> Results:
         raise DataError(f"{source}: kind: missing")
     kinds = results_kinds()
     from_json(Literal[kinds], results["kind"], source, "kind")  # type: ignore[valid-type]
-    cls = results_class(results["kind"])
-    assert cls is not None  # a kind of results_kinds()
-    return from_json(cls, results, source)
+    return from_json(results_class(results["kind"]), results, source)
 
 
 def load_results(path: str | os.PathLike[str]) -> dict[str, Any]:
