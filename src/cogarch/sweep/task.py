@@ -22,6 +22,7 @@ from typing import Any, Final, Protocol
 
 from cogarch.errors import InputError
 from cogarch.plugins import Registry
+from cogarch.results_schema import RESULTS_FILE
 
 __all__ = [
     "ENTRY_POINT_GROUP",
@@ -40,7 +41,6 @@ __all__ = [
 
 ENTRY_POINT_GROUP: Final = "cogarch.sweep_tasks"
 SEED_KEY: Final = "seed"
-RESULTS_FILE: Final = "results.json"
 
 Results = Mapping[str, Any]
 

@@ -4,7 +4,7 @@
 protocol.Experiment` for every condition × seed, as ``cogarch experiment`` runs it; a condition
 overrides the :class:`~cogarch.tabletop.experiment.protocol.ExperimentConfig` (``agent`` holds
 changes to the tabletop robot, :data:`~cogarch.tabletop.agent.AGENT`). Its metrics read the
-experiment's ``results.json`` (:mod:`cogarch.results_schema`) with the paper's numbers
+experiment's ``results.json`` (:mod:`cogarch.tabletop.experiment.results`) with the paper's numbers
 beside them (:mod:`cogarch.tabletop.experiment.paper_numbers`): Table 1's accuracies, Fig. 8's
 rewards, Table 2's understood sentences, Fig. 10B's generated ones, the instructions of §6 and
 the run's time. Registered as ``tabletop`` when imported, and declared under that name in the
