@@ -39,7 +39,6 @@ from cogarch.language import UnknownWordsWarning
 from cogarch.matching import hungarian_accuracy
 from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.tabletop.agent import AGENT
-from cogarch.tabletop.experiment.protocol import ExperimentConfig
 from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.tabletop.world.lexicon import LEXICON
 from cogarch.tabletop.world.partner import Partner, PartnerConfig
@@ -199,7 +198,7 @@ def test_motion_credit_gives_reinforce_eq1_likelihood_of_the_motion_done(episode
 def test_the_policy_grids_of_the_tuning_notes_load(grid):
     """The grid files docs/tuning.md measures REINFORCE's credit with make valid sweeps; in
     the credit grid, ``motion`` is the default policy and ``paper`` is Eq. 7 with η = 1."""
-    plan = SweepPlan.make((0,), ExperimentConfig(), load_grid(EXAMPLES / grid))
+    plan = SweepPlan.make("tabletop", (0,), load_grid(EXAMPLES / grid))
     policies = {name: plan.config(name, 0).agent.policy for name in plan.conditions}
     assert all(plan.config(name, 0).instruction_layouts == 0 for name in plan.conditions)
     if grid == "policy_credit_grid.toml":

@@ -459,7 +459,7 @@ def test_judge_accepts_an_attribute_before_an_object_but_not_after() -> None:
 
 def test_the_robustness_grid_halves_the_sentences_naming_the_object():
     grid = Path(__file__).resolve().parent.parent / "examples" / "robustness_grid.toml"
-    plan = SweepPlan.make((0,), ExperimentConfig(), load_grid(grid))
+    plan = SweepPlan.make("tabletop", (0,), load_grid(grid))
     nouns = {w for names in LEXICON.objects.values() for n in names for w in n.split()}
 
     def naming_per_step(config: PartnerConfig) -> float:
