@@ -39,6 +39,7 @@ from cogarch.language import UnknownWordsWarning
 from cogarch.matching import hungarian_accuracy
 from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.tabletop.agent import AGENT
+from cogarch.tabletop.experiment.protocol import ExperimentConfig
 from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.tabletop.world.lexicon import LEXICON
 from cogarch.tabletop.world.partner import Partner, PartnerConfig
@@ -199,8 +200,9 @@ def test_the_policy_grids_of_the_tuning_notes_load(grid):
     """The grid files docs/tuning.md measures REINFORCE's credit with make valid sweeps; in
     the credit grid, ``motion`` is the default policy and ``paper`` is Eq. 7 with η = 1."""
     plan = SweepPlan.make("tabletop", (0,), load_grid(EXAMPLES / grid))
-    policies = {name: plan.config(name, 0).agent.policy for name in plan.conditions}
-    assert all(plan.config(name, 0).instruction_layouts == 0 for name in plan.conditions)
+    configs = {name: ExperimentConfig.from_dict(plan.config(name, 0)) for name in plan.conditions}
+    policies = {name: config.agent.policy for name, config in configs.items()}
+    assert all(config.instruction_layouts == 0 for config in configs.values())
     if grid == "policy_credit_grid.toml":
         assert policies["motion"] == AGENT.policy
         assert policies["paper"] == PolicyConfig(credit=Credit.CONCEPT, learning_rate=1.0)

@@ -467,7 +467,7 @@ def test_the_robustness_grid_halves_the_sentences_naming_the_object():
         return sum(bool(set(u.split()) & nouns) for step in said for u in step) / len(said)
 
     default = naming_per_step(ExperimentConfig().partner)
-    fewer = naming_per_step(plan.config("fewer_nouns", 0).partner)
+    fewer = naming_per_step(ExperimentConfig.from_dict(plan.config("fewer_nouns", 0)).partner)
     assert default > 0.6
     assert 0.45 <= fewer / default <= 0.57, (default, fewer)
-    assert plan.config("wer30", 0).partner.word_error_rate == 0.3
+    assert ExperimentConfig.from_dict(plan.config("wer30", 0)).partner.word_error_rate == 0.3
