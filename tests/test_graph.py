@@ -8,6 +8,7 @@ from collections.abc import Mapping
 import numpy as np
 import pytest
 
+from cogarch.errors import CogarchError, InputError, InternalError
 from cogarch.graph import Graph, Message, Module, Port
 
 
@@ -159,7 +160,7 @@ def test_unknown_port_kind() -> None:
 
 
 def test_rounds_must_be_positive() -> None:
-    with pytest.raises(ValueError, match=r"rounds must be >= 1"):
+    with pytest.raises(InputError, match=r"rounds must be >= 1"):
         wired().run(["src", "dst"], rounds=0)
 
 
@@ -167,7 +168,7 @@ def test_rounds_must_be_positive() -> None:
 def test_required_input_without_message_yet() -> None:
     graph = wired()
     with pytest.raises(
-        ValueError, match=r"module 'dst' cannot update: no message yet on \['value'\]"
+        InternalError, match=r"module 'dst' cannot update: no message yet on \['value'\]"
     ):
         graph.run(["dst", "src"])
 
@@ -204,14 +205,14 @@ def test_newest_message_wins() -> None:
 
 def test_wrong_shape_at_run_time_names_the_edge() -> None:
     graph = wired(source=Source(send=np.ones((3, 5))))
-    with pytest.raises(ValueError, match=r"edge 'e' \(src.value -> dst.value\): shape \(3, 5\)"):
+    with pytest.raises(InternalError, match=r"edge 'e' \(src.value -> dst.value\): shape \(3, 5\)"):
         graph.run(["src", "dst"])
     assert graph.modules["dst"].seen == []
 
 
 def test_message_checked_against_the_input_port_too() -> None:
     graph = wired(source=Source(shape=(None, 2)), sink=Sink(shape=(4, 2)))
-    with pytest.raises(ValueError, match=r"edge 'e' at dst.value: shape \(3, 2\)"):
+    with pytest.raises(InternalError, match=r"edge 'e' at dst.value: shape \(3, 2\)"):
         graph.run(["src", "dst"])
 
 
@@ -224,14 +225,16 @@ def test_message_checked_against_the_input_port_too() -> None:
     ],
 )
 def test_bad_message_values(data: np.ndarray, match: str) -> None:
-    with pytest.raises(ValueError, match=match):
+    """A message is made by a module's own code: one that does not fit its port is a bug."""
+    with pytest.raises(InternalError, match=match) as info:
         wired(source=Source(send=data)).run(["src", "dst"])
+    assert not isinstance(info.value, CogarchError)
 
 
 def test_weights_may_be_negative() -> None:
     port = Port("w", "weights", (2,))
     port.check(np.array([-1.0, 2.0]), "here")
-    with pytest.raises(ValueError, match="here: shape"):
+    with pytest.raises(InternalError, match="here: shape"):
         port.check(np.array([1.0]), "here")
 
 
@@ -240,7 +243,9 @@ def test_sending_on_unknown_port() -> None:
         def update(self, inbox):
             return {"value": np.ones((1, 2)), "extra": np.ones(1)}
 
-    with pytest.raises(ValueError, match=r"module 'src' sent on unknown output ports \['extra'\]"):
+    with pytest.raises(
+        InternalError, match=r"module 'src' sent on unknown output ports \['extra'\]"
+    ):
         wired(source=Rogue()).run(["src", "dst"])
 
 
@@ -358,5 +363,5 @@ def test_tuple_entry_wrong_shape_names_the_edge() -> None:
     graph.add(Source("src", send=np.ones((2, 7))))
     graph.add(Sink("dst"))
     graph.connect("e", "src.value", "dst.value")
-    with pytest.raises(ValueError, match=r"edge 'e' \(src.value -> dst.value\): shape \(2, 7\)"):
+    with pytest.raises(InternalError, match=r"edge 'e' \(src.value -> dst.value\): shape \(2, 7\)"):
         graph.run([("a", "src"), "dst"])

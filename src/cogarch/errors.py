@@ -5,6 +5,11 @@ or foreign model directory, a wrong call of the library) is a :class:`CogarchErr
 line turns exactly these into one line on stderr and exit status 2; any other exception is a bug
 and keeps its traceback. Each class also derives from :class:`ValueError`, the exception Python
 code expects for bad values, so ``except ValueError`` keeps working.
+
+A broken invariant (a NaN inside the message-passing graph, a message of the wrong shape that
+a module of the package produced, counts that disagree with the steps learnt) is not the
+user's to fix: it is an :class:`InternalError`, a :class:`RuntimeError` and not a
+:class:`CogarchError`, so the command line shows its traceback and exits with status 1.
 """
 
 from __future__ import annotations
@@ -15,6 +20,7 @@ __all__ = [
     "ConfigError",
     "DataError",
     "InputError",
+    "InternalError",
     "ModelFileError",
     "NotFittedError",
 ]
@@ -42,6 +48,10 @@ class ModelFileError(CogarchError):
 
 class NotFittedError(CogarchError):
     """A model used before it has learnt anything."""
+
+
+class InternalError(RuntimeError):
+    """A broken invariant of the package's own code: a bug, reported with its traceback."""
 
 
 class CogarchWarning(UserWarning):

@@ -12,7 +12,12 @@ messages on its input edges, so any module can be replaced by another with the s
 
 The graph is validated before it runs (unknown modules or ports, kinds that do not match, required
 inputs without an edge) and every message is checked against its port's declared shape when it is
-sent, so a wiring mistake fails with an error that names the edge, not deep inside a sampler.
+sent, so a wiring mistake fails with an error that names the edge, not deep inside a sampler. A
+wiring mistake is the caller's (an :class:`~cogarch.errors.InputError`); a message that does
+not fit its port (wrong shape, NaN, negative counts), a module that sends on a port it does not
+have, or an input still without a message when its module updates is a fault of the modules'
+own code, which the input checks at the entry points should have made impossible: an
+:class:`~cogarch.errors.InternalError`, with its traceback.
 """
 
 from __future__ import annotations
@@ -26,7 +31,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from cogarch.errors import InputError
+from cogarch.errors import InputError, InternalError
 
 
 class Phase(StrEnum):
@@ -62,20 +67,23 @@ class Port:
             )
 
     def check_shape(self, data: np.ndarray, where: str) -> None:
-        """Raise ``ValueError`` if ``data`` does not have this port's shape."""
+        """An :class:`InternalError` if a message ``data`` does not have this port's shape."""
         if data.ndim != len(self.shape) or any(
             want is not None and want != got
             for want, got in zip(self.shape, data.shape, strict=True)
         ):
-            raise InputError(f"{where}: shape {data.shape} does not match port shape {self.shape}")
+            raise InternalError(
+                f"{where}: shape {data.shape} does not match port shape {self.shape}"
+            )
 
     def check(self, data: np.ndarray, where: str) -> None:
-        """Raise ``ValueError`` if ``data`` does not fit this port's shape or kind."""
+        """An :class:`InternalError` if a message ``data`` does not fit this port's shape or
+        kind."""
         self.check_shape(data, where)
         if not np.all(np.isfinite(data)):
-            raise InputError(f"{where}: message contains NaN or infinite values")
+            raise InternalError(f"{where}: message contains NaN or infinite values")
         if self.kind != "weights" and np.any(data < 0):
-            raise InputError(f"{where}: {self.kind} message has negative entries")
+            raise InternalError(f"{where}: {self.kind} message has negative entries")
 
 
 @dataclass(frozen=True)
@@ -170,7 +178,7 @@ class Graph:
         return ports[port_name]
 
     def validate(self, schedule: Sequence[str | tuple[str, ...]]) -> None:
-        """Check the wiring and the schedule; raise ``ValueError`` naming the first problem."""
+        """Check the wiring and the schedule; an InputError names the first problem."""
         for edge in self.edges.values():
             out, inp = self._port(edge.source, "outputs"), self._port(edge.target, "inputs")
             if out.kind != inp.kind:
@@ -245,14 +253,14 @@ class Graph:
         }
         missing = [p.name for p in module.inputs.values() if p.required and p.name not in inbox]
         if missing:
-            raise InputError(f"module {name!r} cannot update: no message yet on {missing}")
+            raise InternalError(f"module {name!r} cannot update: no message yet on {missing}")
         return inbox
 
     def _deliver(self, name: str, sent: Mapping[str, np.ndarray]) -> None:
         module = self.modules[name]
         unknown = set(sent) - set(module.outputs)
         if unknown:
-            raise InputError(f"module {name!r} sent on unknown output ports {sorted(unknown)}")
+            raise InternalError(f"module {name!r} sent on unknown output ports {sorted(unknown)}")
         for edge in self.edges.values():
             src_module, src_port = _split(edge.source)
             if src_module != name or src_port not in sent:
