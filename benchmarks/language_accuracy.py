@@ -26,6 +26,7 @@ from collections import Counter
 
 import numpy as np
 
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
 from cogarch.inference import category_names, describe, understand
 from cogarch.language import BHMM, Language, UnknownWordsWarning, Vocabulary
@@ -99,9 +100,15 @@ def run(seed: int, n_steps: int) -> dict:
     out: dict = {}
     for name, bhmm in (("model1", BHMM(concepts=CONCEPTS, random_state=seed)), ("model2", None)):
         start = time.perf_counter()
-        language = Language(vocabulary, bhmm=bhmm)
+        language = Language(vocabulary, bhmm=bhmm, refit_episodes=0)  # online from round 1
         words = language.learn([utterances for *_, utterances in steps])
-        model = MultilayerMLDA(concepts, top_weight=SENSOR_WEIGHT, random_state=seed, n_jobs=1)
+        model = MultilayerMLDA(
+            concepts,
+            top=TopConfig(weight=SENSOR_WEIGHT),
+            sampler=SamplerConfig(n_init=1),
+            random_state=seed,
+            n_jobs=1,
+        )
         model.fit({**observations(steps, seed + 100), "words": words}, couplings=[language])
         learn_s = time.perf_counter() - start
         names = {"object": category_names(model.posteriors()["object"], [c for c, *_ in steps])}

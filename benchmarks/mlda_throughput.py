@@ -47,7 +47,7 @@ def corpus(seed: int = 0) -> list[np.ndarray]:
 def ours(X: list[np.ndarray], k: int | str) -> tuple[Callable[[int], float], MLDA]:
     """A timer of our learning calls, and its model: it starts at random (under ``"auto"``,
     from the seating of :meth:`MLDA._seat`); the fit's one sweep compiles."""
-    model = MLDA(k, n_iter=1, random_state=0, max_categories=K_MAX).fit(X)
+    model = MLDA(k, n_iter=1, n_init=1, random_state=0, max_categories=K_MAX).fit(X)
     n_tokens = sum(int(b.sum()) for b in X)
 
     def run(sweeps: int) -> float:

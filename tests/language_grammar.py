@@ -170,6 +170,7 @@ def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
     Small and fast: ω = 50 for the sensors and 20 for the words, 50 sweeps, 3 rounds of
     Algorithm 1. Returns (steps, language, mmlda, category names ``{"object": names}``).
     """
+    from cogarch.agent_config import SamplerConfig, TopConfig
     from cogarch.concepts import ConceptSpec, MultilayerMLDA
     from cogarch.inference import category_names
     from cogarch.language import BHMM, Language, Vocabulary
@@ -177,7 +178,9 @@ def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
     steps = corpus(n_steps, seed)
     vocabulary = Vocabulary.from_sentences((step.text for step in steps), tokenizer="japanese")
     language = Language(
-        vocabulary, bhmm=BHMM(concepts=CONCEPTS, random_state=seed) if use_bhmm else None
+        vocabulary,
+        bhmm=BHMM(concepts=CONCEPTS, random_state=seed) if use_bhmm else None,
+        refit_episodes=0,
     )
     words = language.learn([[step.text] for step in steps])
     concepts = {
@@ -185,8 +188,9 @@ def trained(use_bhmm: bool, seed: int = 0, n_steps: int = 200):
         "motion": ConceptSpec(4, ("motion", "words"), (50.0, 20.0)),
         "reward": ConceptSpec(3, ("reward", "words"), (50.0, 20.0)),
     }
+    sampler = SamplerConfig(n_rounds=3, n_iter=50, n_init=1)
     model = MultilayerMLDA(
-        concepts, top_weight=50.0, n_rounds=3, n_iter=50, random_state=seed, n_jobs=1
+        concepts, top=TopConfig(weight=50.0), sampler=sampler, random_state=seed, n_jobs=1
     )
     model.fit({**observations(steps, seed + 100), "words": words}, couplings=[language])
     posterior = model.posteriors()["object"]

@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
 from cogarch.language import (
     BHMM,
@@ -115,7 +116,8 @@ def test_each_concept_gets_its_own_words(fitted_bhmm: BHMM) -> None:
 
 def test_algorithm1_runs_the_bhmm_every_round_and_reweights_the_words() -> None:
     _, language, model, _ = trained(True)
-    assert len(language.log_likelihood_) == model.n_rounds  # lower → top → BHMM, n rounds
+    # lower → top → BHMM, n rounds
+    assert len(language.log_likelihood_) == model.sampler.n_rounds
     _, language2, model2, _ = trained(False)
     assert language2.modules("learn") == [] and language2.edges() == []
     assert language2.log_likelihood_ == []
@@ -131,13 +133,17 @@ def test_algorithm1_runs_the_bhmm_every_round_and_reweights_the_words() -> None:
 def test_online_episodes_accumulate() -> None:
     steps = corpus(60, seed=3)
     vocabulary = Vocabulary.from_sentences(s.text for s in steps)
-    language = Language(vocabulary, bhmm=BHMM(concepts=CONCEPTS, n_iter=20, random_state=0))
+    bhmm = BHMM(concepts=CONCEPTS, n_iter=20, random_state=0)
+    language = Language(vocabulary, bhmm=bhmm, refit_episodes=0)
     spec = {
         "object": ConceptSpec(4, ("vision", "words"), (20.0, 10.0)),
         "motion": ConceptSpec(4, ("motion", "words"), (20.0, 10.0)),
         "reward": ConceptSpec(3, ("reward", "words"), (20.0, 10.0)),
     }
-    model = MultilayerMLDA(spec, top_weight=20.0, n_rounds=2, n_iter=10, random_state=0, n_jobs=1)
+    sampler = SamplerConfig(n_rounds=2, n_iter=10, n_init=1)
+    model = MultilayerMLDA(
+        spec, top=TopConfig(weight=20.0), sampler=sampler, random_state=0, n_jobs=1
+    )
     for episode in (steps[:30], steps[30:]):
         documents = [[s.text] for s in episode]
         documents[0] = []  # a step without an utterance

@@ -8,6 +8,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
 from cogarch.errors import InputError
 from cogarch.language import BHMM, Language, Vocabulary, concept_scores, word_information
@@ -252,8 +253,10 @@ SPEC = {
 
 
 def mmlda(seed: int = 0) -> MultilayerMLDA:
-    return MultilayerMLDA(SPEC, top_weight=20.0, n_rounds=3, n_iter=10, random_state=seed,
-                          n_jobs=1)  # fmt: skip
+    sampler = SamplerConfig(n_rounds=3, n_iter=10, n_init=1)
+    return MultilayerMLDA(
+        SPEC, top=TopConfig(weight=20.0), sampler=sampler, random_state=seed, n_jobs=1
+    )
 
 
 def learn_episodes(language: Language, model: MultilayerMLDA, steps, episodes) -> None:
@@ -268,7 +271,9 @@ def test_language_learns_online_and_keeps_earlier_utterances(grammar) -> None:
     steps, vocabulary, _ = grammar
     language, model = (
         Language(
-            vocabulary, bhmm=BHMM(concepts=CONCEPTS, n_iter=10, n_rejuvenate=0, random_state=0)
+            vocabulary,
+            bhmm=BHMM(concepts=CONCEPTS, n_iter=10, n_rejuvenate=0, random_state=0),
+            refit_episodes=0,
         ),
         mmlda(),
     )
@@ -299,7 +304,9 @@ def test_language_refits_from_scratch_when_not_online(grammar) -> None:
 def test_language_save_load_mid_stream_continues_identically(tmp_path, grammar) -> None:
     steps, vocabulary, _ = grammar
     language = Language(
-        vocabulary, bhmm=BHMM(concepts=CONCEPTS, n_iter=10, n_rejuvenate=10, random_state=0)
+        vocabulary,
+        bhmm=BHMM(concepts=CONCEPTS, n_iter=10, n_rejuvenate=10, random_state=0),
+        refit_episodes=0,
     )
     learn_episodes(language, mmlda(), steps, [0])
     language.save(tmp_path / "language")

@@ -12,7 +12,7 @@ import pytest
 from scipy.special import gammaln
 
 from cogarch.agent import IntegratedModel, concept_specs
-from cogarch.agent_config import AgentConfig
+from cogarch.agent_config import AgentConfig, SamplerConfig, TopConfig
 from cogarch.concepts import MLDA, MultilayerMLDA
 from cogarch.concepts._kernels import gibbs_sweeps, table_counts
 from cogarch.concepts.moves import best_merge, propose_split
@@ -414,9 +414,11 @@ def auto_config(**top) -> AgentConfig:
 def test_multilayer_model_with_every_concept_on_auto(tmp_path) -> None:
     corpus = multilayer_corpus(0)
     model = MultilayerMLDA(
-        concept_specs(auto_config()), n_top="auto", max_top=10, n_iter=20, n_rounds=2,
-        n_init=2, random_state=0,
-    ).fit(corpus.data)  # fmt: skip
+        concept_specs(auto_config()),
+        top=TopConfig(n_categories="auto", max_categories=10),
+        sampler=SamplerConfig(n_iter=20, n_rounds=2, n_init=2),
+        random_state=0,
+    ).fit(corpus.data)
     used = model.n_categories_in_use_
     assert abs(used["object"] - 4) <= 1 and abs(used["motion"] - 4) <= 1
     assert abs(used["reward"] - 3) <= 1 and used[TOP] <= 10

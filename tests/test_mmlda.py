@@ -8,9 +8,11 @@ import functools
 import numpy as np
 import pytest
 
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
 from cogarch.concepts.modules import LowerConceptModule, TopConceptModule
 from cogarch.concepts.tokens import scale_counts
+from cogarch.errors import ConfigError, InternalError
 from cogarch.graph import Graph, Module, Port
 from cogarch.matching import hungarian_accuracy, hungarian_matching
 from planted import (
@@ -33,9 +35,14 @@ def concepts() -> dict[str, ConceptSpec]:
     }
 
 
-def model(seed: int = 0, n_top: int = N_TOP, **kwargs) -> MultilayerMLDA:
-    params = {"n_top": n_top, "top_weight": 20.0, "n_rounds": 3, "n_iter": 20, **kwargs}
-    return MultilayerMLDA(concepts(), random_state=seed, **params)
+def model(
+    seed: int = 0, n_top: int = N_TOP, n_jobs: int | None = None, **sampler
+) -> MultilayerMLDA:
+    """A small mMLDA: ω = 20 for the top's inputs, 3 rounds of 20 sweeps, one chain (a fit's
+    ``restarts`` below do what more chains would)."""
+    top = TopConfig(n_categories=n_top, weight=20.0)
+    settings = SamplerConfig(**{"n_rounds": 3, "n_iter": 20, "n_init": 1, **sampler})
+    return MultilayerMLDA(concepts(), top=top, sampler=settings, random_state=seed, n_jobs=n_jobs)
 
 
 def fitted(seed: int = 0, restarts: int = 4, **kwargs) -> tuple[MultilayerMLDA, PlantedEpisode]:
@@ -303,7 +310,10 @@ def test_partial_fit_before_fit_is_fit() -> None:
 def test_declared_concepts() -> None:
     episode = multilayer_corpus(0, repeats=2)
     mmlda = MultilayerMLDA(
-        concepts(), n_top=6, top_weight=10.0, n_rounds=1, n_iter=2, random_state=0
+        concepts(),
+        top=TopConfig(n_categories=6, weight=10.0),
+        sampler=SamplerConfig(n_rounds=1, n_iter=2, n_init=1),
+        random_state=0,
     )
     mmlda.fit(episode.data)
     assert set(mmlda.lower_) == set(LOWER)
@@ -336,12 +346,12 @@ def test_documents_must_agree() -> None:
 def test_not_fitted_and_bad_parameters() -> None:
     with pytest.raises(ValueError, match="not fitted"):
         model(0).transform({"words": np.ones((1, VOCABULARY))})
-    with pytest.raises(ValueError, match="n_rounds"):
-        model(0, n_rounds=0).fit(multilayer_corpus(0).data)
+    with pytest.raises(ConfigError, match="n_rounds: must be >= 1"):
+        model(0, n_rounds=0)
     with pytest.raises(ValueError, match="at least one lower concept"):
         MultilayerMLDA({}).fit(multilayer_corpus(0).data)
-    with pytest.raises(ValueError, match="n_categories must be an integer >= 1"):
-        model(0, n_top=0).fit(multilayer_corpus(0).data)
+    with pytest.raises(ConfigError, match="n_categories: must be >= 1"):
+        model(0, n_top=0)
     mmlda, episode = fitted(0, n_rounds=1, n_iter=2, restarts=1)
     with pytest.raises(ValueError, match="concept 'object' has no modality 'motion'"):
         mmlda.predict_modality("object", "motion", np.full((1, 4), 0.25))
@@ -363,12 +373,13 @@ def test_modules_declare_their_ports() -> None:
     top = TopConceptModule(mmlda.top_, {"object": 4, "motion": 4})
     assert set(top.inputs) == {"object", "motion", "prior"} and not top.inputs["prior"].required
     assert set(top.outputs) == {"object", "motion", "posterior"}
-    assert top.inputs["prior"].shape == top.outputs["posterior"].shape == (None, mmlda.n_top)
+    shape = (None, mmlda.top.n_categories)
+    assert top.inputs["prior"].shape == top.outputs["posterior"].shape == shape
     with pytest.raises(ValueError, match="may not be called 'prior'"):
         TopConceptModule(mmlda.top_, {"object": 4, "prior": 4})
-    with pytest.raises(ValueError, match="no task staged"):
+    with pytest.raises(InternalError, match="no task staged"):
         top.update({})
-    with pytest.raises(ValueError, match="no data staged"):
+    with pytest.raises(InternalError, match="no data staged"):
         lower.update({})
 
 

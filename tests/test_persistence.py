@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from cogarch import persistence
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import MLDA, ConceptSpec, MultilayerMLDA
 from cogarch.persistence import (
     FORMAT_VERSION,
@@ -36,7 +37,10 @@ def mmlda(seed: int = 0) -> tuple[MultilayerMLDA, dict[str, np.ndarray]]:
     }
     data = multilayer_corpus(seed, repeats=3).data
     model = MultilayerMLDA(
-        concepts, n_top=6, top_weight=20.0, n_rounds=2, n_iter=10, random_state=seed
+        concepts,
+        top=TopConfig(n_categories=6, weight=20.0),
+        sampler=SamplerConfig(n_rounds=2, n_iter=10, n_init=1),
+        random_state=seed,
     )
     return model.fit(data), data
 
@@ -343,7 +347,10 @@ def test_mmlda_damage(tmp_path: Path) -> None:
         lambda meta: meta.__setitem__("concepts", ["object"]),
         lambda meta: meta["concepts"][0].pop("modalities"),
         lambda meta: meta.__setitem__("concepts", {"object": {}}),
-        lambda meta: meta["params"].__setitem__("colour", 1),
+        lambda meta: meta["sampler"].__setitem__("colour", 1),
+        lambda meta: meta["top"].__setitem__("n_categories", 0),
+        lambda meta: meta.pop("top"),
+        lambda meta: meta["models"].pop("top"),
     ):
         model.save(path)
         edit_meta(path, change)

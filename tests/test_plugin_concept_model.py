@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from cogarch.agent import IntegratedModel
-from cogarch.agent_config import AgentConfig
-from cogarch.concepts import ConceptSpec, MultilayerMLDA, SamplerSettings, register_concept_model
+from cogarch.agent_config import AgentConfig, SamplerConfig, TopConfig
+from cogarch.concepts import ConceptSpec, MultilayerMLDA, register_concept_model
 from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
 from cogarch.matching import hungarian_accuracy
@@ -42,11 +42,11 @@ class GaussianMixtureConcept:
         cls,
         n_categories: int,
         weights: Sequence[float | None] | None,
-        settings: SamplerSettings,
+        sampler: SamplerConfig,
         random_state=None,
     ) -> GaussianMixtureConcept:
         del weights  # token masses mean nothing for continuous values
-        return cls(n_categories, n_iter=min(settings.n_iter, 30), random_state=random_state)
+        return cls(n_categories, n_iter=min(sampler.n_iter, 30), random_state=random_state)
 
     # -- the model
     def _log_density(self, X: np.ndarray) -> np.ndarray:
@@ -158,7 +158,10 @@ def _concepts() -> dict[str, ConceptSpec]:
 def _fit(seed: int) -> tuple[MultilayerMLDA, object, dict]:
     episode, data = _with_size(seed)
     mmlda = MultilayerMLDA(
-        _concepts(), n_top=12, top_weight=20.0, n_rounds=3, n_iter=20, n_init=2, random_state=seed
+        _concepts(),
+        top=TopConfig(n_categories=12, weight=20.0),
+        sampler=SamplerConfig(n_rounds=3, n_iter=20, n_init=2),
+        random_state=seed,
     )
     return mmlda.fit(data), episode, data
 

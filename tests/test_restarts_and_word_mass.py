@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import MLDA, ConceptSpec, MultilayerMLDA
 from cogarch.concepts.modules import LowerConceptModule
 from cogarch.concepts.tokens import scale_counts
@@ -116,10 +117,14 @@ def test_multilayer_with_retained_mass_learns_and_round_trips(tmp_path) -> None:
     words[:, 3 + rng.integers(0, 3, 60)] += 1.0  # a function word
     concepts = {"motion": ConceptSpec(3, ("motion", "words"), (30.0, 20.0), "words", True)}
     data = {"motion": np.eye(3)[motion], "words": words}
-    model = MultilayerMLDA(concepts, n_top=3, top_weight=20.0, n_rounds=2, n_iter=15,
-                           random_state=0, n_init=2).fit(data)  # fmt: skip
+    model = MultilayerMLDA(
+        concepts,
+        top=TopConfig(n_categories=3, weight=20.0),
+        sampler=SamplerConfig(n_rounds=2, n_iter=15, n_init=2),
+        random_state=0,
+    ).fit(data)
     assert hungarian_accuracy(motion, model.lower_["motion"].theta_.argmax(1)) == 1.0
     model.save(tmp_path / "mm")
     loaded = MultilayerMLDA.load(tmp_path / "mm")
     assert loaded.concept_specs_["motion"].retain_word_mass
-    assert loaded.n_init == 2
+    assert loaded.sampler.n_init == 2

@@ -7,6 +7,7 @@ random actions, the simulated partner's rewards and words) and its small configu
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -169,14 +170,15 @@ def test_the_prior_reaches_the_top_concept(enabled, episodes):
     episode = episodes[0]
     saved = enabled.temporal_  # the fixture is shared: put its module back afterwards
     try:
-        enabled.concepts_.n_recognition_rounds = 2
+        sampler = enabled.concepts_.sampler
+        enabled.concepts_.sampler = dataclasses.replace(sampler, n_recognition_rounds=2)
         enabled.temporal_ = Temporal(certain, weight=1.0)
         forced = enabled.categorize(episode)[TOP].argmax(axis=1)
         enabled.temporal_ = None
         free = enabled.categorize(episode)[TOP].argmax(axis=1)
     finally:
         enabled.temporal_ = saved
-        enabled.concepts_.n_recognition_rounds = CONFIG.sampler.n_recognition_rounds
+        enabled.concepts_.sampler = sampler
     assert np.all(forced[1:] == 0)
     assert np.mean(free == 0) < 0.5
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from cogarch.agent_config import AgentConfig, Credit
 from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA, concept_model_class
-from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
+from cogarch.errors import ConfigError, InputError, InternalError, ModelFileError, NotFittedError
 from cogarch.experience import Episode
 from cogarch.inference import (
     Description,
@@ -107,39 +107,21 @@ class IntegratedModel:
 
     def _reset(self, rng: np.random.Generator) -> None:
         c = self.config
-        for model in [*(spec.model for spec in c.concepts.values()), c.top.model]:
+        models = [spec.model for spec in c.concepts.values()]
+        for model in [*models, c.top.model] if c.top.enabled else models:
             concept_model_class(model)  # an unknown name fails now, not at the first episode
         concepts_rng, bhmm_rng, policy_rng, self._rng, self._refit_rng = rng.spawn(5)
-        s = c.sampler
         self.concepts_ = MultilayerMLDA(
             concept_specs(c),
-            n_top=c.top.n_categories,
-            top_weight=c.top.weight,
-            n_rounds=s.n_rounds,
-            n_iter=s.n_iter,
-            n_recognition_iter=s.n_recognition_iter,
-            n_recognition_rounds=s.n_recognition_rounds,
-            alpha=s.alpha,
-            beta=s.beta,
+            top=c.top,
+            sampler=c.sampler,
             random_state=concepts_rng,
-            n_init=s.n_init,
-            top_model=c.top.model,
             lower_factory=self.lower_factory,
             top_factory=self.top_factory,
-            gamma=s.gamma,
-            max_top=c.top.max_categories,
-            seat_sweeps=s.seat_sweeps,
-            split_merge=s.split_merge,
         )
         self.language_ = self._language(bhmm_rng)
-        self.policy_ = Reinforce(
-            c.top.n_slots,
-            learning_rate=c.policy.learning_rate,
-            init_scale=c.policy.init_scale,
-            averaging=c.policy.averaging,
-            start=c.policy.start,
-            entropy_weight=c.policy.entropy_weight,
-            random_state=policy_rng,
+        self.policy_: Reinforce | None = (
+            Reinforce.from_config(c.top.n_slots, c.policy, policy_rng) if c.top.enabled else None
         )
         self.temporal_ = self._new_temporal()
         self.episodes_: list[Episode] = []
@@ -161,27 +143,16 @@ class IntegratedModel:
         with_words = tuple(n for n, spec in c.concepts.items() if spec.word_modality is not None)
         bhmm = None
         if lang.enabled and with_words:
-            bhmm = BHMM(
-                n_states=lang.n_states,
-                gamma=lang.gamma,
-                delta=lang.delta,
-                n_iter=lang.n_iter,
-                n_type_moves=lang.n_type_moves,
-                n_rejuvenate=lang.n_rejuvenate,
-                concepts=with_words,
-                random_state=rng,
+            bhmm = BHMM.from_config(lang, with_words, rng)
+        return Language.from_config(self.vocabulary, lang, bhmm)
+
+    def _require_top(self, use: str) -> None:
+        """A ConfigError naming ``top.enabled`` when there is no top concept for ``use``."""
+        if not self.config.top.enabled:
+            raise ConfigError(
+                f"top.enabled: {use} needs the top concept, and this agent has none "
+                "(top.enabled = false)"
             )
-        return Language(
-            self.vocabulary,
-            bhmm=bhmm,
-            threshold=lang.mi_threshold,
-            weighting=lang.weighting,
-            epsilon=lang.epsilon,
-            link_threshold=lang.link_threshold,
-            modality=lang.word_modality,
-            online=lang.online,
-            refit_episodes=lang.refit_episodes,
-        )
 
     # ------------------------------------------------------------------ learning
     @property
@@ -215,11 +186,15 @@ class IntegratedModel:
 
         Every concept model keeps the assignments of earlier episodes fixed and samples this
         episode's data; REINFORCE then takes one step on the transitions of all episodes so far
-        (Eqs. 6–7), when the episode records rewards. Within the first
-        ``sampler.refit_episodes`` episodes the concepts are re-learnt instead (:meth:`_refit`).
+        (Eqs. 6–7), when the episode records rewards and there is a top concept (without one,
+        ``top.enabled = false``, the rewards are learnt by no policy: REINFORCE's state is the
+        top concept). Within the first ``sampler.refit_episodes`` episodes the concepts are
+        re-learnt instead (:meth:`_refit`). The first episode is learnt from scratch with
+        streams spawned from the model's own, which continues: unlike :meth:`fit`, online
+        learning never starts again from the seed.
         """
         if not self.episodes_:
-            return self.fit([episode])
+            return self._learn_from_scratch([episode])
         if len(self.episodes_) < self.config.sampler.refit_episodes:
             return self._refit(episode)
         data = self._observations(episode, self._words(episode, learn=True))
@@ -250,13 +225,26 @@ class IntegratedModel:
         self.concepts_.fit(data, self._couplings([len(e) for e in episodes]))
         self.episodes_ = episodes
         self._learn_transitions(episodes)
-        self.policy_.reinitialise()
-        for n in range(1, len(episodes) + 1):
-            self._update_policy(n)
+        if self.policy_ is not None:
+            self.policy_.reinitialise()
+            for n in range(1, len(episodes) + 1):
+                self._update_policy(n)
         return self
 
     def fit(self, episodes: Sequence[Episode]) -> IntegratedModel:
-        """Learning from scratch on every step of ``episodes`` at once (the evaluation models)."""
+        """Learning from scratch on every step of ``episodes`` at once (the evaluation models).
+
+        With an int ``random_state`` every call starts from that seed, as scikit-learn's
+        estimators do: the same episodes give the same model, whatever was learnt before. A
+        generator (or ``None``) is drawn on, so each call continues its stream.
+        """
+        if isinstance(self.random_state, int | np.integer):
+            self._reset(as_generator(self.random_state))  # the constructor's streams again
+        return self._learn_from_scratch(episodes)
+
+    def _learn_from_scratch(self, episodes: Sequence[Episode]) -> IntegratedModel:
+        """Every module built anew from streams spawned from the model's stream, then Algorithm 1
+        on every step of ``episodes`` and the policy update."""
         self._reset(self._rng)
         everything = Episode.concatenate(episodes)
         data = self._observations(everything, self._words(everything, learn=True))
@@ -290,6 +278,7 @@ class IntegratedModel:
         enabled, otherwise counted now from every learnt step's posterior (the same counts,
         since the online rule keeps a step's posterior fixed once learnt)."""
         self._check_fitted()
+        self._require_top("the transitions between top concepts")
         if self.temporal_ is not None:
             return self.temporal_.transitions
         c = self.config
@@ -298,13 +287,14 @@ class IntegratedModel:
 
     def _update_policy(self, n_episodes: int | None = None) -> None:
         """P5 then Eqs. 6–7: ``ẑ_t`` of every step learnt so far, transitions within episodes
-        (of the first ``n_episodes`` episodes learnt, when given)."""
-        if any(e.reward is None for e in self.episodes_):
-            return  # recorded data without rewards: nothing to reinforce
+        (of the first ``n_episodes`` episodes learnt, when given). Nothing without rewards
+        (recorded data) or without a top concept (no state to reinforce)."""
+        if self.policy_ is None or any(e.reward is None for e in self.episodes_):
+            return
         theta = self.concepts_.posteriors()[TOP]
         steps = sum(len(e) for e in self.episodes_)
         if steps != theta.shape[0]:
-            raise ModelFileError(
+            raise InternalError(
                 f"{steps} steps recorded but the top concept holds {theta.shape[0]}"
             )
         episodes = self.episodes_[:n_episodes]
@@ -358,7 +348,8 @@ class IntegratedModel:
     def categorize(
         self, episode: Episode, previous: np.ndarray | None = None
     ) -> dict[str, np.ndarray]:
-        """Posteriors of every concept and the top for each step of ``episode`` (Fig. 5A).
+        """Posteriors of every concept and the top for each step of ``episode`` (Fig. 5A); no
+        ``"top"`` entry without a top concept (``top.enabled = false``).
 
         Modalities the episode lacks are left out (recognition from the others). The steps are
         one sequence; ``previous`` is ``ẑ`` of the step before its first, if known (the temporal
@@ -372,7 +363,7 @@ class IntegratedModel:
         return self.concepts_.transform(data, self._couplings([len(episode)], previous))
 
     def learnt_posteriors(self) -> dict[str, np.ndarray]:
-        """``P(z | step)`` of every step learnt, per lower concept and for the top."""
+        """``P(z | step)`` of every step learnt, per lower concept and for the top (if any)."""
         self._check_fitted()
         return self.concepts_.posteriors()
 
@@ -401,14 +392,17 @@ class IntegratedModel:
         previous: np.ndarray | None = None,
     ) -> np.ndarray:
         """``ẑ_t`` (Eq. 3): the top-concept posterior of one step's observations (``previous``:
-        ``ẑ_{t−1}``, for the temporal module's prior)."""
+        ``ẑ_{t−1}``, for the temporal module's prior); a ConfigError without a top concept."""
+        self._require_top("the state of Eq. 3")
         rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
         return self.categorize(Episode(rows, [tuple(utterances)]), previous)[TOP][0]
 
     def next_concept(self, state: np.ndarray | None) -> np.ndarray:
-        """``z̄_{t+1} = π(· | ẑ_t)`` (Eq. 4); uniform at an episode's first step (no ``ẑ_0``)."""
+        """``z̄_{t+1} = π(· | ẑ_t)`` (Eq. 4); uniform at an episode's first step (no ``ẑ_0``).
+        A ConfigError without a top concept (the policy is over it)."""
+        self._require_top("the policy of Eq. 4")
         k = self.config.top.n_slots
-        if state is None or not self.is_fitted:
+        if state is None or self.policy_ is None or not self.is_fitted:
             return np.full(k, 1.0 / k)
         return self.policy_.policy(state)
 
@@ -420,7 +414,8 @@ class IntegratedModel:
         Holding: the motion is sampled from Eq. 1. Not holding: the object is chosen by Eq. 2
         and taken by ``action.take_motion``. Before anything is learnt, and from a uniform
         ``z̄``, the object is chosen at random (the robot has no preference yet). A
-        :class:`~cogarch.errors.ConfigError` if the configuration names no action.
+        :class:`~cogarch.errors.ConfigError` if the configuration names no action, or has no
+        top concept (``z̄`` is over it).
         """
         action = self.config.action
         if not action.acts:
@@ -428,6 +423,7 @@ class IntegratedModel:
                 "action: this agent does not act (set action.motion_concept, motion_modality, "
                 "object_concept, object_modality and take_motion)"
             )
+        self._require_top("acting (Eqs. 1-2)")
         motions = self.config.motions
         take = motions.index(str(action.take_motion))
         if holding:
@@ -512,8 +508,8 @@ class IntegratedModel:
 
     # ------------------------------------------------------------------ persistence
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Save as a model directory: ``model.json`` + concepts/, language/, policy/ and, when
-        the temporal module is enabled, temporal/."""
+        """Save as a model directory: ``model.json`` + concepts/, language/, and policy/ (with
+        a top concept) and temporal/ (when the temporal module is enabled)."""
         self._check_fitted()
         meta: dict[str, Any] = {
             "config": self.config.to_dict(),
@@ -526,11 +522,9 @@ class IntegratedModel:
         arrays = {}
         for i, episode in enumerate(self.episodes_):
             arrays.update(episode.to_state(f"episode{i}_")[1])
-        children = {
-            "concepts": self.concepts_.save,
-            "language": self.language_.save,
-            "policy": self.policy_.save,
-        }
+        children = {"concepts": self.concepts_.save, "language": self.language_.save}
+        if self.policy_ is not None:
+            children["policy"] = self.policy_.save
         if self.temporal_ is not None:
             children["temporal"] = self.temporal_.transitions.save
         save_directory(path, _KIND, meta, arrays, children)
@@ -559,13 +553,14 @@ class IntegratedModel:
         model.concepts_ = MultilayerMLDA.load(root / "concepts")
         model.language_ = Language.load(root / "language")
         model.vocabulary = model.language_.vocabulary
-        model.policy_ = Reinforce.load(root / "policy")
+        if model.policy_ is not None:
+            model.policy_ = Reinforce.load(root / "policy")
         if model.temporal_ is not None:
             model.temporal_ = model._temporal(Transitions.load(root / "temporal"))
         steps = sum(len(e) for e in model.episodes_)
-        if steps != model.concepts_.top_.n_docs_:
+        if steps != model.concepts_.n_docs_:
             raise ModelFileError(
                 f"{path}: corrupt IntegratedModel ({steps} steps recorded, the concepts learnt "
-                f"{model.concepts_.top_.n_docs_})"
+                f"{model.concepts_.n_docs_})"
             )
         return model

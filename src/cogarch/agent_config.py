@@ -26,19 +26,19 @@ from typing import Any, Literal
 
 from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
-from cogarch.language.tokenize import DEFAULT_TOKENIZER
-from cogarch.names import AUTO, TOP, WORDS
-from cogarch.policy.reinforce import Averaging, Start
+from cogarch.names import AUTO, DEFAULT_TOKENIZER, TOP, WORDS
 
 __all__ = [
     "ActionConfig",
     "AgentConfig",
+    "Averaging",
     "ConceptConfig",
     "Credit",
     "GenerationConfig",
     "LanguageConfig",
     "PolicyConfig",
     "SamplerConfig",
+    "Start",
     "TemporalConfig",
     "TopConfig",
 ]
@@ -93,12 +93,19 @@ class TopConfig:
     """The top-level concept (Eq. 8): its categories, the ω of each lower posterior, its model.
 
     ``n_categories = "auto"`` as for :class:`ConceptConfig`, at most ``max_categories``.
+    ``enabled = false`` builds the mMLDA without it: the lower concepts then learn alone, none
+    sends or receives a message of Eqs. 8–9 (sensible with one concept; with several, each is
+    an MLDA of its own, joined to the others only through the language module's words).
+    Learning, categorising (no ``"top"`` posterior), understanding and describing work; acting,
+    REINFORCE and the temporal module, whose state is the top concept, do not
+    (:class:`~cogarch.agent.IntegratedModel`).
     """
 
     n_categories: int | Literal["auto"] = bounded(24, low=1)
     weight: float = bounded(100.0, low=0.0, strict=True)
     model: str = "mlda"
     max_categories: int = bounded(20, low=1)
+    enabled: bool = True
 
     def __post_init__(self) -> None:
         check(self)
@@ -196,6 +203,20 @@ class GenerationConfig:
 
     def __post_init__(self) -> None:
         check(self)
+
+
+class Averaging(StrEnum):
+    """How Eq. 6's sum over the episodes learnt so far is scaled."""
+
+    SUM = "sum"  #: the sum, as printed in Eq. 6
+    EPISODES = "episodes"  #: the sum divided by the number of episodes (the Monte Carlo mean)
+
+
+class Start(StrEnum):
+    """Where each episode's step of Eq. 6 starts from."""
+
+    PREVIOUS = "previous"  #: λ after the previous episode (steps accumulate)
+    INITIAL = "initial"  #: λ's random initial value (Algorithm 1 sets it before the update)
 
 
 class Credit(StrEnum):
@@ -315,6 +336,11 @@ class AgentConfig:
             raise ConfigError(
                 f"language.word_modality: {self.language.word_modality!r}, but the concepts' "
                 f"word modality is {words.pop()!r}"
+            )
+        if self.temporal.enabled and not self.top.enabled:
+            raise ConfigError(
+                "temporal.enabled: the temporal module learns transitions between top concepts, "
+                "and top.enabled = false leaves none"
             )
         for modality, names in self.labels.items():
             if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):

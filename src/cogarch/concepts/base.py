@@ -23,6 +23,7 @@ from typing import Any, Protocol, Self, runtime_checkable
 
 import numpy as np
 
+from cogarch.agent_config import ConceptConfig, LanguageConfig, SamplerConfig
 from cogarch.errors import ConfigError
 from cogarch.names import AUTO
 
@@ -30,7 +31,6 @@ __all__ = [
     "ConceptFactory",
     "ConceptSpec",
     "ConceptModel",
-    "SamplerSettings",
     "concept_model_class",
     "register_concept_model",
     "registered_concept_models",
@@ -98,25 +98,9 @@ class ConceptModel(Protocol):
         ...
 
 
-@dataclass(frozen=True)
-class SamplerSettings:
-    """The settings the mMLDA passes to every concept model it builds (Algorithm 1)."""
-
-    alpha: float = 1.0
-    beta: float = 1.0
-    n_iter: int = 100
-    n_recognition_iter: int = 20
-    n_init: int = 1
-    gamma: float = 1.0
-    """γ of the global category weights of a concept with ``n_categories = "auto"``."""
-    seat_sweeps: int = 10
-    """Document-level Gibbs sweeps that seat a concept's documents under ``"auto"``."""
-    split_merge: bool = True
-    """Whether a concept under ``"auto"`` splits and merges categories learning from scratch."""
-
-
-#: Builds the model of one concept: ``factory(name, spec, settings, rng)``.
-ConceptFactory = Callable[[str, "ConceptSpec", SamplerSettings, np.random.Generator], ConceptModel]
+#: Builds the model of one concept: ``factory(name, spec, sampler, rng)``, with ``sampler`` the
+#: :class:`~cogarch.agent_config.SamplerConfig` every concept model of the mMLDA shares.
+ConceptFactory = Callable[[str, "ConceptSpec", SamplerConfig, np.random.Generator], ConceptModel]
 
 
 @dataclass(frozen=True)
@@ -143,10 +127,10 @@ class ConceptSpec:
     n_categories: int | str
     modalities: tuple[str, ...]
     weights: tuple[float, ...] | None = None
-    word_modality: str | None = "words"
-    retain_word_mass: bool = False
-    model: str = "mlda"
-    max_categories: int = 20
+    word_modality: str | None = ConceptConfig.word_modality
+    retain_word_mass: bool = LanguageConfig.retain_word_mass
+    model: str = ConceptConfig.model
+    max_categories: int = ConceptConfig.max_categories
 
     def __post_init__(self) -> None:
         if self.word_modality is not None and self.word_modality not in self.modalities:
@@ -195,7 +179,8 @@ _REGISTRY: dict[str, type] = {}
 def register_concept_model(name: str) -> Callable[[type], type]:
     """Class decorator: make a concept model available as ``model = name`` in configurations.
 
-    The class needs ``from_settings(n_categories, weights, settings, random_state)`` and
+    The class needs ``from_settings(n_categories, weights, sampler, random_state)`` (``sampler``
+    the :class:`~cogarch.agent_config.SamplerConfig` of the whole mMLDA) and
     ``load(path)`` besides the :class:`ConceptModel` methods; a class that offers
     ``n_categories = "auto"`` takes ``max_categories`` and ``seat_on`` (the modalities other
     than the words, :class:`~cogarch.concepts.MLDA`) too, as keywords of ``from_settings``,
@@ -238,12 +223,12 @@ def concept_model_class(name: str) -> Any:
 
 
 def registry_factory(
-    name: str, spec: ConceptSpec, settings: SamplerSettings, rng: np.random.Generator
+    name: str, spec: ConceptSpec, sampler: SamplerConfig, rng: np.random.Generator
 ) -> ConceptModel:
     """The default factory: ``from_settings`` of the class registered as ``spec.model``."""
     cls = concept_model_class(spec.model)
     if not spec.auto:
-        return cls.from_settings(spec.n_categories, spec.model_weights, settings, rng)
+        return cls.from_settings(spec.n_categories, spec.model_weights, sampler, rng)
     if "max_categories" not in inspect.signature(cls.from_settings).parameters:
         raise ConfigError(
             f"concept {name!r}: the concept model {spec.model!r} does not offer "
@@ -253,7 +238,7 @@ def registry_factory(
     return cls.from_settings(
         AUTO,
         spec.model_weights,
-        settings,
+        sampler,
         rng,
         max_categories=spec.max_categories,
         seat_on=sensors or None,

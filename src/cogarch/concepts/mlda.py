@@ -23,8 +23,9 @@ from typing import Any
 
 import numpy as np
 
+from cogarch.agent_config import ConceptConfig, SamplerConfig
 from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint, seat_documents
-from cogarch.concepts.base import SamplerSettings, register_concept_model
+from cogarch.concepts.base import register_concept_model
 from cogarch.concepts.moves import best_merge, propose_split
 from cogarch.concepts.tokens import Tokens, check_histograms, scale_counts, tokenize
 from cogarch.concepts.weights import DocumentPrior, SymmetricPrior, WeakLimitPrior
@@ -51,6 +52,9 @@ def _kernel_seed(rng: np.random.Generator) -> np.ndarray:
 class MLDA:
     """Multimodal LDA (paper §3.1) with the Eq. 10 prior message and online learning.
 
+    Every default is the configuration's: :class:`~cogarch.agent_config.SamplerConfig`'s,
+    ``max_categories`` :class:`~cogarch.agent_config.ConceptConfig`'s.
+
     Parameters
     ----------
     n_categories:
@@ -74,7 +78,9 @@ class MLDA:
         make collapsed Gibbs sticky: a chain can end with two categories merged and another
         split, far below the right mode in probability, and a few chains find it reliably.
     random_state:
-        Seed or generator; the same seed gives identical results.
+        Seed or generator; the same seed gives identical results. With an int, every
+        :meth:`fit` starts from it (the same data give the same model); a generator is drawn
+        on, so a second fit continues its stream.
     max_categories:
         K_max, the truncation level under ``"auto"`` (every posterior then has K_max columns,
         most of them near zero); unused with a fixed K.
@@ -103,17 +109,17 @@ class MLDA:
         n_categories: int | str,
         *,
         weights: Sequence[float | None] | None = None,
-        alpha: float = 1.0,
-        beta: float | Sequence[float] = 1.0,
-        n_iter: int = 100,
+        alpha: float = SamplerConfig.alpha,
+        beta: float | Sequence[float] = SamplerConfig.beta,
+        n_iter: int = SamplerConfig.n_iter,
         random_state: int | np.random.Generator | None = None,
-        n_recognition_iter: int = 20,
-        n_init: int = 1,
-        max_categories: int = 20,
-        gamma: float = 1.0,
+        n_recognition_iter: int = SamplerConfig.n_recognition_iter,
+        n_init: int = SamplerConfig.n_init,
+        max_categories: int = ConceptConfig.max_categories,
+        gamma: float = SamplerConfig.gamma,
         seat_on: Sequence[int] | None = None,
-        seat_sweeps: int = 10,
-        split_merge: bool = True,
+        seat_sweeps: int = SamplerConfig.seat_sweeps,
+        split_merge: bool = SamplerConfig.split_merge,
     ) -> None:
         self.n_categories = n_categories
         self.weights = weights
@@ -134,26 +140,26 @@ class MLDA:
         cls,
         n_categories: int | str,
         weights: Sequence[float | None] | None,
-        settings: SamplerSettings,
+        sampler: SamplerConfig,
         random_state: int | np.random.Generator | None = None,
-        max_categories: int = 20,
+        max_categories: int = ConceptConfig.max_categories,
         seat_on: Sequence[int] | None = None,
     ) -> MLDA:
         """An MLDA with the mMLDA's shared sampler settings (the concept registry's factory)."""
         return cls(
             n_categories,
             weights=weights,
-            alpha=settings.alpha,
-            beta=settings.beta,
-            n_iter=settings.n_iter,
+            alpha=sampler.alpha,
+            beta=sampler.beta,
+            n_iter=sampler.n_iter,
             random_state=random_state,
-            n_recognition_iter=settings.n_recognition_iter,
-            n_init=settings.n_init,
+            n_recognition_iter=sampler.n_recognition_iter,
+            n_init=sampler.n_init,
             max_categories=max_categories,
-            gamma=settings.gamma,
+            gamma=sampler.gamma,
             seat_on=seat_on,
-            seat_sweeps=settings.seat_sweeps,
-            split_merge=settings.split_merge,
+            seat_sweeps=sampler.seat_sweeps,
+            split_merge=sampler.split_merge,
         )
 
     @property

@@ -15,20 +15,21 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Protocol
 
 import numpy as np
 
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts.base import (
     ConceptFactory,
     ConceptModel,
     ConceptSpec,
-    SamplerSettings,
     concept_model_class,
     registered_name,
     registry_factory,
 )
 from cogarch.concepts.modules import LowerConceptModule, Observations, TopConceptModule
+from cogarch.config import from_mapping, to_mapping
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.graph import Graph, Module, Phase
 from cogarch.names import AUTO, TOP
@@ -54,6 +55,10 @@ class Coupling(Protocol):
     def schedule(self, phase: Phase) -> Sequence[str]: ...
 
 
+_TOP = TopConfig()
+_SAMPLER = SamplerConfig()
+
+
 class MultilayerMLDA:
     """mMLDA: lower concept models + a top one on a message-passing graph (Eqs. 8–10).
 
@@ -62,42 +67,27 @@ class MultilayerMLDA:
     concepts:
         Lower concepts by name (the paper's are object, motion and reward); each spec's
         ``model`` names its registered concept model.
-    n_top:
-        Categories of the top-level concept (24 in the paper), or ``"auto"`` (at most
-        ``max_top``; :class:`~cogarch.concepts.ConceptSpec`).
-    top_weight:
-        ω of each top modality: a lower posterior is scaled to this many tokens. The authors'
-        scripts use 100–1000; 100 already resolves a posterior to 1 % and makes the top, which
-        has the most categories, ten times cheaper than 1000.
-    n_rounds:
-        Whole-model message-passing updates per learning call (n = 5 in Algorithm 1).
-    n_iter, n_recognition_iter:
-        Gibbs sweeps per module update in learning (100) and in recognition (20).
-    n_recognition_rounds:
-        Lower ↔ top alternations in recognition.
-    alpha, beta:
-        Dirichlet hyperparameters of every MLDA.
-    gamma:
-        γ of the global category weights of every concept with ``n_categories = "auto"``.
-    max_top:
-        The truncation level of the top concept under ``n_top = "auto"``.
-    seat_sweeps:
-        Document-level Gibbs sweeps that seat the documents of every concept with
-        ``n_categories = "auto"`` (:class:`~cogarch.concepts.MLDA`).
-    split_merge:
-        Whether such a concept splits and merges categories when it learns from scratch
-        (:class:`~cogarch.concepts.MLDA`).
+    top:
+        :class:`~cogarch.agent_config.TopConfig`: the top concept's categories (24 in the
+        paper, or ``"auto"``, at most ``max_categories``), the ω of each of its modalities
+        (``weight``: a lower posterior is scaled to this many tokens), its registered model,
+        and whether there is one (``enabled``; without it each lower concept learns alone,
+        nothing is sent between them, and no ``"top"`` posterior is given).
+    sampler:
+        :class:`~cogarch.agent_config.SamplerConfig`: the rounds of message passing per
+        learning call (``n_rounds``, 5 in Algorithm 1) and per recognition
+        (``n_recognition_rounds``), and the settings every concept model is built with
+        (``alpha``, ``beta``, ``n_iter``, ``n_recognition_iter``, ``n_init``, ``gamma``,
+        ``seat_sweeps``, ``split_merge``; :class:`~cogarch.concepts.MLDA`). Its
+        ``refit_episodes`` is the agent's (:class:`~cogarch.agent.IntegratedModel`).
     random_state:
-        Seed or generator. Each MLDA gets its own child stream spawned from it.
+        Seed or generator. Each concept model gets its own child stream spawned from it; with
+        an int, every :meth:`fit` starts from it (the same data give the same model).
     n_jobs:
         Threads for the lower MLDAs, which update concurrently (they are independent given the
         top's message); ``None`` uses every core. Results do not depend on it.
-    n_init:
-        Chains each MLDA runs when it learns from scratch (:class:`MLDA`); the best is kept.
-    top_model:
-        The registered concept model of the top concept (``"mlda"``, the paper's).
     lower_factory, top_factory:
-        Build a concept's model, ``factory(name, spec, settings, rng)``; by default the class
+        Build a concept's model, ``factory(name, spec, sampler, rng)``; by default the class
         registered under the spec's ``model`` name (:func:`~cogarch.concepts.registry_factory`).
         A factory's models are saved with their class's registered name, so that
         :meth:`load` finds the class again.
@@ -107,44 +97,20 @@ class MultilayerMLDA:
         self,
         concepts: Mapping[str, ConceptSpec],
         *,
-        n_top: int | str = 24,
-        top_weight: float = 100.0,
-        n_rounds: int = 5,
-        n_iter: int = 100,
-        n_recognition_iter: int = 20,
-        n_recognition_rounds: int = 2,
-        alpha: float = 1.0,
-        beta: float = 1.0,
+        top: TopConfig = _TOP,
+        sampler: SamplerConfig = _SAMPLER,
         random_state: int | np.random.Generator | None = None,
         n_jobs: int | None = None,
-        n_init: int = 1,
-        top_model: str = "mlda",
         lower_factory: ConceptFactory | None = None,
         top_factory: ConceptFactory | None = None,
-        gamma: float = 1.0,
-        max_top: int = 20,
-        seat_sweeps: int = 10,
-        split_merge: bool = True,
     ) -> None:
         self.concepts = concepts
-        self.n_top = n_top
-        self.top_weight = top_weight
-        self.n_rounds = n_rounds
-        self.n_iter = n_iter
-        self.n_recognition_iter = n_recognition_iter
-        self.n_recognition_rounds = n_recognition_rounds
-        self.alpha = alpha
-        self.beta = beta
+        self.top = top
+        self.sampler = sampler
         self.random_state = random_state
         self.n_jobs = n_jobs
-        self.n_init = n_init
-        self.top_model = top_model
         self.lower_factory = lower_factory
         self.top_factory = top_factory
-        self.gamma = gamma
-        self.max_top = max_top
-        self.seat_sweeps = seat_sweeps
-        self.split_merge = split_merge
 
     # ------------------------------------------------------------------ construction
     @property
@@ -153,67 +119,59 @@ class MultilayerMLDA:
         return dict(self.concepts)
 
     @property
-    def top_spec_(self) -> ConceptSpec:
-        """The top concept: its modalities are the lower concepts' posteriors (Eq. 8)."""
+    def top_spec_(self) -> ConceptSpec | None:
+        """The top concept: its modalities are the lower concepts' posteriors (Eq. 8); ``None``
+        without one (``top.enabled = false``)."""
+        if not self.top.enabled:
+            return None
         names = tuple(self.concept_specs_)
         return ConceptSpec(
-            self.n_top,
+            self.top.n_categories,
             names,
-            (self.top_weight,) * len(names),
+            (self.top.weight,) * len(names),
             None,
-            model=self.top_model,
-            max_categories=self.max_top,
-        )
-
-    @property
-    def settings_(self) -> SamplerSettings:
-        """The sampler settings every concept model is built with."""
-        return SamplerSettings(
-            self.alpha,
-            self.beta,
-            self.n_iter,
-            self.n_recognition_iter,
-            self.n_init,
-            self.gamma,
-            self.seat_sweeps,
-            self.split_merge,
+            model=self.top.model,
+            max_categories=self.top.max_categories,
         )
 
     def _build(self) -> None:
         specs = self.concept_specs_
         if not specs:
             raise ConfigError("at least one lower concept is needed")
-        if self.n_rounds < 1 or self.n_recognition_rounds < 1:
-            raise ConfigError("n_rounds and n_recognition_rounds must be >= 1")
         streams = as_generator(self.random_state).spawn(len(specs) + 1)
         lower_factory = self.lower_factory or registry_factory
         top_factory = self.top_factory or registry_factory
-        settings = self.settings_
         self.lower_: dict[str, ConceptModel] = {
-            name: lower_factory(name, spec, settings, streams[i])
+            name: lower_factory(name, spec, self.sampler, streams[i])
             for i, (name, spec) in enumerate(specs.items())
         }
-        self.top_: ConceptModel = top_factory(TOP, self.top_spec_, settings, streams[-1])
+        top_spec = self.top_spec_
+        self.top_: ConceptModel | None = (
+            None if top_spec is None else top_factory(TOP, top_spec, self.sampler, streams[-1])
+        )
         self.vocabulary_size_: int | None = None
         self._fitted = False  # the first learning call after a build learns from scratch
 
     def _graph(
         self, phase: Phase, couplings: Sequence[Coupling]
-    ) -> tuple[Graph, list, dict[str, LowerConceptModule], TopConceptModule]:
+    ) -> tuple[Graph, list, dict[str, LowerConceptModule], TopConceptModule | None]:
         """The graph of Fig. 4A for ``phase``, its round schedule, and its lower and top
-        modules."""
+        modules (no top module, and no P1 / P2 edge, without the top concept)."""
         specs = self.concept_specs_
         graph = Graph(max_workers=self.n_jobs or os.cpu_count() or 1)
         lower = {
             name: LowerConceptModule(name, spec, self.lower_[name], self.vocabulary_size_)
             for name, spec in specs.items()
         }
-        top = TopConceptModule(self.top_, {n: s.n_slots for n, s in specs.items()})
-        for module in [*lower.values(), top]:
+        for module in lower.values():
             graph.add(module)
-        for name in specs:
-            graph.connect(f"P1{name}", f"{name}.posterior", f"top.{name}")
-            graph.connect(f"P2{name}", f"top.{name}", f"{name}.prior")
+        top = None
+        if self.top_ is not None:
+            top = TopConceptModule(self.top_, {n: s.n_slots for n, s in specs.items()})
+            graph.add(top)
+            for name in specs:
+                graph.connect(f"P1{name}", f"{name}.posterior", f"top.{name}")
+                graph.connect(f"P2{name}", f"top.{name}", f"{name}.prior")
         before: list[str] = []
         after: list[str] = []
         for coupling in couplings:
@@ -225,7 +183,8 @@ class MultilayerMLDA:
                 after.extend(coupling.schedule(phase))
             else:
                 before.extend(coupling.schedule(phase))
-        return graph, [*before, tuple(specs), "top", *after], lower, top
+        middle = [tuple(specs)] if top is None else [tuple(specs), top.name]
+        return graph, [*before, *middle, *after], lower, top
 
     def _check_words(self, data: Observations) -> None:
         sizes = {
@@ -267,8 +226,9 @@ class MultilayerMLDA:
         online = getattr(self, "_fitted", False)
         for module in lower.values():
             module.learn(data, seat_only=online and module.spec.auto)
-        top.learn()
-        graph.run(schedule, self.n_rounds)
+        if top is not None:
+            top.learn()
+        graph.run(schedule, self.sampler.n_rounds)
         self._fitted = True
         return self
 
@@ -278,21 +238,26 @@ class MultilayerMLDA:
     ) -> dict[str, np.ndarray]:
         """Posteriors of every concept and of the top for new data (frozen parameters).
 
-        Lower and top alternate ``n_recognition_rounds`` times (Appendix B), each lower
+        Lower and top alternate ``sampler.n_recognition_rounds`` times (Appendix B), each lower
         update using the top's latest Eq. 9 prediction as its Eq. 10 prior; a lower concept whose
         modalities are all missing therefore returns the top's prediction, which is how words
         alone predict an object, or vision alone predicts words.
         Returns ``{concept: (n, K_C), "top": (n, K)}`` (K_max columns under ``"auto"``).
+        Without the top concept, each lower concept recognises its own modalities once (there
+        is no message to alternate with; one with none observed gets a uniform posterior), and
+        there is no ``"top"`` entry.
         """
         self._check_fitted()
         self._check_words(data)
         graph, schedule, lower, top = self._graph(Phase.RECOGNIZE, couplings)
         for module in lower.values():
             module.recognize(data)
-        top.recognize()
-        graph.run(schedule, self.n_recognition_rounds)
-        out = {name: graph.message(f"P1{name}").data for name in self.concept_specs_}
-        out[TOP] = top.last_theta_
+        if top is not None:
+            top.recognize()
+        graph.run(schedule, 1 if top is None else self.sampler.n_recognition_rounds)
+        out = {name: module.last_posterior_ for name, module in lower.items()}
+        if top is not None:
+            out[TOP] = top.last_theta_
         return out
 
     def predict_modality(self, concept: str, modality: str, posterior: np.ndarray) -> np.ndarray:
@@ -302,7 +267,23 @@ class MultilayerMLDA:
 
     def predict_concept(self, concept: str, top_posterior: np.ndarray) -> np.ndarray:
         """``P(z^C | z̄) = Σ_k z̄_k φ^{top,C}_k`` (Eq. 9; Eq. 1's and Eq. 2's inner term)."""
-        return self.top_.predict_modality(self._concept_index(concept), top_posterior)
+        return self._top().predict_modality(self._concept_index(concept), top_posterior)
+
+    def _top(self) -> ConceptModel:
+        """The learnt top concept model, or a ConfigError when there is none."""
+        self._check_fitted()
+        if self.top_ is None:
+            raise ConfigError(
+                "top.enabled: this mMLDA has no top concept (top.enabled = false), so nothing "
+                "predicts a lower concept from it"
+            )
+        return self.top_
+
+    @property
+    def n_docs_(self) -> int:
+        """Rows learnt so far (every concept model holds each of them)."""
+        self._check_fitted()
+        return next(iter(self.lower_.values())).n_docs_
 
     def recognize_concept(self, concept: str, data: Observations) -> np.ndarray:
         """``P(z^C | observed)`` of one lower concept from its own modalities alone, without the
@@ -312,11 +293,14 @@ class MultilayerMLDA:
         return self.lower_[concept].transform([data.get(m) for m in modalities])
 
     def posteriors(self) -> dict[str, np.ndarray]:
-        """``P(z | row)`` of every row learnt, per lower concept and for the top, ``(n, K)``."""
+        """``P(z | row)`` of every row learnt, per lower concept and for the top (when there
+        is one), ``(n, K)``."""
+        return {name: model.posterior() for name, model in self._models().items()}
+
+    def _models(self) -> dict[str, ConceptModel]:
+        """Every learnt concept model by name: the lower ones, then the top when there is one."""
         self._check_fitted()
-        out = {name: model.posterior() for name, model in self.lower_.items()}
-        out[TOP] = self.top_.posterior()
-        return out
+        return {**self.lower_} if self.top_ is None else {**self.lower_, TOP: self.top_}
 
     def _concept(self, concept: str) -> str:
         """``concept`` itself, or an InputError naming the known concepts."""
@@ -345,10 +329,8 @@ class MultilayerMLDA:
         """Per lower concept and for the top, the categories in use: those holding a token
         (:attr:`MLDA.n_categories_in_use_`), or for a concept model without that notion, those
         that are the most probable category of a row learnt."""
-        self._check_fitted()
-        models = {**self.lower_, TOP: self.top_}
         out = {}
-        for name, model in models.items():
+        for name, model in self._models().items():
             used = getattr(model, "n_categories_in_use_", None)
             if used is None:
                 used = np.unique(model.posterior().argmax(axis=1)).size
@@ -357,7 +339,9 @@ class MultilayerMLDA:
 
     def summary(self) -> str:
         """One line per concept and the top: its categories in use out of those it holds."""
-        specs = {**self.concept_specs_, TOP: self.top_spec_}
+        specs = {**self.concept_specs_}
+        if self.top_spec_ is not None:
+            specs[TOP] = self.top_spec_
         lines = []
         for name, used in self.n_categories_in_use_.items():
             spec = specs[name]
@@ -368,45 +352,26 @@ class MultilayerMLDA:
     @property
     def log_likelihood_(self) -> dict[str, list[float]]:
         """The log joint of every MLDA after each of its sweeps (Fig. 11)."""
-        self._check_fitted()
-        out = {name: list(model.log_likelihood_) for name, model in self.lower_.items()}
-        out[TOP] = list(self.top_.log_likelihood_)
-        return out
+        return {name: list(model.log_likelihood_) for name, model in self._models().items()}
 
     # ------------------------------------------------------------------ persistence
-    def _params(self) -> dict[str, Any]:
-        return {
-            "n_top": self.n_top,
-            "top_weight": self.top_weight,
-            "n_rounds": self.n_rounds,
-            "n_iter": self.n_iter,
-            "n_recognition_iter": self.n_recognition_iter,
-            "n_recognition_rounds": self.n_recognition_rounds,
-            "alpha": self.alpha,
-            "beta": self.beta,
-            "n_init": self.n_init,
-            "top_model": self.top_model,
-            "gamma": self.gamma,
-            "max_top": self.max_top,
-            "seat_sweeps": self.seat_sweeps,
-            "split_merge": self.split_merge,
-        }
-
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Save as a model directory: ``model.json`` + ``lower_<concept>/`` + ``top/``."""
-        self._check_fitted()
+        """Save as a model directory: ``model.json`` + ``lower_<concept>/`` + ``top/`` (when
+        there is a top concept)."""
+        models = self._models()
         # A list, not a mapping: the JSON is written with sorted keys, and the order of the
         # concepts is the order of the top MLDA's modalities (Eq. 8).
         concepts = [{"name": name, **asdict(spec)} for name, spec in self.concept_specs_.items()]
         meta = {
-            "params": self._params(),
+            "top": to_mapping(self.top),
+            "sampler": to_mapping(self.sampler),
             "concepts": concepts,
             "vocabulary_size": self.vocabulary_size_,
+            "models": {name: registered_name(m) for name, m in models.items()},
         }
-        meta["models"] = {name: registered_name(m) for name, m in self.lower_.items()}
-        meta["models"][TOP] = registered_name(self.top_)
         children = {f"lower_{name}": model.save for name, model in self.lower_.items()}
-        children["top"] = self.top_.save
+        if self.top_ is not None:
+            children["top"] = self.top_.save
         save_directory(path, _KIND, meta, {}, children)
 
     @classmethod
@@ -426,18 +391,23 @@ class MultilayerMLDA:
                 )
                 for c in meta["concepts"]
             }
-            model = cls(concepts, **meta["params"])
+            top = from_mapping(TopConfig, meta["top"], "top.")
+            sampler = from_mapping(SamplerConfig, meta["sampler"], "sampler.")
+            model = cls(concepts, top=top, sampler=sampler)
             model.vocabulary_size_ = meta["vocabulary_size"]
             classes = {name: concept_model_class(kind) for name, kind in meta["models"].items()}
+            if set(classes) != {*concepts, *([TOP] if top.enabled else [])}:
+                raise ValueError(f"models of {sorted(classes)}")
         except (KeyError, TypeError, AttributeError, ValueError) as exc:
             raise ModelFileError(f"{path}: corrupt MultilayerMLDA model ({exc})") from exc
         root = Path(path)
         model.lower_ = {name: classes[name].load(root / f"lower_{name}") for name in concepts}
-        model.top_ = classes[TOP].load(root / "top")
+        model.top_ = classes[TOP].load(root / "top") if top.enabled else None
         model._fitted = True
-        if model.top_.n_categories != model.n_top or any(
-            model.lower_[name].n_categories != spec.n_categories for name, spec in concepts.items()
-        ):
+        expected = {name: spec.n_categories for name, spec in concepts.items()}
+        if top.enabled:
+            expected[TOP] = top.n_categories
+        if any(m.n_categories != expected[name] for name, m in model._models().items()):
             raise ModelFileError(
                 f"{path}: corrupt MultilayerMLDA model (the saved models do not match the concepts)"
             )

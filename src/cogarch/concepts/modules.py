@@ -31,7 +31,7 @@ import numpy as np
 
 from cogarch.concepts.base import ConceptModel, ConceptSpec
 from cogarch.concepts.tokens import scale_counts
-from cogarch.errors import InputError
+from cogarch.errors import InputError, InternalError
 from cogarch.graph import Message, Module, Port
 from cogarch.names import TOP
 
@@ -68,7 +68,9 @@ class _Staged:
 
 
 class LowerConceptModule(Module):
-    """A lower concept model (MLDA_C in the paper) on the graph (Eqs. 8 and 10)."""
+    """A lower concept model (MLDA_C in the paper) on the graph (Eqs. 8 and 10).
+
+    ``last_posterior_`` is the posterior of its latest update (what it sent as P1C)."""
 
     def __init__(
         self, name: str, spec: ConceptSpec, model: ConceptModel, vocabulary_size: int | None
@@ -138,7 +140,9 @@ class LowerConceptModule(Module):
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         if self._staged is None:
-            raise InputError(f"module {self.name!r} has no data staged (call learn or recognize)")
+            raise InternalError(
+                f"module {self.name!r} has no data staged (call learn or recognize)"
+            )
         prior = inbox["prior"].data if "prior" in inbox else None
         weights = inbox["word_weights"].data if "word_weights" in inbox else None
         staged = self._staged
@@ -146,7 +150,8 @@ class LowerConceptModule(Module):
             data = self._weighted(staged.data, weights)
             if prior is None and all(block is None for block in data):
                 prior = np.ones((staged.n_docs, self.spec.n_slots))
-            return {"posterior": self.model.transform(data, prior)}
+            self.last_posterior_ = self.model.transform(data, prior)
+            return {"posterior": self.last_posterior_}
         if staged.task is Task.LEARN:
             self.model.partial_fit(self._weighted(staged.data, weights), prior)
             staged.task = Task.RESAMPLE
@@ -159,7 +164,8 @@ class LowerConceptModule(Module):
                 self.model.replace_modality(m, self._weighted(staged.data, weights)[m])
             self.model.resample(prior)
         self._applied_weights = weights
-        sent = {"posterior": self.model.posterior(latest=True)}
+        self.last_posterior_ = self.model.posterior(latest=True)
+        sent = {"posterior": self.last_posterior_}
         if "word_counts" in self.outputs:  # P3C, for the BHMM's learning
             sent["word_counts"] = self.model.modality_counts(self.spec.word_index).T
         return sent
@@ -195,7 +201,9 @@ class TopConceptModule(Module):
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         if self._task is None:
-            raise InputError(f"module {self.name!r} has no task staged (call learn or recognize)")
+            raise InternalError(
+                f"module {self.name!r} has no task staged (call learn or recognize)"
+            )
         data: Sequence[np.ndarray] = [inbox[c].data for c in self.concepts]
         prior = inbox["prior"].data if "prior" in inbox else None
         if self._task is Task.RECOGNIZE:

@@ -98,7 +98,7 @@ def learn(
     :class:`~cogarch.errors.InputError`) and returns its results dictionary: ``version``,
     ``kind`` ("learn"), ``config``, ``data`` (n_rows, n_episodes, modalities {name: dim},
     has_utterances, has_labels), ``n_categories`` {concept: K, "top": K} (K_max under
-    ``"auto"``), ``n_categories_in_use`` {concept: categories in use}, ``concept_accuracy``
+    ``"auto"``; no "top" without a top concept), ``n_categories_in_use`` {concept: categories in use}, ``concept_accuracy``
     {concept: accuracy} and ``category_names`` {concept: [label of each category]} when the
     dataset has labels, ``log_likelihood`` {module: per sweep} and
     ``timing`` (total_s, learn_s_per_episode).
@@ -107,7 +107,8 @@ def learn(
     report = progress or _silent
     agent = _agent_config(config)
     sizes = {name: c.n_slots for name, c in agent.concepts.items()}
-    sizes[TOP] = agent.top.n_slots
+    if agent.top.enabled:
+        sizes[TOP] = agent.top.n_slots
     root = Path(data_dir)
     with fresh_directory(out_dir, InputError) as tmp:
         report("phase", name="reading the dataset")

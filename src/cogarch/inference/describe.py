@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from cogarch.agent_config import GenerationConfig
 from cogarch.concepts import MultilayerMLDA
 from cogarch.errors import InputError
 from cogarch.language.bhmm import BHMM, BOS
@@ -123,10 +124,10 @@ def describe(
     model: MultilayerMLDA,
     language: Language,
     observations: Mapping[str, np.ndarray],
-    n_best: int = 10,
-    n_samples: int = 30,
-    n_draws: int = 1,
-    max_length: int = 20,
+    n_best: int = GenerationConfig.n_best,
+    n_samples: int = GenerationConfig.n_samples,
+    n_draws: int = GenerationConfig.n_draws,
+    max_length: int = GenerationConfig.max_length,
     random_state: int | np.random.Generator | None = None,
     posterior: Mapping[str, np.ndarray] | None = None,
 ) -> list[Description]:
@@ -149,7 +150,8 @@ def describe(
         posterior = model.transform(dict(observations))
     bigram = word_bigram(language.sequences_, len(language.vocabulary))
     descriptions = []
-    for j in range(len(posterior["top"])):
+    n_rows = len(next(iter(posterior.values())))
+    for j in range(n_rows):
         log_scores = _state_word_scores(
             model, bhmm, {c: posterior[c][j] for c in bhmm.concepts}, language.epsilon
         )

@@ -56,6 +56,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.special import gammaln
 
+from cogarch.agent_config import LanguageConfig
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, initialise, type_moves
 from cogarch.persistence import (
@@ -119,6 +120,8 @@ def _boundaries(offsets: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 class BHMM:
     """Bigram Bayesian HMM with concept-linked states (paper §3.4.2), learnt online.
 
+    The defaults are :class:`~cogarch.agent_config.LanguageConfig`'s (:meth:`from_config`).
+
     Parameters (keyword-only)
     -------------------------
     n_states:
@@ -152,12 +155,12 @@ class BHMM:
     def __init__(
         self,
         *,
-        n_states: int = 24,
-        gamma: float | None = None,
-        delta: float = 0.1,
-        n_iter: int = 100,
-        n_type_moves: int = 2,
-        n_rejuvenate: int = 50,
+        n_states: int = LanguageConfig.n_states,
+        gamma: float | None = LanguageConfig.gamma,
+        delta: float = LanguageConfig.delta,
+        n_iter: int = LanguageConfig.n_iter,
+        n_type_moves: int = LanguageConfig.n_type_moves,
+        n_rejuvenate: int = LanguageConfig.n_rejuvenate,
         concepts: Sequence[str] = (),
         random_state: int | np.random.Generator | None = None,
     ) -> None:
@@ -169,6 +172,25 @@ class BHMM:
         self.n_rejuvenate = n_rejuvenate
         self.concepts = concepts
         self.random_state = random_state
+
+    @classmethod
+    def from_config(
+        cls,
+        config: LanguageConfig,
+        concepts: Sequence[str],
+        random_state: int | np.random.Generator | None = None,
+    ) -> BHMM:
+        """The BHMM of a language configuration, its states linked to ``concepts``."""
+        return cls(
+            n_states=config.n_states,
+            gamma=config.gamma,
+            delta=config.delta,
+            n_iter=config.n_iter,
+            n_type_moves=config.n_type_moves,
+            n_rejuvenate=config.n_rejuvenate,
+            concepts=concepts,
+            random_state=random_state,
+        )
 
     # ------------------------------------------------------------------ parameters
     @property
@@ -359,7 +381,9 @@ class BHMM:
             np.copyto(current, kept)
         self._publish()
 
-    def link_concepts(self, information: np.ndarray, threshold: float = 0.5) -> BHMM:
+    def link_concepts(
+        self, information: np.ndarray, threshold: float = LanguageConfig.link_threshold
+    ) -> BHMM:
         """Relabel and link the states to the concepts by the information their words carry.
 
         ``information[v, c] ∈ [0, 1]`` says how much word v tells about the category of concept

@@ -30,7 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.errors import InputError, ModelFileError
+from cogarch.agent_config import LanguageConfig
+from cogarch.errors import InputError, InternalError, ModelFileError
 from cogarch.graph import Message, Module, Phase, Port
 from cogarch.language.bhmm import BHMM
 from cogarch.language.vocabulary import Sentence, UnknownWordsWarning, Vocabulary
@@ -108,7 +109,9 @@ def mutual_information(counts: np.ndarray) -> np.ndarray:
     return info
 
 
-def concept_scores(word_counts: Sequence[np.ndarray], threshold: float = 0.008) -> np.ndarray:
+def concept_scores(
+    word_counts: Sequence[np.ndarray], threshold: float = LanguageConfig.mi_threshold
+) -> np.ndarray:
     """P3C: ``score_C(v) = max_k I(v; k | C)`` per word and concept, zero below τ (§3.4.1).
 
     ``word_counts`` holds one ``(V, K_C)`` count matrix per concept. Returns the
@@ -169,7 +172,10 @@ def _check_vocabulary(word_counts: Sequence[np.ndarray]) -> None:
 
 
 def word_weights(
-    bhmm: BHMM, concept: str, weighting: Weighting | str = Weighting.STATE, epsilon: float = 0.01
+    bhmm: BHMM,
+    concept: str,
+    weighting: Weighting | str = LanguageConfig.weighting,
+    epsilon: float = LanguageConfig.epsilon,
 ) -> np.ndarray:
     """P4C: the per-word factor of Eq. 11, ``w^{wC}_v = w^w_v · weight_v``, shape ``(V,)``.
 
@@ -226,7 +232,7 @@ class BHMMModule(Module):
             names = [p for c in language.concepts for p in (c, f"{c}_posterior")]
             missing = [p for p in names if p not in inbox]
             if missing:
-                raise InputError(f"module {self.name!r} has no message yet on {missing}")
+                raise InternalError(f"module {self.name!r} has no message yet on {missing}")
             language.fit_bhmm(
                 [inbox[c].data for c in language.concepts],
                 [inbox[f"{c}_posterior"].data for c in language.concepts],
@@ -238,6 +244,8 @@ class BHMMModule(Module):
 
 class Language:
     """The language module: vocabulary, data seen, BHMM and its messages (§3.4, §4).
+
+    The defaults are :class:`~cogarch.agent_config.LanguageConfig`'s (:meth:`from_config`).
 
     Parameters (all but ``vocabulary`` keyword-only)
     ------------------------------------------------
@@ -278,13 +286,13 @@ class Language:
         vocabulary: Vocabulary,
         *,
         bhmm: BHMM | None = None,
-        threshold: float = 0.008,
-        weighting: Weighting | str = Weighting.STATE,
-        epsilon: float = 0.01,
-        link_threshold: float = 0.5,
-        modality: str = "words",
-        online: bool = True,
-        refit_episodes: int = 0,
+        threshold: float = LanguageConfig.mi_threshold,
+        weighting: Weighting | str = LanguageConfig.weighting,
+        epsilon: float = LanguageConfig.epsilon,
+        link_threshold: float = LanguageConfig.link_threshold,
+        modality: str = LanguageConfig.word_modality,
+        online: bool = LanguageConfig.online,
+        refit_episodes: int = LanguageConfig.refit_episodes,
     ) -> None:
         if len(vocabulary) == 0:
             raise InputError("the vocabulary is empty")
@@ -308,6 +316,24 @@ class Language:
         self.bags_ = np.zeros((0, len(vocabulary)))
         self.posteriors_: dict[str, np.ndarray] = {}
         self.log_likelihood_: list[float] = []
+
+    @classmethod
+    def from_config(
+        cls, vocabulary: Vocabulary, config: LanguageConfig, bhmm: BHMM | None = None
+    ) -> Language:
+        """The language module of a configuration, learning ``bhmm`` (:meth:`BHMM.from_config`;
+        none for model 2)."""
+        return cls(
+            vocabulary,
+            bhmm=bhmm,
+            threshold=config.mi_threshold,
+            weighting=config.weighting,
+            epsilon=config.epsilon,
+            link_threshold=config.link_threshold,
+            modality=config.word_modality,
+            online=config.online,
+            refit_episodes=config.refit_episodes,
+        )
 
     @property
     def concepts(self) -> tuple[str, ...]:

@@ -27,6 +27,7 @@ from importlib.metadata import entry_points
 from typing import Final, Protocol
 
 from cogarch.errors import ConfigError
+from cogarch.names import DEFAULT_TOKENIZER
 
 __all__ = [
     "DEFAULT_TOKENIZER",
@@ -39,7 +40,6 @@ __all__ = [
     "tokenize",
 ]
 
-DEFAULT_TOKENIZER: Final = "unicode"
 ENTRY_POINT_GROUP: Final = "cogarch.tokenizers"
 
 

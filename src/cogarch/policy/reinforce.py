@@ -28,10 +28,10 @@ measures them:
 from __future__ import annotations
 
 import os
-from enum import StrEnum
 
 import numpy as np
 
+from cogarch.agent_config import Averaging, PolicyConfig, Start
 from cogarch.errors import InputError, ModelFileError
 from cogarch.persistence import (
     as_generator,
@@ -41,21 +41,9 @@ from cogarch.persistence import (
     save_directory,
 )
 
+__all__ = ["Averaging", "Reinforce", "Start"]
+
 _KIND = "Reinforce"
-
-
-class Averaging(StrEnum):
-    """How Eq. 6's sum over the episodes learnt so far is scaled."""
-
-    SUM = "sum"  #: the sum, as printed in Eq. 6
-    EPISODES = "episodes"  #: the sum divided by the number of episodes (the Monte Carlo mean)
-
-
-class Start(StrEnum):
-    """Where each episode's step of Eq. 6 starts from."""
-
-    PREVIOUS = "previous"  #: λ after the previous episode (steps accumulate)
-    INITIAL = "initial"  #: λ's random initial value (Algorithm 1 sets it before the update)
 
 
 def _softmax(logits: np.ndarray) -> np.ndarray:
@@ -67,13 +55,14 @@ def _softmax(logits: np.ndarray) -> np.ndarray:
 class Reinforce:
     """Softmax policy over K top concepts with the Kronecker features of Eq. 5.
 
+    The defaults are :class:`~cogarch.agent_config.PolicyConfig`'s (:meth:`from_config`).
+
     Parameters
     ----------
     n_states:
         K, the number of top-level concepts (24 in the paper).
     learning_rate:
-        η of Eq. 6 (the paper does not give it; :class:`~cogarch.agent_config.PolicyConfig`
-        takes 2.0, measured in docs/tuning.md).
+        η of Eq. 6 (the paper does not give it; docs/tuning.md measures the default).
     init_scale:
         Standard deviation of λ's random initialisation (Algorithm 1 initialises λ at random).
     averaging:
@@ -88,13 +77,13 @@ class Reinforce:
 
     def __init__(
         self,
-        n_states: int = 24,
+        n_states: int,
         *,
-        learning_rate: float = 0.1,
-        init_scale: float = 0.01,
-        averaging: Averaging | str = Averaging.SUM,
-        start: Start | str = Start.PREVIOUS,
-        entropy_weight: float = 0.0,
+        learning_rate: float = PolicyConfig.learning_rate,
+        init_scale: float = PolicyConfig.init_scale,
+        averaging: Averaging | str = PolicyConfig.averaging,
+        start: Start | str = PolicyConfig.start,
+        entropy_weight: float = PolicyConfig.entropy_weight,
         random_state: int | np.random.Generator | None = None,
     ) -> None:
         if n_states < 1:
@@ -112,6 +101,25 @@ class Reinforce:
         self.random_state = random_state
         self._rng = as_generator(random_state)
         self.reinitialise()
+
+    @classmethod
+    def from_config(
+        cls,
+        n_states: int,
+        config: PolicyConfig,
+        random_state: int | np.random.Generator | None = None,
+    ) -> Reinforce:
+        """The policy of a configuration over ``n_states`` top concepts (``credit`` is the
+        caller's: it says which ``action_likelihood`` :meth:`update` is given)."""
+        return cls(
+            n_states,
+            learning_rate=config.learning_rate,
+            init_scale=config.init_scale,
+            averaging=config.averaging,
+            start=config.start,
+            entropy_weight=config.entropy_weight,
+            random_state=random_state,
+        )
 
     def reinitialise(self) -> Reinforce:
         """λ drawn afresh from the policy's stream (Algorithm 1 initialises λ at random); the

@@ -23,7 +23,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from cogarch.errors import InputError
+from cogarch.agent_config import TemporalConfig
+from cogarch.errors import InputError, InternalError
 from cogarch.graph import Message, Module, Phase, Port
 from cogarch.temporal.transitions import Transitions, sequence_starts
 
@@ -54,10 +55,13 @@ class Temporal:
     transitions:
         The learnt (or still empty) :class:`Transitions` over the top concepts.
     weight:
-        The exponent of the P7 prior message (1 = the prediction itself).
+        The exponent of the P7 prior message (1 = the prediction itself; the default is
+        :class:`~cogarch.agent_config.TemporalConfig`'s ``prior_weight``).
     """
 
-    def __init__(self, transitions: Transitions, *, weight: float = 1.0) -> None:
+    def __init__(
+        self, transitions: Transitions, *, weight: float = TemporalConfig.prior_weight
+    ) -> None:
         if not weight > 0:
             raise InputError(f"weight must be > 0, got {weight!r}")
         self.transitions = transitions
@@ -77,7 +81,7 @@ class Temporal:
         """P7 for the staged rows, given the top's latest posteriors of them (``None`` before the
         top's first update); ``None`` when nothing is known to predict from."""
         if not self._lengths:
-            raise InputError("the temporal module has no sequences staged (call stage first)")
+            raise InternalError("the temporal module has no sequences staged (call stage first)")
         n = sum(self._lengths)
         starts = sequence_starts(self._lengths, n)
         k = self.transitions.n_states

@@ -25,6 +25,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from cogarch.agent_config import TemporalConfig
 from cogarch.errors import InputError, ModelFileError
 from cogarch.persistence import load_directory, save_directory
 
@@ -55,7 +56,7 @@ class Transitions:
         matrix: an unseen transition from a state seen n times gets ``γ / (n + Kγ)``.
     """
 
-    def __init__(self, n_states: int, *, gamma: float = 0.01) -> None:
+    def __init__(self, n_states: int, *, gamma: float = TemporalConfig.gamma) -> None:
         if n_states < 1:
             raise InputError(f"n_states must be >= 1, got {n_states}")
         if not gamma > 0:
