@@ -17,6 +17,8 @@ import copy
 import dataclasses
 import json
 import shutil
+import subprocess
+import sys
 import warnings
 from pathlib import Path
 
@@ -32,11 +34,13 @@ from cogarch.agent_config import (
     TopConfig,
 )
 from cogarch.config import load_mapping
+from cogarch.data import Dataset, write_dataset
 from cogarch.errors import ConfigError, InputError
 from cogarch.experience import Episode
 from cogarch.inference import choose_object, motion_distribution
 from cogarch.language import UnknownWordsWarning
 from cogarch.matching import hungarian_accuracy
+from cogarch.names import TOP
 from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.experiment.protocol import ExperimentConfig
@@ -118,6 +122,16 @@ def make_episode(
         "reward": np.eye(len(REWARD_SIGNS))[[REWARD_SIGNS.index(reward_sign(r)) for r in reward]],
     }
     return Episode(observations, utterances, reward), truth
+
+
+def cogarch_cli(*args: str | Path) -> subprocess.CompletedProcess[str]:
+    """``cogarch *args`` in a fresh interpreter (its exit status and output as a user sees them)."""
+    return subprocess.run(
+        [sys.executable, "-m", "cogarch", *map(str, args)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 def step(episode: Episode, t: int) -> dict[str, np.ndarray]:
@@ -300,6 +314,25 @@ def test_unfitted_model_refuses_what_needs_learning():
         model.save("unused")
 
 
+def test_fit_starts_from_the_seed_every_time(episodes):
+    """Same data, same model: ``fit`` with an int seed starts from it, as scikit-learn's
+    estimators do, whatever the model learnt before (online, or an earlier fit)."""
+    data = [e for e, _ in episodes]
+    first = new_model(seed=3).fit(data)
+    model = new_model(seed=3)
+    model.learn_episode(data[0])  # the online stream moves on ...
+    model.fit(data)  # ... and fit starts again from the seed
+    model.fit(data)
+    for name, posterior in first.learnt_posteriors().items():
+        np.testing.assert_array_equal(model.learnt_posteriors()[name], posterior, err_msg=name)
+    assert model.log_likelihood_ == first.log_likelihood_
+    np.testing.assert_array_equal(model.policy_.weights_, first.policy_.weights_)
+    # a generator is a stream: each fit draws on, and learns another sample
+    drawn = IntegratedModel(VOCABULARY, CONFIG, random_state=np.random.default_rng(3))
+    top = drawn.fit(data).learnt_posteriors()[TOP].copy()
+    assert not np.array_equal(drawn.fit(data).learnt_posteriors()[TOP], top)
+
+
 # ---------------------------------------------------------------------------- acting (Fig. 5B)
 
 
@@ -442,6 +475,119 @@ def test_model2_has_no_bhmm_but_understands(episodes):
     assert model.language_.bhmm is None
     (u,) = model.understand(SENTENCES[0])
     assert u["motion"].label in MOTIONS and u["reward"].label in REWARD_SIGNS
+
+
+# ---------------------------------------------------------------------------- no top concept
+
+NO_TOP = {"top": {"enabled": False}}
+
+
+@pytest.fixture(scope="module")
+def alone(episodes) -> IntegratedModel:
+    """The three concepts without the top (``top.enabled = false``), learnt online."""
+    model = new_model(changes=NO_TOP)
+    for episode, _ in episodes:
+        model.learn_episode(episode)
+    return model
+
+
+def test_without_the_top_each_concept_learns_alone_and_the_words_still_couple(alone, episodes):
+    assert alone.concepts_.top_ is None
+    assert alone.policy_ is None  # the rewards recorded teach no policy: its state is the top
+    posteriors = alone.learnt_posteriors()
+    assert set(posteriors) == {"object", "motion", "reward"}
+    truth = [t for _, ts in episodes for t in ts]
+    assert hungarian_accuracy(truth, posteriors["object"].argmax(axis=1)) >= 0.8
+    motions = np.concatenate([e.observations["motion"].argmax(axis=1) for e, _ in episodes])
+    assert hungarian_accuracy(motions, posteriors["motion"].argmax(axis=1)) >= 0.9
+    assert set(alone.log_likelihood_) == {"object", "motion", "reward", "bhmm"}
+    assert "top" not in alone.concepts_.summary()
+    episode, _ = episodes[0]
+    recognised = alone.categorize(episode)
+    assert set(recognised) == {"object", "motion", "reward"}
+    np.testing.assert_allclose(recognised["object"].sum(axis=1), 1.0)
+    # the BHMM couples to the lower concepts as before: understanding and describing work
+    (understood,) = alone.understand(SENTENCES[0])
+    assert understood["motion"].label in MOTIONS and understood["reward"].label in REWARD_SIGNS
+    description = alone.describe(step(episode, 1))
+    assert description.words and set(description.words) <= set(VOCABULARY)
+
+
+def test_without_the_top_acting_and_the_policy_are_config_errors(alone, episodes):
+    episode, _ = episodes[0]
+    uniform = np.full(N_TOP, 1.0 / N_TOP)
+    for use in (
+        lambda: alone.act(uniform, candidates(), holding=False),
+        lambda: alone.next_concept(None),
+        lambda: alone.state(step(episode, 0)),
+        alone.transitions,
+        lambda: alone.concepts_.predict_concept("motion", uniform),
+    ):
+        with pytest.raises(ConfigError, match=r"^top\.enabled: "):
+            use()
+    with pytest.raises(ConfigError, match=r"^temporal\.enabled: "):
+        CONFIG.with_changes({**NO_TOP, "temporal": {"enabled": True}})
+
+
+def test_without_the_top_a_model_saves_loads_and_continues(alone, episodes, tmp_path):
+    original = copy.deepcopy(alone)
+    original.save(tmp_path / "model")
+    assert not (tmp_path / "model" / "policy").exists()
+    assert not (tmp_path / "model" / "concepts" / "top").exists()
+    loaded = IntegratedModel.load(tmp_path / "model")
+    assert loaded.config == original.config and loaded.policy_ is None
+    for name, posterior in original.learnt_posteriors().items():
+        np.testing.assert_array_equal(loaded.learnt_posteriors()[name], posterior)
+    third, _ = make_episode(20, 3)
+    original.learn_episode(third)
+    loaded.learn_episode(third)
+    for name, posterior in original.learnt_posteriors().items():
+        np.testing.assert_array_equal(loaded.learnt_posteriors()[name], posterior)
+
+
+def test_cogarch_learn_of_one_concept_without_the_top(tmp_path):
+    """``cogarch learn`` of a dataset with one concept, ``[top] enabled = false``: the concept
+    learns its planted categories, and ``cogarch predict`` reads the run."""
+    rng = np.random.default_rng(0)
+    kinds = rng.integers(0, 3, size=60)
+    protos = np.full((3, 12), 0.02)
+    for k in range(3):
+        protos[k, 4 * k : 4 * k + 4] = 1.0
+    rows = np.stack([rng.multinomial(40, protos[k] / protos[k].sum()) for k in kinds])
+    names = ["red", "green", "blue"]
+    write_dataset(
+        Dataset(
+            {"colour": rows},
+            episodes=np.repeat(np.arange(3), 20),
+            labels={"hue": [names[k] for k in kinds]},
+        ),
+        tmp_path / "data",
+    )
+    (tmp_path / "agent.toml").write_text(
+        "[concepts.hue]\nn_categories = 3\nmodalities = { colour = 40.0 }\n\n"
+        "[top]\nenabled = false\n\n[language]\nenabled = false\n\n"
+        "[sampler]\nn_iter = 20\nn_rounds = 2\nrefit_episodes = 0\n",
+        encoding="utf-8",
+    )
+    out = tmp_path / "run"
+    learnt = cogarch_cli(
+        "learn", "--data", tmp_path / "data", "--config", tmp_path / "agent.toml", "--out", out
+    )
+    assert learnt.returncode == 0, learnt.stderr
+    results = json.loads((out / "results.json").read_text())
+    assert results["n_categories"] == {"hue": 3}
+    assert set(results["log_likelihood"]) == {"hue"}
+    assert results["concept_accuracy"]["hue"] >= 0.95
+    model = IntegratedModel.load(out / "model")
+    assert model.concepts_.top_ is None and model.policy_ is None
+    predicted = cogarch_cli("predict", out, "--data", tmp_path / "data", "--format", "json")
+    assert predicted.returncode == 0, predicted.stderr
+    rows_out = json.loads(predicted.stdout)
+    assert set(rows_out[0]["category"]) == {"hue"}
+    accuracy = np.mean(
+        [r["label"]["hue"] == names[k] for r, k in zip(rows_out, kinds, strict=True)]
+    )
+    assert accuracy >= 0.95
 
 
 # ---------------------------------------------------------------------------- persistence

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import itertools
 import json
 from collections import Counter
@@ -168,6 +169,16 @@ def test_same_seed_same_result() -> None:
         concepts=CONCEPTS, n_states=4, n_iter=10, random_state=np.random.default_rng(7)
     )
     assert generator_fit.fit(TINY * 5).log_likelihood_ == fits[0].log_likelihood_
+
+
+def test_fit_twice_with_an_int_seed_is_the_same_model() -> None:
+    model = BHMM(concepts=CONCEPTS, n_states=4, n_iter=10, random_state=7)
+    first = copy.deepcopy(model.fit(TINY * 5))
+    model.partial_fit(TINY)  # the online updates draw on the stream of the fit ...
+    model.fit(TINY * 5)  # ... and the next fit starts from the seed again
+    assert model.log_likelihood_ == first.log_likelihood_
+    for a, b in zip(model.state_sequences_, first.state_sequences_, strict=True):
+        np.testing.assert_array_equal(a, b)
 
 
 def test_save_load_round_trip(tmp_path, grammar_fit) -> None:

@@ -187,8 +187,9 @@ def test_language_save_load(tmp_path) -> None:
 
 def test_bad_language_configuration() -> None:
     vocabulary = Vocabulary(["boru"])
-    with pytest.raises(ValueError, match="empty"):
-        Language(Vocabulary())
+    with pytest.raises(ValueError, match="the vocabulary is empty: a BHMM needs words"):
+        Language(Vocabulary(), bhmm=BHMM(concepts=CONCEPTS))
+    assert Language(Vocabulary()).concepts == ()  # concepts without words need none
     with pytest.raises(ValueError, match="weighting"):
         Language(vocabulary, bhmm=BHMM(concepts=CONCEPTS), weighting="both")
     with pytest.raises(TypeError):

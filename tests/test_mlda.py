@@ -237,6 +237,22 @@ def test_same_seed_same_result() -> None:
     assert first.log_likelihood_ == second.log_likelihood_
 
 
+def test_fit_twice_with_an_int_seed_is_the_same_model() -> None:
+    """Each ``fit`` starts from the seed (earlier learning does not move it); a generator is a
+    stream, so a second fit draws on."""
+    planted = planted_corpus(7)
+    model = MLDA(3, weights=list(WEIGHTS), n_iter=10, random_state=7)
+    model.partial_fit(planted.X).partial_fit(planted_corpus(8).X)
+    first = copy.deepcopy(model.fit(planted.X))
+    model.fit(planted.X)
+    np.testing.assert_array_equal(model.theta_, first.theta_)
+    np.testing.assert_array_equal(model.assignments_()[1], first.assignments_()[1])
+    assert model.log_likelihood_ == first.log_likelihood_
+    drawn = MLDA(3, weights=list(WEIGHTS), n_iter=10, random_state=np.random.default_rng(7))
+    theta = drawn.fit(planted.X).theta_
+    assert not np.array_equal(drawn.fit(planted.X).theta_, theta)
+
+
 def test_generator_as_random_state_is_reproducible() -> None:
     planted = planted_corpus(0)
     a = MLDA(3, weights=list(WEIGHTS), n_iter=5, random_state=np.random.default_rng(11))

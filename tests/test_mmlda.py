@@ -176,6 +176,17 @@ def test_lower_update_uses_the_top_down_prior() -> None:
         )
 
 
+def test_fit_twice_with_an_int_seed_is_the_same_model() -> None:
+    episode = multilayer_corpus(3)
+    mmlda = model(3, n_rounds=2, n_iter=5)
+    first = copy.deepcopy(mmlda.fit(episode.data))
+    mmlda.partial_fit(multilayer_corpus(4).data)  # online learning moves the streams on
+    mmlda.fit(episode.data)
+    for name, posterior in first.posteriors().items():
+        np.testing.assert_array_equal(mmlda.posteriors()[name], posterior, err_msg=name)
+    assert mmlda.log_likelihood_ == first.log_likelihood_
+
+
 def test_same_seed_same_result_and_different_seed_valid() -> None:
     a = model(3).fit(multilayer_corpus(3).data)
     b = model(3).fit(multilayer_corpus(3).data)

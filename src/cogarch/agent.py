@@ -73,7 +73,7 @@ class IntegratedModel:
     ----------
     vocabulary:
         The words the robot's speech recogniser can output (the size of the word modality).
-        Words outside it are left out with a warning.
+        Words outside it are left out with a warning. Empty when no concept reads words.
     config:
         :class:`~cogarch.agent_config.AgentConfig`: the concepts and every module's settings;
         ``config.language.enabled = False`` is the paper's model 2.
@@ -100,6 +100,10 @@ class IntegratedModel:
             if isinstance(vocabulary, Vocabulary)
             else Vocabulary(vocabulary, self.config.language.tokenizer)
         )
+        if config.word_modality is not None and not len(self.vocabulary):
+            raise InputError(
+                f"the vocabulary is empty, but the concepts read words ({config.word_modality!r})"
+            )
         self.random_state = random_state
         self.lower_factory = lower_factory
         self.top_factory = top_factory
@@ -310,6 +314,11 @@ class IntegratedModel:
         if sum(len(r) for r in rewards):
             likelihood = None
             if self.config.policy.credit is Credit.ACTION:
+                if not self.config.action.acts:
+                    raise ConfigError(
+                        "policy.credit: 'action' credits the motion done, and this agent names "
+                        "no action (set action.*, or policy.credit = 'concept')"
+                    )
                 likelihood = self._motion_likelihood(episodes)
             self.policy_.update(
                 np.concatenate(states),

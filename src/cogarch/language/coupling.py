@@ -251,7 +251,8 @@ class Language:
     ------------------------------------------------
     vocabulary:
         The words (fixed: the word modalities of the mMLDA have its size). Unknown words in
-        learning are left out with a warning.
+        learning are left out with a warning. Empty only without a BHMM (concepts without
+        words).
     bhmm:
         The BHMM to learn (its ``concepts`` name the lower concepts it couples to), or ``None``
         for the paper's model 2.
@@ -294,8 +295,8 @@ class Language:
         online: bool = LanguageConfig.online,
         refit_episodes: int = LanguageConfig.refit_episodes,
     ) -> None:
-        if len(vocabulary) == 0:
-            raise InputError("the vocabulary is empty")
+        if len(vocabulary) == 0 and bhmm is not None:
+            raise InputError("the vocabulary is empty: a BHMM needs words to learn")
         self.vocabulary = vocabulary
         self.bhmm = bhmm
         self.threshold = threshold
