@@ -1,11 +1,11 @@
 """A small known grammar of the partner's utterances, for the language tests.
 
 Each step has an object category, a motion and a reward sign (the reward table of
-:mod:`cogarch.tabletop.world.partner`: grasp is right for stuffed toys and balls, shake for maracas and
-spray cans, clean-up is always good, pick-up is neutral). The partner says "X wo tsukame" for a
-pick-up and otherwise one of "X wo V no ha ii ne / ii yo / dame desu / dame da yo" or "sore ha ii
-ne / dame da yo". So "good to shake a stuffed toy" is never said. :func:`parse` is the judge of
-generated sentences.
+:mod:`cogarch.tabletop.world.partner`: grasp is right for stuffed toys and balls, shake for
+maracas and spray cans, clean-up is always good, pick-up is neutral). The partner says "X wo
+tsukame" for a pick-up and otherwise one of "X wo V no ha ii ne / ii yo / dame desu / dame da
+yo" or "sore ha ii ne / dame da yo". So "good to shake a stuffed toy" is never said.
+:func:`parse` is the judge of generated sentences.
 """
 
 from __future__ import annotations

@@ -3,12 +3,12 @@
 Episodes are built directly, without the 3-D world: every object category has a planted visual
 prototype (its own block of features), the motions follow the desk protocol (pick up from the
 desk, then motions on the held object until it is cleaned up) and the simulated partner
-(:class:`cogarch.tabletop.world.partner.Partner`) gives the rewards and the utterances, from the same
-grammar as the experiment's, heard without recognition errors (on these two short episodes the
-default 15 % word errors merge two of the planted categories, which the Eq. 2 test needs apart;
-the experiment measures the architecture with the errors). The model is small (few sweeps, 8
-top concepts) so that the whole module runs in seconds; the tests check the architecture's
-contracts, not its accuracy.
+(:class:`cogarch.tabletop.world.partner.Partner`) gives the rewards and the utterances, from the
+same grammar as the experiment's, heard without recognition errors (on these two short episodes
+the default 15 % word errors merge two of the planted categories, which the Eq. 2 test needs
+apart; the experiment measures the architecture with the errors). The model is small (few
+sweeps, 8 top concepts) so that the whole module runs in seconds; the tests check the
+architecture's contracts, not its accuracy.
 """
 
 from __future__ import annotations

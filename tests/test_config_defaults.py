@@ -35,59 +35,44 @@ from cogarch.policy import Reinforce
 from cogarch.temporal import Temporal, Transitions
 from test_agent import CONFIG
 
+Row = tuple[Callable, str, type, str | None]
+
+
+def same_names(module: Callable, section: type, names: str) -> list[Row]:
+    """Rows of parameters of ``module`` (``names``, space-separated) that take the fields of
+    ``section`` of their name."""
+    return [(module, name, section, name) for name in names.split()]
+
+
 #: (module, its parameter, the configuration section, the section's field); a field of ``None``
 #: means the parameter is the whole section.
-DEFAULTS: list[tuple[Callable, str, type, str | None]] = [
-    *[
-        (MLDA, name, SamplerConfig, name)
-        for name in (
-            "alpha",
-            "beta",
-            "n_iter",
-            "n_recognition_iter",
-            "n_init",
-            "gamma",
-            "seat_sweeps",
-            "split_merge",
-        )
-    ],  # fmt: skip
+DEFAULTS: list[Row] = [
+    *same_names(
+        MLDA, SamplerConfig, "alpha beta n_iter n_recognition_iter n_init gamma seat_sweeps"
+    ),
+    (MLDA, "split_merge", SamplerConfig, "split_merge"),
     (MLDA, "max_categories", ConceptConfig, "max_categories"),
     (MLDA.from_settings, "max_categories", ConceptConfig, "max_categories"),
-    (ConceptSpec, "word_modality", ConceptConfig, "word_modality"),
-    (ConceptSpec, "model", ConceptConfig, "model"),
-    (ConceptSpec, "max_categories", ConceptConfig, "max_categories"),
+    *same_names(ConceptSpec, ConceptConfig, "word_modality model max_categories"),
     (ConceptSpec, "retain_word_mass", LanguageConfig, "retain_word_mass"),
     (MultilayerMLDA, "top", TopConfig, None),
     (MultilayerMLDA, "sampler", SamplerConfig, None),
-    *[
-        (BHMM, name, LanguageConfig, name)
-        for name in ("n_states", "gamma", "delta", "n_iter", "n_type_moves", "n_rejuvenate")
-    ],
+    *same_names(BHMM, LanguageConfig, "n_states gamma delta n_iter n_type_moves n_rejuvenate"),
     (BHMM.link_concepts, "threshold", LanguageConfig, "link_threshold"),
     (Language, "threshold", LanguageConfig, "mi_threshold"),
     (Language, "modality", LanguageConfig, "word_modality"),
-    *[
-        (Language, name, LanguageConfig, name)
-        for name in ("weighting", "epsilon", "link_threshold", "online", "refit_episodes")
-    ],
+    *same_names(Language, LanguageConfig, "weighting epsilon link_threshold online refit_episodes"),
     (concept_scores, "threshold", LanguageConfig, "mi_threshold"),
-    (word_weights, "weighting", LanguageConfig, "weighting"),
-    (word_weights, "epsilon", LanguageConfig, "epsilon"),
+    *same_names(word_weights, LanguageConfig, "weighting epsilon"),
     (Vocabulary, "tokenizer", LanguageConfig, "tokenizer"),
-    *[
-        (Reinforce, name, PolicyConfig, name)
-        for name in ("learning_rate", "init_scale", "averaging", "start", "entropy_weight")
-    ],
+    *same_names(Reinforce, PolicyConfig, "learning_rate init_scale averaging start entropy_weight"),
     (Transitions, "gamma", TemporalConfig, "gamma"),
     (Temporal, "weight", TemporalConfig, "prior_weight"),
-    *[
-        (describe, name, GenerationConfig, name)
-        for name in ("n_best", "n_samples", "n_draws", "max_length")
-    ],
+    *same_names(describe, GenerationConfig, "n_best n_samples n_draws max_length"),
 ]
 
 
-def drifted(table: list[tuple[Callable, str, type, str | None]]) -> list[str]:
+def drifted(table: list[Row]) -> list[str]:
     """Every row of ``table`` whose parameter default is not its configuration's."""
     out = []
     for module, parameter, section, field in table:

@@ -133,8 +133,8 @@ def test_online_recovers_the_planted_grammar_as_well_as_fit(grammar) -> None:
         BHMM(concepts=CONCEPTS, n_states=10, random_state=0), steps, vocabulary, sequences, 4
     )
     counts = [category_counts(steps[:n], vocabulary, c) for c in CONCEPTS]
-    fitted = BHMM(concepts=CONCEPTS, n_states=10, random_state=0).fit(sequences[:n], len(vocabulary),
-                                                   concept_scores(counts))  # fmt: skip
+    fitted = BHMM(concepts=CONCEPTS, n_states=10, random_state=0)
+    fitted.fit(sequences[:n], len(vocabulary), concept_scores(counts))
     fitted.link_concepts(word_information(counts))
     online_score = many_to_one(online, vocabulary, sequences[:n])
     assert online_score >= 0.9

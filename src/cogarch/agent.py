@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.agent_config import AgentConfig, Credit
+from cogarch.agent_config import AgentConfig, Credit, section_keywords
 from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA, concept_model_class
 from cogarch.errors import ConfigError, InputError, InternalError, ModelFileError, NotFittedError
 from cogarch.experience import Episode
@@ -479,17 +479,13 @@ class IntegratedModel:
         """
         self._check_fitted()
         rows = {m: np.asarray(v, dtype=np.float64)[None, :] for m, v in observation.items()}
-        g = self.config.generation
         return describe_sentences(
             self.concepts_,
             self.language_,
             rows,
-            n_best=g.n_best,
-            n_samples=g.n_samples,
-            n_draws=g.n_draws,
-            max_length=g.max_length,
             random_state=self._rng,
             posterior=posterior,
+            **section_keywords(describe_sentences, self.config.generation),
         )[0]
 
     def name_categories(self, concept: str, names: Sequence[str]) -> None:

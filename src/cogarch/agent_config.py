@@ -19,6 +19,9 @@ modules are built from these sections. A configuration loads from TOML or JSON
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -41,6 +44,7 @@ __all__ = [
     "Start",
     "TemporalConfig",
     "TopConfig",
+    "section_keywords",
 ]
 
 
@@ -400,6 +404,18 @@ class AgentConfig:
     def with_changes(self, overrides: dict[str, Any]) -> AgentConfig:
         """A copy with ``overrides`` merged in (:func:`merge_agent`)."""
         return AgentConfig.from_dict(merge_agent(self.to_dict(), overrides))
+
+
+def section_keywords(target: Callable[..., Any], section: Any, **renamed: str) -> dict[str, Any]:
+    """The settings of a configuration ``section`` that ``target`` takes, as its keywords.
+
+    A parameter of ``target`` takes the field of the same name, or the field ``renamed`` maps
+    it to (``threshold="mi_threshold"``); how a module is built from its section
+    (``from_config``), so that no setting is copied by hand on the way.
+    """
+    fields = {f.name for f in dataclasses.fields(section)}
+    wanted = {p: renamed.get(p, p) for p in inspect.signature(target).parameters}
+    return {p: getattr(section, f) for p, f in wanted.items() if f in fields}
 
 
 #: Tables of a configuration that a file gives as a whole: a ``[concepts]`` table declares

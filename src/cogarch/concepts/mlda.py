@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.agent_config import ConceptConfig, SamplerConfig
+from cogarch.agent_config import ConceptConfig, SamplerConfig, section_keywords
 from cogarch.concepts._kernels import accumulate_counts, gibbs_sweeps, log_joint, seat_documents
 from cogarch.concepts.base import register_concept_model
 from cogarch.concepts.moves import best_merge, propose_split
@@ -149,17 +149,10 @@ class MLDA:
         return cls(
             n_categories,
             weights=weights,
-            alpha=sampler.alpha,
-            beta=sampler.beta,
-            n_iter=sampler.n_iter,
             random_state=random_state,
-            n_recognition_iter=sampler.n_recognition_iter,
-            n_init=sampler.n_init,
             max_categories=max_categories,
-            gamma=sampler.gamma,
             seat_on=seat_on,
-            seat_sweeps=sampler.seat_sweeps,
-            split_merge=sampler.split_merge,
+            **section_keywords(cls, sampler),
         )
 
     @property

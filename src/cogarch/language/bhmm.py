@@ -56,7 +56,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.special import gammaln
 
-from cogarch.agent_config import LanguageConfig
+from cogarch.agent_config import LanguageConfig, section_keywords
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, initialise, type_moves
 from cogarch.persistence import (
@@ -181,16 +181,7 @@ class BHMM:
         random_state: int | np.random.Generator | None = None,
     ) -> BHMM:
         """The BHMM of a language configuration, its states linked to ``concepts``."""
-        return cls(
-            n_states=config.n_states,
-            gamma=config.gamma,
-            delta=config.delta,
-            n_iter=config.n_iter,
-            n_type_moves=config.n_type_moves,
-            n_rejuvenate=config.n_rejuvenate,
-            concepts=concepts,
-            random_state=random_state,
-        )
+        return cls(concepts=concepts, random_state=random_state, **section_keywords(cls, config))
 
     # ------------------------------------------------------------------ parameters
     @property

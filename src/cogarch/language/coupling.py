@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.agent_config import LanguageConfig
+from cogarch.agent_config import LanguageConfig, section_keywords
 from cogarch.errors import InputError, InternalError, ModelFileError
 from cogarch.graph import Message, Module, Phase, Port
 from cogarch.language.bhmm import BHMM
@@ -324,17 +324,8 @@ class Language:
     ) -> Language:
         """The language module of a configuration, learning ``bhmm`` (:meth:`BHMM.from_config`;
         none for model 2)."""
-        return cls(
-            vocabulary,
-            bhmm=bhmm,
-            threshold=config.mi_threshold,
-            weighting=config.weighting,
-            epsilon=config.epsilon,
-            link_threshold=config.link_threshold,
-            modality=config.word_modality,
-            online=config.online,
-            refit_episodes=config.refit_episodes,
-        )
+        settings = section_keywords(cls, config, threshold="mi_threshold", modality="word_modality")
+        return cls(vocabulary, bhmm=bhmm, **settings)
 
     @property
     def concepts(self) -> tuple[str, ...]:

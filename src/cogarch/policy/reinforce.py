@@ -31,7 +31,7 @@ import os
 
 import numpy as np
 
-from cogarch.agent_config import Averaging, PolicyConfig, Start
+from cogarch.agent_config import Averaging, PolicyConfig, Start, section_keywords
 from cogarch.errors import InputError, ModelFileError
 from cogarch.persistence import (
     as_generator,
@@ -111,15 +111,7 @@ class Reinforce:
     ) -> Reinforce:
         """The policy of a configuration over ``n_states`` top concepts (``credit`` is the
         caller's: it says which ``action_likelihood`` :meth:`update` is given)."""
-        return cls(
-            n_states,
-            learning_rate=config.learning_rate,
-            init_scale=config.init_scale,
-            averaging=config.averaging,
-            start=config.start,
-            entropy_weight=config.entropy_weight,
-            random_state=random_state,
-        )
+        return cls(n_states, random_state=random_state, **section_keywords(cls, config))
 
     def reinitialise(self) -> Reinforce:
         """λ drawn afresh from the policy's stream (Algorithm 1 initialises λ at random); the
