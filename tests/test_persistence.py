@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -369,6 +370,28 @@ def test_mmlda_damage(tmp_path: Path) -> None:
     (path / "lower_motion" / "model.json").write_text("garbage")
     with pytest.raises(ValueError, match=r"lower_motion.model.json: corrupt model file"):
         MultilayerMLDA.load(path)
+
+
+def test_an_mmlda_saved_with_its_settings_flat_still_loads(tmp_path: Path) -> None:
+    """A model saved before the top and sampler sections were kept whole (their settings
+    flat in ``params``, the top's as ``n_top``, ``top_weight``, ``top_model``, ``max_top``)."""
+    model, data = mmlda(0)
+    model.save(tmp_path / "mm")
+    top, sampler = model.top, model.sampler
+
+    def flatten(meta: dict) -> None:
+        meta.pop("top"), meta.pop("sampler")
+        meta["params"] = {
+            "n_top": top.n_categories, "top_weight": top.weight, "top_model": top.model,
+            "max_top": top.max_categories,
+            **{k: v for k, v in dataclasses.asdict(sampler).items() if k != "refit_episodes"},
+        }  # fmt: skip
+
+    edit_meta(tmp_path / "mm", flatten)
+    loaded = MultilayerMLDA.load(tmp_path / "mm")
+    assert loaded.top == top and loaded.sampler == sampler
+    for name, posterior in model.posteriors().items():
+        np.testing.assert_array_equal(loaded.posteriors()[name], posterior)
 
 
 def test_saving_an_unfitted_model() -> None:

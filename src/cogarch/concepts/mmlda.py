@@ -1,12 +1,14 @@
 """Multilayer multimodal LDA (mMLDA) by message passing (paper Eqs. 8–10, Algorithm 1).
 
-Lower concept models (object, motion, reward by default; MLDAs in the paper, any registered
+Lower concept models (the paper's object, motion and reward; MLDAs in the paper, any registered
 :class:`~cogarch.concepts.ConceptModel` here) categorise their own modalities; a top MLDA
 takes their posteriors as its modalities (Eq. 8) and sends each lower concept its prediction back
 (Eq. 9), which the lower MLDA multiplies into its Gibbs conditional (Eq. 10). The modules are
 joined by a :class:`~cogarch.graph.Graph`; a round updates the lower modules, then the top, then
 any coupled modules (the BHMM of the language module), and ``n_rounds`` rounds make one learning
-or recognition call. Sampler state is kept across rounds (warm start).
+or recognition call. Sampler state is kept across rounds (warm start). Without the top concept
+(``TopConfig.enabled = false``) the lower concepts learn alone, with only the coupled modules
+between them.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import os
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict
 from pathlib import Path
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -57,6 +59,20 @@ class Coupling(Protocol):
 
 _TOP = TopConfig()
 _SAMPLER = SamplerConfig()
+#: The top concept's settings as a model saved before the sections were kept whole names them.
+_FLAT_TOP = {"n_top": "n_categories", "top_weight": "weight", "top_model": "model",
+             "max_top": "max_categories"}  # fmt: skip
+
+
+def _sections(meta: Mapping[str, Any]) -> tuple[TopConfig, SamplerConfig]:
+    """The top and sampler sections of a saved mMLDA's ``model.json``; a model saved before
+    they were kept whole has their settings flat in ``params``."""
+    if "params" in meta:
+        sampler = dict(meta["params"])
+        top = {new: sampler.pop(old) for old, new in _FLAT_TOP.items()}
+    else:
+        sampler, top = meta["sampler"], meta["top"]
+    return from_mapping(TopConfig, top, "top."), from_mapping(SamplerConfig, sampler, "sampler.")
 
 
 class MultilayerMLDA:
@@ -391,8 +407,7 @@ class MultilayerMLDA:
                 )
                 for c in meta["concepts"]
             }
-            top = from_mapping(TopConfig, meta["top"], "top.")
-            sampler = from_mapping(SamplerConfig, meta["sampler"], "sampler.")
+            top, sampler = _sections(meta)
             model = cls(concepts, top=top, sampler=sampler)
             model.vocabulary_size_ = meta["vocabulary_size"]
             classes = {name: concept_model_class(kind) for name, kind in meta["models"].items()}
