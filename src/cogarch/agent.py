@@ -292,7 +292,8 @@ class IntegratedModel:
     def _update_policy(self, n_episodes: int | None = None) -> None:
         """P5 then Eqs. 6–7: ``ẑ_t`` of every step learnt so far, transitions within episodes
         (of the first ``n_episodes`` episodes learnt, when given). Nothing without rewards
-        (recorded data) or without a top concept (no state to reinforce)."""
+        (recorded data) or without a top concept (no state to reinforce); a ConfigError for
+        ``policy.credit = "action"`` in an agent that names no action (no motion to credit)."""
         if self.policy_ is None or any(e.reward is None for e in self.episodes_):
             return
         theta = self.concepts_.posteriors()[TOP]
@@ -411,8 +412,9 @@ class IntegratedModel:
         A ConfigError without a top concept (the policy is over it)."""
         self._require_top("the policy of Eq. 4")
         k = self.config.top.n_slots
-        if state is None or self.policy_ is None or not self.is_fitted:
+        if state is None or not self.is_fitted:
             return np.full(k, 1.0 / k)
+        assert self.policy_ is not None  # a top concept has its policy
         return self.policy_.policy(state)
 
     def act(
