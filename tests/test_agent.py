@@ -213,9 +213,10 @@ def test_motion_credit_gives_reinforce_eq1_likelihood_of_the_motion_done(episode
 def test_the_policy_grids_of_the_tuning_notes_load(grid):
     """The grid files docs/tuning.md measures REINFORCE's credit with make valid sweeps; in
     the credit grid, ``motion`` is the default policy and ``paper`` is Eq. 7 with η = 1."""
-    plan = SweepPlan.make((0,), ExperimentConfig(), load_grid(EXAMPLES / grid))
-    policies = {name: plan.config(name, 0).agent.policy for name in plan.conditions}
-    assert all(plan.config(name, 0).instruction_layouts == 0 for name in plan.conditions)
+    plan = SweepPlan.make("tabletop", (0,), load_grid(EXAMPLES / grid))
+    configs = {name: ExperimentConfig.from_dict(plan.config(name, 0)) for name in plan.conditions}
+    policies = {name: config.agent.policy for name, config in configs.items()}
+    assert all(config.instruction_layouts == 0 for config in configs.values())
     if grid == "policy_credit_grid.toml":
         assert policies["motion"] == AGENT.policy
         assert policies["paper"] == PolicyConfig(credit=Credit.CONCEPT, learning_rate=1.0)

@@ -1,5 +1,4 @@
-"""The platform's own reserved names: the top concept, the "find the count" setting, the
-default word modality and the built-in tokenizer."""
+"""The platform's own reserved names: the top concept and the "find the count" setting."""
 
 from typing import Final
 
@@ -8,6 +7,5 @@ TOP: Final = "top"
 AUTO: Final = "auto"
 #: The default name of the modality that holds the words (``[language] word_modality``).
 WORDS: Final = "words"
-#: The name of the built-in tokenizer (:class:`cogarch.language.UnicodeWords`), the default of
-#: ``[language] tokenizer``.
+#: The default tokenizer (``[language] tokenizer``; :mod:`cogarch.language.tokenize`).
 DEFAULT_TOKENIZER: Final = "unicode"
