@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -10,6 +11,7 @@ import numpy as np
 import pytest
 
 from cogarch import persistence
+from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import MLDA, ConceptSpec, MultilayerMLDA
 from cogarch.persistence import (
     FORMAT_VERSION,
@@ -36,7 +38,10 @@ def mmlda(seed: int = 0) -> tuple[MultilayerMLDA, dict[str, np.ndarray]]:
     }
     data = multilayer_corpus(seed, repeats=3).data
     model = MultilayerMLDA(
-        concepts, n_top=6, top_weight=20.0, n_rounds=2, n_iter=10, random_state=seed
+        concepts,
+        top=TopConfig(n_categories=6, weight=20.0),
+        sampler=SamplerConfig(n_rounds=2, n_iter=10, n_init=1),
+        random_state=seed,
     )
     return model.fit(data), data
 
@@ -343,7 +348,10 @@ def test_mmlda_damage(tmp_path: Path) -> None:
         lambda meta: meta.__setitem__("concepts", ["object"]),
         lambda meta: meta["concepts"][0].pop("modalities"),
         lambda meta: meta.__setitem__("concepts", {"object": {}}),
-        lambda meta: meta["params"].__setitem__("colour", 1),
+        lambda meta: meta["sampler"].__setitem__("colour", 1),
+        lambda meta: meta["top"].__setitem__("n_categories", 0),
+        lambda meta: meta.pop("top"),
+        lambda meta: meta["models"].pop("top"),
     ):
         model.save(path)
         edit_meta(path, change)
@@ -362,6 +370,28 @@ def test_mmlda_damage(tmp_path: Path) -> None:
     (path / "lower_motion" / "model.json").write_text("garbage")
     with pytest.raises(ValueError, match=r"lower_motion.model.json: corrupt model file"):
         MultilayerMLDA.load(path)
+
+
+def test_an_mmlda_saved_with_its_settings_flat_still_loads(tmp_path: Path) -> None:
+    """A model saved before the top and sampler sections were kept whole (their settings
+    flat in ``params``, the top's as ``n_top``, ``top_weight``, ``top_model``, ``max_top``)."""
+    model, data = mmlda(0)
+    model.save(tmp_path / "mm")
+    top, sampler = model.top, model.sampler
+
+    def flatten(meta: dict) -> None:
+        meta.pop("top"), meta.pop("sampler")
+        meta["params"] = {
+            "n_top": top.n_categories, "top_weight": top.weight, "top_model": top.model,
+            "max_top": top.max_categories,
+            **{k: v for k, v in dataclasses.asdict(sampler).items() if k != "refit_episodes"},
+        }  # fmt: skip
+
+    edit_meta(tmp_path / "mm", flatten)
+    loaded = MultilayerMLDA.load(tmp_path / "mm")
+    assert loaded.top == top and loaded.sampler == sampler
+    for name, posterior in model.posteriors().items():
+        np.testing.assert_array_equal(loaded.posteriors()[name], posterior)
 
 
 def test_saving_an_unfitted_model() -> None:

@@ -102,7 +102,8 @@ def learn(
     report = progress or _silent
     agent = _agent_config(config)
     sizes = {name: c.n_slots for name, c in agent.concepts.items()}
-    sizes[TOP] = agent.top.n_slots
+    if agent.top.enabled:
+        sizes[TOP] = agent.top.n_slots
     root = Path(data_dir)
     with fresh_directory(out_dir, InputError) as tmp:
         report("phase", name="reading the dataset")
