@@ -206,6 +206,8 @@ def understand(
 ) -> None:
     """Print what a sentence means to the robot, as one JSON object (Fig. 5C)."""
     model = _load_model(run_dir)
+    if model.config.word_modality is None:
+        raise InputError(f"{run_dir}: this model learnt no words, so it cannot read a sentence")
     words = model.vocabulary.tokenize(sentence)
     if not words:
         raise InputError("the sentence is empty")
@@ -346,14 +348,18 @@ def predict(
     run_dir: Annotated[Path, typer.Argument(help="a run directory made by learn or experiment")],
     data: Annotated[Path, typer.Option(help="dataset directory of new rows")],
     output_format: Annotated[str, typer.Option("--format", help="csv or json, on stdout")] = "csv",
+    sentences: Annotated[
+        bool, typer.Option(help="the robot's sentence about each row (runs with a BHMM)")
+    ] = True,
 ) -> None:
-    """Categories and predicted modalities for new rows (CSV or JSON on stdout)."""
+    """Categories, predicted modalities and the robot's sentence for new rows (CSV or JSON
+    on stdout; categories and list positions count from 0, rows from 1)."""
     from cogarch.data.predict import predict as predict_rows
     from cogarch.data.predict import to_csv, to_json
 
     if output_format not in ("csv", "json"):
         raise InputError(f"--format must be csv or json, got {output_format!r}")
-    rows = predict_rows(run_dir, data)
+    rows = predict_rows(run_dir, data, sentences=sentences)
     (to_csv if output_format == "csv" else to_json)(rows, sys.stdout)
 
 

@@ -20,7 +20,7 @@ import numpy as np
 from cogarch.agent import IntegratedModel
 from cogarch.agent_config import AgentConfig
 from cogarch.data.atomic import fresh_directory
-from cogarch.data.dataset import UTTERANCES, Dataset, read_dataset
+from cogarch.data.dataset import UTTERANCES, Dataset, modality_files, read_dataset
 from cogarch.data.report import render_report
 from cogarch.data.words import tokenized, vocabulary
 from cogarch.errors import DataError, InputError
@@ -73,15 +73,37 @@ def _agent_config(config: AgentConfig | Mapping[str, Any] | str | os.PathLike[st
 
 
 def _utterances(dataset: Dataset, root: Path, agent: AgentConfig) -> list[tuple[str, ...]] | None:
-    if dataset.utterances is None:
-        if agent.word_modality is not None:
-            raise DataError(
-                f"{root}: the concepts read the word modality {agent.word_modality!r}, but "
-                f"there is no "
-                f"{UTTERANCES}"
-            )
+    """The tokenized utterances, when the concepts read words (else none, even if heard)."""
+    if agent.word_modality is None:
         return None
+    if dataset.utterances is None:
+        raise DataError(
+            f"{root}: the concepts read the word modality {agent.word_modality!r}, but there "
+            f"is no {UTTERANCES}"
+        )
     return tokenized(dataset.utterances, str(root / UTTERANCES), agent.language.tokenizer)
+
+
+def _check_labels(dataset: Dataset, root: Path, agent: AgentConfig) -> None:
+    """A modality named in ``[labels]`` is a one-hot of its values (as many columns as
+    labels) or has ``label_rows`` as wide as its rows: understanding and predicting read its
+    values so (:func:`cogarch.inference.label_distribution`)."""
+    files = modality_files(root)
+    for modality, names in agent.labels.items():
+        if modality not in dataset.dims:
+            continue
+        dim, rows = dataset.dims[modality], agent.label_rows.get(modality)
+        if rows is None and dim != len(names):
+            raise DataError(
+                f"{files[modality]}: {dim} columns, but labels.{modality} names {len(names)} "
+                f"values, so the file should be a one-hot of them; give label_rows.{modality} "
+                f"(the row each value produces) or leave {modality} out of [labels]"
+            )
+        if rows is not None and dim != len(rows[0]):
+            raise DataError(
+                f"{files[modality]}: {dim} columns, but the rows of label_rows.{modality} "
+                f"have {len(rows[0])}"
+            )
 
 
 def learn(
@@ -108,6 +130,7 @@ def learn(
     with fresh_directory(out_dir, InputError) as tmp:
         report("phase", name="reading the dataset")
         dataset = read_dataset(root, agent.sensor_modalities(), list(sizes))
+        _check_labels(dataset, root, agent)
         utterances = _utterances(dataset, root, agent)
         words = vocabulary(utterances or [])
         if agent.word_modality is not None and not words:
