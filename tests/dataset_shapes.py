@@ -62,28 +62,39 @@ def english_concepts() -> dict[str, PlantedConcept]:
     """An action, a thing and a verdict, said as "shake the red ball, good"."""
     return {
         "action": PlantedConcept(
-            3, {"joints": _counts(30)}, words=[["shake", "wave"], ["push"], ["lift"]]
+            3,
+            {"joints": _counts(30)},
+            words=[["shake", "wave"], ["push"], ["lift"]],
+            names=("shake", "push", "lift"),
         ),
         "thing": PlantedConcept(
             4,
             {"camera": _counts(40)},
             words=[["ball"], ["doll", "teddy"], ["cup"], ["car"]],
             before=("the", "a", "this"),
+            names=("ball", "doll", "cup", "car"),
         ),
         "verdict": PlantedConcept(
             3,
             {"buzzer": PlantedSensor(dim=3, kind="onehot", noise=0.02)},
             words=[["good", "great"], ["bad"], ["fine"]],
             before=("that's", "very"),
+            names=("good", "bad", "fine"),
         ),
     }
 
 
 def no_language(n_rows: int = 150) -> PlantedSpec:
     concepts = {
-        "colour": PlantedConcept(3, {"hue": _counts(18)}),
-        "shape": PlantedConcept(4, {"contour": _counts(32), "depth": _counts(16)}),
-        "weight": PlantedConcept(2, {"load": PlantedSensor(dim=8, kind="dense", scale=5.0)}),
+        "colour": PlantedConcept(3, {"hue": _counts(18)}, names=("red", "green", "blue")),
+        "shape": PlantedConcept(
+            4,
+            {"contour": _counts(32), "depth": _counts(16)},
+            names=("cube", "ball", "cone", "ring"),
+        ),
+        "weight": PlantedConcept(
+            2, {"load": PlantedSensor(dim=8, kind="dense", scale=5.0)}, names=("light", "heavy")
+        ),
     }
     return _spec(concepts, n_rows)
 
@@ -165,9 +176,8 @@ def rows_20(n_rows: int = 20) -> PlantedSpec:
 
 def rows_large(n_rows: int = 2000) -> PlantedSpec:
     concepts = english_concepts()
-    lean = {"agent": {"sampler": {"n_iter": 20, "n_init": 1, "n_rounds": 2}}}
-    spec = _spec(concepts, n_rows, ENGLISH_SPEECH, n_episodes=4, **lean)
-    return spec
+    online = {"sampler": {"n_iter": 20, "n_init": 3, "n_rounds": 2, "refit_episodes": 0}}
+    return _spec(concepts, n_rows, ENGLISH_SPEECH, n_episodes=10, agent=online)
 
 
 def english(n_rows: int = 150) -> PlantedSpec:

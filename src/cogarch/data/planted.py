@@ -72,6 +72,10 @@ AGENT_FILE = "agent.toml"
 Kind = Literal["counts", "dense", "onehot"]
 _KINDS = ("counts", "dense", "onehot")
 _BARE = re.compile(r"[A-Za-z0-9_-]+")
+_AGENT_COMMENT = """\
+The agent that learns this planted dataset (cogarch.data.planted), run in its directory:
+  cogarch learn --data . --config agent.toml --out RUN
+Each concept reads its sensors (modality = token mass ω) and, if it has words, the words."""
 
 
 @dataclass(frozen=True)
@@ -171,12 +175,18 @@ class Planted:
         return _draw(spec, self.profiles, as_generator(random_state))
 
     def write(
-        self, path: str | os.PathLike[str], fmt: Literal["txt", "csv", "npy"] = "txt"
+        self,
+        path: str | os.PathLike[str],
+        fmt: Literal["txt", "csv", "npy"] = "txt",
+        agent: bool = True,
     ) -> Path:
-        """Write the dataset directory with its ``agent.toml``, all at once or not at all."""
+        """Write the dataset directory, with its ``agent.toml`` unless ``agent`` is false (new
+        rows for ``predict``), all at once or not at all."""
         with fresh_directory(path, InputError) as tmp:
             write_dataset(self.dataset, tmp, fmt)
-            (tmp / AGENT_FILE).write_text(toml_text(self.agent_mapping), encoding="utf-8")
+            if agent:
+                text = toml_text(self.agent_mapping, _AGENT_COMMENT)
+                (tmp / AGENT_FILE).write_text(text, encoding="utf-8")
         return Path(path)
 
     def sentences(
@@ -475,11 +485,14 @@ def _toml_value(value: Any) -> str:
     raise InputError(f"no TOML form for {value!r}")
 
 
-def toml_text(mapping: Mapping[str, Any]) -> str:
+def toml_text(mapping: Mapping[str, Any], comment: str = "") -> str:
     """An agent configuration mapping as TOML: a table per section (``[concepts.NAME]`` per
-    concept), inner mappings inline; :meth:`AgentConfig.load` reads it back. TOML has no null:
-    a key whose value is ``None`` is left out (it takes its default)."""
-    lines = []
+    concept), inner mappings inline, after ``comment`` (each line made a ``#`` comment);
+    :meth:`AgentConfig.load` reads it back. TOML has no null: a key whose value is ``None`` is
+    left out (it takes its default)."""
+    lines = [f"# {line}".rstrip() for line in comment.splitlines()]
+    if lines:
+        lines.append("")
     for section, values in mapping.items():
         tables = values.items() if section == "concepts" else [(None, values)]
         for name, table in tables:

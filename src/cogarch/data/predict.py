@@ -35,12 +35,12 @@ __all__ = ["predict", "to_csv", "to_json"]
 def predict(
     run_dir: str | os.PathLike[str], data_dir: str | os.PathLike[str], sentences: bool = True
 ) -> list[dict]:
-    """One dictionary per row of ``data_dir`` (module docstring): ``row`` (the row's line in
-    the data files, from 1), ``category`` {concept: index}, ``label`` {concept: name}
-    (concepts the run named), ``posterior`` {concept: [p]}, ``predicted`` {modality: [p]},
-    ``predicted_value`` {modality: name of the likeliest value} for modalities whose values
-    have names and, for a run with a language module (unless ``sentences`` is false: about
-    15 ms a row), ``sentence``: what the robot would say (Fig. 5D). Categories and positions
+    """One dictionary per row of ``data_dir`` (module docstring), the short entries first:
+    ``row`` (the row's line in the data files, from 1), ``category`` {concept: index},
+    ``label`` {concept: name} (concepts the run named), ``predicted_value`` {modality: name
+    of the likeliest value} for modalities whose values have names, for a run with a language
+    module (unless ``sentences`` is false: about 15 ms a row) ``sentence``, what the robot
+    would say (Fig. 5D), then ``posterior`` {concept: [p]} and ``predicted`` {modality: [p]}. Categories and positions
     in lists count from 0, as results.json's ``category_names`` do: ``category[c] = k`` is
     ``posterior[c][k]``'s argmax."""
     run, root = Path(run_dir), Path(data_dir)
@@ -77,11 +77,11 @@ def predict(
         category = {c: int(np.argmax(p[i])) for c, p in posterior.items()}
         row: dict[str, Any] = {"row": i + 1, "category": category}
         row["label"] = {c: names[c][k] for c, k in category.items() if c in names}
-        row["posterior"] = {c: p[i].tolist() for c, p in posterior.items()}
-        row["predicted"] = {m: p[i].tolist() for m, p in predicted.items()}
         row["predicted_value"] = {m: v[i] for m, v in values.items()}
         if said is not None:
             row["sentence"] = said[i]
+        row["posterior"] = {c: p[i].tolist() for c, p in posterior.items()}
+        row["predicted"] = {m: p[i].tolist() for m, p in predicted.items()}
         rows.append(row)
     return rows
 
