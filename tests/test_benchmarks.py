@@ -28,3 +28,15 @@ def test_teach_benchmark_drives_a_server_through_an_episode():
     assert figures["click_ms"]["n"] == 2
     assert figures["click_ms"]["median"] > 0
     assert len(figures["learn_s"]) == 1 and figures["learn_s"][0] > 0
+
+
+def test_datasets_benchmark_scores_a_shape():
+    figures = run_benchmark("datasets.py", "--seeds", "2", "--shapes", "rows_20,no_language")
+    rows_20 = figures["shapes"]["rows_20"]
+    assert rows_20["n_rows"] == 20 and rows_20["seeds"] == [0, 1]
+    assert set(rows_20["accuracy"]) == {"action", "thing"}
+    assert set(rows_20["understanding"]) == {"action", "thing", "all"}
+    assert "understanding" not in figures["shapes"]["no_language"]  # no words, no sentences
+    for f in rows_20["accuracy"].values():
+        assert f["worst"] <= f["mean"] <= 1.0 and f["worst_seed"] in (0, 1)
+        assert f["met"] == (f["worst"] >= 0.95)

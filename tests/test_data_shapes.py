@@ -190,3 +190,27 @@ def test_english_rows_without_the_sensors_the_robot_lacks(tmp_path: Path) -> Non
     truth = fresh.categories["thing"]
     hits = np.mean([rows[j]["label"]["thing"] == fresh.names["thing"][truth[j]] for j in spoken])
     assert hits >= TARGET
+
+
+def test_a_labelled_histogram_with_its_label_rows(tmp_path: Path) -> None:
+    """A 25-bin motion histogram named in [labels] with [label_rows] (the noise-free row of
+    each motion, here the planted profiles): predict and understand answer with the motions."""
+    planted = plant(SHAPES["task_names"].spec(120), 0)
+    data = planted.write(tmp_path / "data")
+    mapping = AgentConfig.load(data / AGENT_FILE).to_dict()
+    motions = list(planted.names["motion"])
+    mapping["labels"]["motion"] = motions
+    mapping["label_rows"] = {"motion": planted.profiles["motion"].tolist()}
+    (data / "rows.toml").write_text(toml_text(mapping), encoding="utf-8")
+    learn(data, data / "rows.toml", tmp_path / "run")
+    rows = predict(tmp_path / "run", data, sentences=False)
+    truth = planted.categories["motion"]
+    named = [r["predicted_value"]["motion"] for r in rows]
+    hits = np.mean([name == motions[k] for name, k in zip(named, truth, strict=True)])
+    assert hits >= TARGET
+    (meaning,) = IntegratedModel.load(tmp_path / "run" / "model").understand(["grasp the cup"])
+    assert meaning["motion"].label == motions[1] and meaning["motion"].labels == tuple(motions)
+    mapping["label_rows"] = {"motion": [row[:24] for row in mapping["label_rows"]["motion"]]}
+    (data / "short.toml").write_text(toml_text(mapping), encoding="utf-8")
+    with pytest.raises(DataError, match=r"motion.txt: 25 columns, but the rows of label_rows"):
+        learn(data, data / "short.toml", tmp_path / "run2")

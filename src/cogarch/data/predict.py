@@ -40,9 +40,9 @@ def predict(
     ``label`` {concept: name} (concepts the run named), ``predicted_value`` {modality: name
     of the likeliest value} for modalities whose values have names, for a run with a language
     module (unless ``sentences`` is false: about 15 ms a row) ``sentence``, what the robot
-    would say (Fig. 5D), then ``posterior`` {concept: [p]} and ``predicted`` {modality: [p]}. Categories and positions
-    in lists count from 0, as results.json's ``category_names`` do: ``category[c] = k`` is
-    ``posterior[c][k]``'s argmax."""
+    would say (Fig. 5D), then ``posterior`` {concept: [p]} and ``predicted`` {modality: [p]}.
+    Categories and positions in lists count from 0, as results.json's ``category_names`` do:
+    ``category[c] = k`` is ``posterior[c][k]``'s argmax."""
     run, root = Path(run_dir), Path(data_dir)
     if not (run / "model").is_dir():
         raise ModelFileError(f"{run}: not a run directory (no model/ in it)")
