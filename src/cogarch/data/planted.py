@@ -4,9 +4,9 @@
 in which every row belongs to one planted category of every concept (uniformly and
 independently drawn), and the agent configuration that learns it. :meth:`Planted.write` writes
 both as a dataset directory (the format of examples/tabletop_dataset/README.md) with its
-``agent.toml``, so that ``cogarch learn DIR --config DIR/agent.toml`` learns it. The structure
-is that of the paper's observations (§3.1): every concept reads its own sensor modalities and
-the words that name its categories; the concepts and modalities may have any names.
+``agent.toml``, which ``cogarch learn --data DIR --config DIR/agent.toml`` learns. The
+structure is that of the paper's observations (§3.1): every concept reads its own sensor
+modalities and the words that name its categories; concepts and modalities have any names.
 
 - **Sensors** (:class:`PlantedSensor`): each category has a profile over the sensor's columns
   (a share ``1 - noise`` on the category's own columns, ``noise`` spread over all). A row is
@@ -18,9 +18,10 @@ the words that name its categories; the concepts and modalities may have any nam
 - **Words** (:class:`PlantedConcept` ``words``): a list of words per category. A row's
   utterance names, in the concepts' order, each worded concept with probability
   ``mention_probability`` by one of its category's words, each optionally preceded and followed
-  by a function word (``before``, ``after``); ``noise_words`` are inserted at random places,
-  and a word is misheard (replaced by a random word of the vocabulary) with probability
-  ``word_error_rate`` (:class:`PlantedSpeech`).
+  by a function word (``before``, ``after``); with probability ``noise_probability`` one of the
+  ``noise_words`` is inserted at a random place, and a category's word is misheard (replaced
+  by a random word of the vocabulary) with probability ``word_error_rate``
+  (:class:`PlantedSpeech`).
 - **Labels**: ``labels.csv`` has one column per concept (the planted category's name), and
   ``episodes.txt`` splits the rows into ``n_episodes`` contiguous episodes.
 
@@ -198,12 +199,7 @@ class Planted:
         if speech is None or not _worded(self.spec):
             raise InputError("this planted dataset has no words, hence no sentences")
         rng = as_generator(random_state)
-        clean = PlantedSpeech(
-            speech.tokenizer,
-            speech.joiner,
-            speech.mention_probability,
-            speech.function_probability,
-        )
+        clean = replace(speech, noise_words=(), noise_probability=0.0, word_error_rate=0.0)
         out = []
         while len(out) < n:
             drawn = {c: int(rng.integers(p.n_categories)) for c, p in self.spec.concepts.items()}
@@ -226,13 +222,14 @@ def _check(spec: PlantedSpec) -> None:
             f"n_rows ({spec.n_rows}) and n_episodes ({spec.n_episodes}) must be >= 1, with at "
             "least one row per episode"
         )
-    sensors: dict[str, str] = {}
+    sensors: set[str] = set()
     for name, concept in spec.concepts.items():
         if name == TOP:
             raise InputError(f"concept {TOP!r}: the name is the top concept's")
         if concept.n_categories < 1 or not concept.sensors:
             raise InputError(f"concept {name!r}: needs >= 1 category and >= 1 sensor")
-        if concept.names is not None and len(set(concept.names)) != concept.n_categories:
+        k = concept.n_categories
+        if concept.names is not None and not len(concept.names) == len(set(concept.names)) == k:
             raise InputError(f"concept {name!r}: needs {concept.n_categories} distinct names")
         if concept.words is not None and (
             len(concept.words) != concept.n_categories or not all(concept.words)
@@ -241,7 +238,7 @@ def _check(spec: PlantedSpec) -> None:
         for modality, sensor in concept.sensors.items():
             if modality in sensors or modality == WORDS:
                 raise InputError(f"sensor {modality!r}: a modality name must be used once")
-            sensors[modality] = name
+            sensors.add(modality)
             _check_sensor(modality, sensor, concept.n_categories)
 
 
@@ -338,7 +335,7 @@ def _utterances(
     return rows
 
 
-def agent_mapping(spec: PlantedSpec) -> dict[str, Any]:
+def _agent_mapping(spec: PlantedSpec) -> dict[str, Any]:
     """The agent configuration that learns ``spec`` (what ``agent.toml`` holds)."""
     speech = spec.speech if _worded(spec) else None
     concepts: dict[str, Any] = {}
@@ -407,7 +404,7 @@ def _draw(
     episodes = np.repeat(np.arange(1, spec.n_episodes + 1), sizes)
     labels = {c: [names[c][k] for k in categories[c]] for c in spec.concepts}
     dataset = Dataset(observations, utterances, episodes, labels)
-    mapping = agent_mapping(spec)
+    mapping = _agent_mapping(spec)
     agent = AgentConfig.from_dict(mapping)
     return Planted(spec, dataset, agent, categories, names, mapping, dict(profiles))
 
