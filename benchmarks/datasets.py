@@ -38,7 +38,7 @@ from cogarch.agent import IntegratedModel  # noqa: E402
 from cogarch.data.learn import learn  # noqa: E402
 from cogarch.data.planted import AGENT_FILE, plant, understood  # noqa: E402
 from cogarch.language import UnknownWordsWarning  # noqa: E402
-from dataset_shapes import SHAPES, TOP_CAN_BE_OFF  # noqa: E402
+from dataset_shapes import SHAPES  # noqa: E402
 
 TARGET = 0.95
 N_SENTENCES = 100
@@ -90,8 +90,6 @@ def shape_figures(name: str, seeds: list[int], n_rows: int | None) -> dict:
     }
     if "understanding" in first:
         figures["understanding"] = summary({s: r["understanding"] for s, r in runs.items()})
-    if name == "single":
-        figures["top"] = "off" if TOP_CAN_BE_OFF else "on (no [top] enabled yet)"
     return figures
 
 

@@ -18,10 +18,9 @@ share. Each shape builds its :class:`~cogarch.data.planted.PlantedSpec` for a nu
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
-from cogarch.agent_config import TopConfig
 from cogarch.data.planted import PlantedConcept, PlantedSensor, PlantedSpec, PlantedSpeech
 
 #: Sampler settings small enough for tests and the benchmark, large enough to learn the shapes.
@@ -29,8 +28,6 @@ FAST: dict[str, Any] = {
     "sampler": {"n_iter": 30, "n_init": 2, "n_rounds": 3, "refit_episodes": 2},
     "language": {"n_states": 12, "n_iter": 30},
 }
-#: Whether the configuration can switch the top concept off (``[top] enabled``).
-TOP_CAN_BE_OFF = "enabled" in {f.name for f in fields(TopConfig)}
 
 
 def _counts(dim: int = 24, **kw: Any) -> PlantedSensor:
@@ -135,8 +132,7 @@ def single(n_rows: int = 100) -> PlantedSpec:
             4, {"imu": _counts(32)}, words=[["wave"], ["point"], ["clap"], ["nod"]]
         )
     }
-    top = {"top": {"enabled": False}} if TOP_CAN_BE_OFF else {}
-    return _spec(concepts, n_rows, PlantedSpeech(), top=4, agent=top)
+    return _spec(concepts, n_rows, PlantedSpeech(), top=4, agent={"top": {"enabled": False}})
 
 
 def six(n_rows: int = 200) -> PlantedSpec:

@@ -12,7 +12,6 @@ import os
 import subprocess
 import sys
 import warnings
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -32,7 +31,7 @@ from cogarch.data.planted import (
 from cogarch.data.predict import predict, to_csv
 from cogarch.errors import DataError
 from cogarch.language import UnknownWordsWarning
-from dataset_shapes import SHAPES, TOP_CAN_BE_OFF
+from dataset_shapes import SHAPES
 
 #: Each shape at a test's size (rows_large at 1,000 rows; the benchmark learns 20,000).
 SIZES = {"rows_large": 1000}
@@ -97,23 +96,16 @@ def _check_predictions(rows: list[dict], planted: Planted, results: dict, said: 
             assert int(flat[f"category.{concept}"]) == k == int(np.argmax(posterior))
 
 
-@pytest.mark.xfail(
-    not TOP_CAN_BE_OFF,
-    strict=True,
-    reason="[top] enabled = false comes with TopConfig.enabled (src/cogarch/agent_config.py)",
-)
 def test_one_concept_alone_without_a_top(tmp_path: Path) -> None:
-    spec = SHAPES["single"].spec()
-    agent = {**spec.agent, "top": {"enabled": False}}
-    planted = plant(replace(spec, agent=agent), 0)
-    assert planted.agent.top.enabled is False
-    data = planted.write(tmp_path / "data")
-    results = learn(data, data / AGENT_FILE, tmp_path / "run")
-    assert results["concept_accuracy"]["gesture"] >= TARGET
-    model = IntegratedModel.load(tmp_path / "run" / "model")
-    assert understood(model, planted.sentences(40, 1))["all"] >= TARGET
-    rows = predict(tmp_path / "run", data)
-    assert len(rows) == spec.n_rows and "sentence" in rows[0]
+    """The shape ``single`` has ``[top] enabled = false``: no top posterior anywhere."""
+    planted, results, run = _learnt("single", tmp_path)
+    assert planted.agent.top.enabled is False and "[top]\nn_categories = 4\nenabled = false" in (
+        tmp_path / "data" / AGENT_FILE
+    ).read_text(encoding="utf-8")
+    assert results["concept_accuracy"] == {"gesture": 1.0}
+    rows = predict(run, tmp_path / "data")
+    assert set(rows[0]["category"]) == set(rows[0]["posterior"]) == {"gesture"}
+    assert rows[0]["sentence"]
 
 
 def test_a_labelled_modality_must_be_a_onehot_of_its_labels(tmp_path: Path) -> None:

@@ -13,7 +13,6 @@ of the data files do.
 from __future__ import annotations
 
 import csv
-import dataclasses
 import json
 import os
 from collections.abc import Sequence
@@ -23,6 +22,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from cogarch.agent import IntegratedModel
+from cogarch.agent_config import section_keywords
 from cogarch.data.dataset import UTTERANCES, modality_files, read_dataset
 from cogarch.data.words import known_words, tokenized
 from cogarch.errors import DataError, ModelFileError
@@ -125,7 +125,7 @@ def _sentences(
         episode.observations,
         random_state=np.random.default_rng(0),
         posterior=posterior,
-        **dataclasses.asdict(model.config.generation),
+        **section_keywords(describe, model.config.generation),
     )
     return [d.sentence for d in descriptions]
 
