@@ -15,7 +15,7 @@ by :func:`cogarch.data.learn.learn` with that seed; then
   of sentences right on every concept they name (:func:`cogarch.data.planted.understood`).
 
 Each figure is reported as mean, sd and the worst seed, against the targets (0.95 each). The
-20,000-row shape runs on ``--large-seeds`` seeds (a minute each on one core).
+20,000-row shape runs on ``--large-seeds`` seeds (30–70 s each on one core).
 
     python benchmarks/datasets.py [--seeds 10] [--large-seeds 3] [--large-rows 20000]
         [--shapes name,name] [--json]
