@@ -44,13 +44,13 @@ from cogarch.tabletop.world import TabletopEnv
 from cogarch.tabletop.world.lexicon import LEXICON
 from cogarch.tabletop.world.sensors import StepFacts
 
-__all__ = ["QUESTION", "Answered", "EpisodeReport", "Pending", "Session"]
+__all__ = ["MODEL_DIR", "QUESTION", "Answered", "EpisodeReport", "Pending", "Session"]
 
 #: What the robot asks about a toy it cannot place ("what is this?"), in the lexicon's spelling.
 QUESTION = "kore ha nani?"
 #: The sensor modality that holds the reward's sign (``cogarch.tabletop.world.sensors``).
 REWARD_MODALITY = "reward"
-_MODEL = "model"
+MODEL_DIR = "model"
 
 Box = tuple[int, int, int, int]
 
@@ -171,7 +171,7 @@ class Session:
         config = store.config
         progress("building the world")
         env = make_world(config.seed, config.agent, render_mode="rgb_array")
-        model_dir = out / _MODEL
+        model_dir = out / MODEL_DIR
         if resume and model_dir.is_dir():
             model = IntegratedModel.load(model_dir)
         else:
@@ -191,7 +191,7 @@ class Session:
         learnt = len(self.model.episodes_)
         if learnt * n > len(records):
             raise ModelFileError(
-                f"{self.out / _MODEL} learnt {learnt} episodes, but {self.out / DATABASE} "
+                f"{self.out / MODEL_DIR} learnt {learnt} episodes, but {self.out / DATABASE} "
                 f"records only {len(records)} steps"
             )
         for record in records[: learnt * n]:  # the saved robot has learnt these: world only
@@ -341,7 +341,7 @@ class Session:
         )
         self.reports.append(report)
         self.store.record_episode(self.episode, learn_s, report.to_dict())
-        self.model.save(self.out / _MODEL)
+        self.model.save(self.out / MODEL_DIR)
         self._write_results()
         if report.sentence is not None and self.voice is not None and not self._replaying:
             self.voice.say(report.sentence, f"e{self.episode + 1:03d}_learnt")
