@@ -26,7 +26,8 @@ from cogarch.tabletop.world.objects import CATALOGUE, PALETTE
 from cogarch.tabletop.world.partner import Feedback, Partner, parse, reward_for, table2_sentences
 from cogarch.tabletop.world.partner_config import DEFAULT_SPEECH, PartnerConfig
 
-# Fresh held object (nothing done yet): the table of cogarch/tabletop/world/partner.py, written out anew.
+# Fresh held object (nothing done yet): the table of cogarch/tabletop/world/partner.py, written
+# out anew.
 FRESH = {
     ("stuffed_toy", "grasp"): 1,
     ("stuffed_toy", "shake"): -1,
@@ -458,7 +459,7 @@ def test_judge_accepts_an_attribute_before_an_object_but_not_after() -> None:
 
 def test_the_robustness_grid_halves_the_sentences_naming_the_object():
     grid = Path(__file__).resolve().parent.parent / "examples" / "robustness_grid.toml"
-    plan = SweepPlan.make((0,), ExperimentConfig(), load_grid(grid))
+    plan = SweepPlan.make("tabletop", (0,), load_grid(grid))
     nouns = {w for names in LEXICON.objects.values() for n in names for w in n.split()}
 
     def naming_per_step(config: PartnerConfig) -> float:
@@ -466,7 +467,7 @@ def test_the_robustness_grid_halves_the_sentences_naming_the_object():
         return sum(bool(set(u.split()) & nouns) for step in said for u in step) / len(said)
 
     default = naming_per_step(ExperimentConfig().partner)
-    fewer = naming_per_step(plan.config("fewer_nouns", 0).partner)
+    fewer = naming_per_step(ExperimentConfig.from_dict(plan.config("fewer_nouns", 0)).partner)
     assert default > 0.6
     assert 0.45 <= fewer / default <= 0.57, (default, fewer)
-    assert plan.config("wer30", 0).partner.word_error_rate == 0.3
+    assert ExperimentConfig.from_dict(plan.config("wer30", 0)).partner.word_error_rate == 0.3

@@ -19,6 +19,9 @@ modules are built from these sections. A configuration loads from TOML or JSON
 
 from __future__ import annotations
 
+import dataclasses
+import inspect
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
@@ -26,21 +29,22 @@ from typing import Any, Literal
 
 from cogarch.config import bounded, check, from_mapping, load_config, merge_mapping, to_mapping
 from cogarch.errors import ConfigError
-from cogarch.language.tokenize import DEFAULT_TOKENIZER
-from cogarch.names import AUTO, TOP, WORDS
-from cogarch.policy.reinforce import Averaging, Start
+from cogarch.names import AUTO, DEFAULT_TOKENIZER, TOP, WORDS
 
 __all__ = [
     "ActionConfig",
     "AgentConfig",
+    "Averaging",
     "ConceptConfig",
     "Credit",
     "GenerationConfig",
     "LanguageConfig",
     "PolicyConfig",
     "SamplerConfig",
+    "Start",
     "TemporalConfig",
     "TopConfig",
+    "section_keywords",
 ]
 
 
@@ -93,12 +97,19 @@ class TopConfig:
     """The top-level concept (Eq. 8): its categories, the ω of each lower posterior, its model.
 
     ``n_categories = "auto"`` as for :class:`ConceptConfig`, at most ``max_categories``.
+    ``enabled = false`` builds the mMLDA without it: the lower concepts then learn alone, none
+    sends or receives a message of Eqs. 8–9 (sensible with one concept; with several, each is
+    an MLDA of its own, joined to the others only through the language module's words).
+    Learning, categorising (no ``"top"`` posterior), understanding and describing work; acting,
+    REINFORCE and the temporal module, whose state is the top concept, do not
+    (:class:`~cogarch.agent.IntegratedModel`).
     """
 
     n_categories: int | Literal["auto"] = bounded(24, low=1)
     weight: float = bounded(100.0, low=0.0, strict=True)
     model: str = "mlda"
     max_categories: int = bounded(20, low=1)
+    enabled: bool = True
 
     def __post_init__(self) -> None:
         check(self)
@@ -201,6 +212,20 @@ class GenerationConfig:
 
     def __post_init__(self) -> None:
         check(self)
+
+
+class Averaging(StrEnum):
+    """How Eq. 6's sum over the episodes learnt so far is scaled."""
+
+    SUM = "sum"  #: the sum, as printed in Eq. 6
+    EPISODES = "episodes"  #: the sum divided by the number of episodes (the Monte Carlo mean)
+
+
+class Start(StrEnum):
+    """Where each episode's step of Eq. 6 starts from."""
+
+    PREVIOUS = "previous"  #: λ after the previous episode (steps accumulate)
+    INITIAL = "initial"  #: λ's random initial value (Algorithm 1 sets it before the update)
 
 
 class Credit(StrEnum):
@@ -321,6 +346,11 @@ class AgentConfig:
                 f"language.word_modality: {self.language.word_modality!r}, but the concepts' "
                 f"word modality is {words.pop()!r}"
             )
+        if self.temporal.enabled and not self.top.enabled:
+            raise ConfigError(
+                "temporal.enabled: the temporal module learns transitions between top concepts, "
+                "and top.enabled = false leaves none"
+            )
         for modality, names in self.labels.items():
             if not all(isinstance(n, str) for n in names) or len(set(names)) != len(names):
                 raise ConfigError(f"labels.{modality}: must be distinct strings")
@@ -379,6 +409,18 @@ class AgentConfig:
     def with_changes(self, overrides: dict[str, Any]) -> AgentConfig:
         """A copy with ``overrides`` merged in (:func:`merge_agent`)."""
         return AgentConfig.from_dict(merge_agent(self.to_dict(), overrides))
+
+
+def section_keywords(target: Callable[..., Any], section: Any, **renamed: str) -> dict[str, Any]:
+    """The settings of a configuration ``section`` that ``target`` takes, as its keywords.
+
+    A parameter of ``target`` takes the field of the same name, or the field ``renamed`` maps
+    it to (``threshold="mi_threshold"``); how a module is built from its section
+    (``from_config``), so that no setting is copied by hand on the way.
+    """
+    fields = {f.name for f in dataclasses.fields(section)}
+    wanted = {p: renamed.get(p, p) for p in inspect.signature(target).parameters}
+    return {p: getattr(section, f) for p, f in wanted.items() if f in fields}
 
 
 #: Tables of a configuration that a file gives as a whole: a ``[concepts]`` table declares
