@@ -485,8 +485,10 @@ NO_TOP = {"top": {"enabled": False}}
 
 @pytest.fixture(scope="module")
 def alone(episodes) -> IntegratedModel:
-    """The three concepts without the top (``top.enabled = false``), learnt online."""
-    model = new_model(changes=NO_TOP)
+    """The three concepts without the top (``top.enabled = false``), learnt online (two chains:
+    one chain of this test sampler's 20 sweeps merges two one-hot motions on some model seeds,
+    whichever way learning starts its words)."""
+    model = new_model(changes={**NO_TOP, "sampler": {"n_init": 2}})
     for episode, _ in episodes:
         model.learn_episode(episode)
     return model

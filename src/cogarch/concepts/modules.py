@@ -128,10 +128,11 @@ class LowerConceptModule(Module):
         the concept) replaces Algorithm 1's start ``w^{wC} ← w^w``: the first update learns
         the rows without their words (no word is known yet to be the concept's), and whenever
         the ``word_links`` received differ from those of the model's latest start, the
-        concept is learnt again from scratch by a model from ``restart``, on the words as the
-        Eq. 11 weights give them and without the top's message, which the top learnt from the
-        categories being replaced (Eq. 10 multiplies it into every token, so it would hold
-        each row where it was). The later updates resample as usual.
+        concept is learnt again (:meth:`_relearn`: a fresh model from ``restart`` against the
+        current one) on the words as the Eq. 11 weights give them and without the top's
+        message, which the top learnt from the categories being replaced (Eq. 10 multiplies it
+        into every token, so it would hold each row where it was). The later updates resample
+        as usual.
         """
         task = Task.SEAT if seat_only else Task.LEARN
         rows = self._select(data, allow_missing=False)
@@ -165,6 +166,21 @@ class LowerConceptModule(Module):
         out[m] = scale_counts(weighted, spec.word_tokens, retained)
         return out
 
+    def _relearn(self, staged: _Staged, weights: np.ndarray | None) -> ConceptModel:
+        """The concept learnt again on the rows with their words as ``weights`` give them
+        (:meth:`learn`): a fresh model from ``staged.restart`` (its own chains), or the current
+        one resampled on those words, whichever ends with the higher log joint (both without
+        the top's message, on the same tokens). A concept that its sensors already categorise
+        thus keeps its categories when no fresh start finds better ones."""
+        assert staged.restart is not None
+        rows = self._weighted(staged.data, weights)
+        fresh = staged.restart()
+        fresh.partial_fit(rows, None)
+        m = self.spec.word_index
+        self.model.replace_modality(m, rows[m])
+        self.model.resample(None)
+        return fresh if fresh.log_likelihood_[-1] > self.model.log_likelihood_[-1] else self.model
+
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
         if self._staged is None:
             raise InternalError(
@@ -191,8 +207,7 @@ class LowerConceptModule(Module):
             and links is not None
             and not np.array_equal(links, staged.links)
         ):
-            self.model = staged.restart()
-            self.model.partial_fit(self._weighted(staged.data, weights), None)
+            self.model = self._relearn(staged, weights)
             staged.links = links
         elif staged.task is Task.SEAT:
             self.model.partial_fit(self._weighted(staged.data, weights), prior, n_iter=0)
