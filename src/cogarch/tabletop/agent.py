@@ -37,7 +37,12 @@ PAPER_CONCEPTS: Final = {
 #: motion and object concepts, the words read as Japanese.
 AGENT: Final = AgentConfig(
     concepts=PAPER_CONCEPTS,
-    language=LanguageConfig(tokenizer="japanese"),
+    # The paper's start of the language coupling (Algorithm 1: every concept reads every word
+    # from the first round): the reported figures are this start's. Learning the concepts from
+    # their sensors first and from their linked words after (``restart_on_links``, the
+    # platform's default, docs/small_data.md) helped on three short tuning runs but has not
+    # been measured on full runs over the tuning and reporting seeds.
+    language=LanguageConfig(tokenizer="japanese", restart_on_links=False),
     action=ActionConfig(
         motion_concept="motion",
         motion_modality="motion",
