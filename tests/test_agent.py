@@ -849,6 +849,7 @@ n_recognition_rounds = 1
 n_states = 12
 n_iter = 10
 tokenizer = "japanese"
+restart_on_links = false
 
 [action]
 motion_concept = "motion"

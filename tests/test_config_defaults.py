@@ -61,7 +61,11 @@ DEFAULTS: list[Row] = [
     (BHMM.link_concepts, "threshold", LanguageConfig, "link_threshold"),
     (Language, "threshold", LanguageConfig, "mi_threshold"),
     (Language, "modality", LanguageConfig, "word_modality"),
-    *same_names(Language, LanguageConfig, "weighting epsilon link_threshold online refit_episodes"),
+    *same_names(
+        Language,
+        LanguageConfig,
+        "weighting epsilon link_threshold online refit_episodes restart_on_links",
+    ),
     (concept_scores, "threshold", LanguageConfig, "mi_threshold"),
     *same_names(word_weights, LanguageConfig, "weighting epsilon"),
     (Vocabulary, "tokenizer", LanguageConfig, "tokenizer"),
