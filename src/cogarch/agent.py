@@ -6,7 +6,7 @@ concepts by P3C / P4C) and decision making (:class:`~cogarch.policy.Reinforce`, 
 concept by P5). It offers the four uses of Fig. 5: categorize (A), act (B), understand (C) and
 describe (D), and learns online, episode by episode, with Algorithm 1. The temporal module of
 §6 (:mod:`cogarch.temporal`: transitions between top concepts) joins the graph when configured,
-and the planner (:func:`cogarch.tabletop.planning.plan`) uses its transitions.
+and a task's planner reads its transitions (:meth:`IntegratedModel.transitions`).
 """
 
 from __future__ import annotations

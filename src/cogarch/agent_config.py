@@ -1,17 +1,16 @@
 """The architecture's configuration: concepts declared as data, and every setting of the modules.
 
-The concepts are the user's: the platform declares none (the paper's object, motion and reward
-concepts are the tabletop task's configuration, :data:`cogarch.tabletop.agent.AGENT`). Every
-module's settings default to the paper's model (§4 and Algorithm 1 for the sampler) with the
+The concepts are the user's: the platform declares none (a task declares its own, as data).
+Every module's settings default to the paper's model (§4 and Algorithm 1 for the sampler) with the
 departures that docs/tuning.md measures; each default lives here, in its section, and the
 modules are built from these sections. A configuration loads from TOML or JSON
 (:meth:`AgentConfig.load`); an unknown key, a wrong type or an out-of-range value is a
-:class:`~cogarch.errors.ConfigError` naming the key. Example
-(``examples/tabletop_dataset/agent.toml`` has a whole one)::
+:class:`~cogarch.errors.ConfigError` naming the key. Example (``examples/*/agent.toml`` hold
+whole ones)::
 
-    [concepts.object]
+    [concepts.shape]
     n_categories = 4          # or "auto": found by the model, at most max_categories (20)
-    modalities = { vision = 100.0, touch = 100.0, words = 50.0 }
+    modalities = { contour = 100.0, depth = 100.0, words = 50.0 }
 
     [language]
     enabled = false
@@ -163,7 +162,7 @@ class LanguageConfig:
 
     ``enabled = false`` is the paper's model 2 (no BHMM). ``tokenizer`` names the registered
     tokenizer that reads the utterances (:mod:`cogarch.language.tokenize`; ``"unicode"``
-    words, or a plug-in such as the tabletop task's ``"japanese"``). ``gamma`` ``None`` takes
+    words, or a registered plug-in). ``gamma`` ``None`` takes
     ``0.1 / (S + 2)``. ``weighting`` is ``"state"`` (the probability that a word is in a state of
     the concept) or ``"word"`` (the emission probability of the concept's states).
     ``retain_word_mass`` keeps the share of a sentence's ω that the weights retain instead of
@@ -266,8 +265,8 @@ class TemporalConfig:
     to ``prior_weight``. Disabled, the planner still has the transitions: it counts them from
     the learnt steps when it needs them (:meth:`cogarch.agent.IntegratedModel.transitions`),
     which gives the same counts, since the online rule keeps each step's posterior fixed once
-    learnt. ``gamma`` is the Dirichlet concentration of each transition row. The planner
-    (:func:`cogarch.tabletop.planning.plan`) looks ``horizon`` steps ahead and weighs the policy's
+    learnt. ``gamma`` is the Dirichlet concentration of each transition row. A planner
+    looks ``horizon`` steps ahead and weighs the policy's
     log-probability of each step by ``policy_weight``; docs/tuning.md measures the defaults.
     """
 

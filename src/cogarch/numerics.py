@@ -2,7 +2,7 @@
 
 Used where histograms become token counts (:func:`cogarch.concepts.tokens.scale_counts`, the
 modality weights ω of the mMLDA) and where the colour histogram of an object is scaled to a
-fixed number of counts (:class:`cogarch.tabletop.world.features.BovwColourExtractor`).
+fixed number of counts (a task's feature extractor).
 """
 
 from __future__ import annotations

@@ -10,8 +10,7 @@ on the platform declares its own results beside the platform's
 
 - ``"learn"`` — :class:`LearnResults`, written by ``cogarch learn`` (the architecture learnt
   from a robot's own data directory; :mod:`cogarch.data.learn`);
-- the tabletop task's ``"experiment"`` and ``"teach"`` (``cogarch.tabletop.experiment.results``
-  and ``cogarch.tabletop.teach.results``).
+- any other kind a task declares under the entry-point group ``cogarch.results``.
 
 The parts several kinds hold are declared once, here, keyed by concept name wherever they are
 per concept (any concept names): :data:`ConceptScores` (paper Table 1's measure),

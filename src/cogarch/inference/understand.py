@@ -114,8 +114,8 @@ def understand(
     """Understand each sentence: a prediction for every lower concept (Fig. 5C).
 
     ``language`` is the module the model learnt with (model 1 weights the words by Eq. 11, model
-    2 does not). ``labels`` names the values of labelled modalities (``{"motion": MOTIONS,
-    "reward": REWARD_SIGNS}``, the index order of w^M and w^R); ``label_rows`` gives the
+    2 does not). ``labels`` names the values of labelled modalities (``AgentConfig.labels``, in
+    the index order of each modality's values); ``label_rows`` gives the
     noise-free row of each label of a modality that is not a one-hot of them (the robot's motor
     repertoire); ``category_names`` names the categories of the other concepts (e.g. from
     :func:`category_names`), which are otherwise called ``"category k"``. Unknown words are

@@ -11,8 +11,8 @@ and ``predict`` read a sentence as learning did.
   ("that's", "tea-time"). English, German, romanised text read as written.
 - Other tokenizers come from a package that registers them, either on import or through the
   entry-point group ``cogarch.tokenizers`` (``name = "module:factory"``), which is looked up
-  when a name is not registered yet (:class:`cogarch.plugins.Registry`): the tabletop task's
-  ``"japanese"`` (romaji, kana and kanji in the lexicon's romanised spelling) is found that way.
+  when a name is not registered yet (:class:`cogarch.plugins.Registry`) (a saved model that
+  names a task's tokenizer finds it without the platform importing that task).
 
 ``known`` is the vocabulary's words when a sentence is read by a learnt model; a tokenizer may
 use it to map a spelling variant to the known word (the Japanese one maps "booru" to "boru").

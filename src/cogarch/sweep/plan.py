@@ -2,8 +2,7 @@
 
 A grid file (TOML or JSON) holds one table ``conditions``; each condition is a table of
 overrides of the task's configuration (:meth:`~cogarch.sweep.task.SweepTask.config`, all of it
-but its ``seed``; the tabletop experiment's, for instance, takes ``agent``, ``episodes``,
-``steps``), merged key by key onto the sweep's base (the task's whole configuration with the
+but its ``seed``), merged key by key onto the sweep's base (the task's whole configuration with the
 command's overrides)::
 
     [conditions.model1]                # the defaults

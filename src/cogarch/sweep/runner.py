@@ -1,7 +1,7 @@
 """Run a sweep's runs as Ray tasks, one per (condition, seed), streaming the outcomes.
 
-Each Ray task runs the sweep task's run (:meth:`~cogarch.sweep.task.SweepTask.run`; for the
-tabletop, exactly what ``cogarch experiment`` runs) with the run's configuration, in its own run
+Each Ray task runs the sweep task's run (:meth:`~cogarch.sweep.task.SweepTask.run`) with the
+run's configuration, in its own run
 directory ``DIR/runs/<condition>/<seed>/``, with BLAS, OpenMP and numba limited to one thread:
 the seed is the run's own, so a run's ``results.json`` is the same alone, in a sweep, on one
 worker or many (timings aside). A run always resumes from what its directory holds, so a killed

@@ -3,7 +3,7 @@
 - :class:`Transitions`: a Bayesian Markov chain over the top concepts of an episode;
 - :class:`Temporal`: it joined to the top concept on the message-passing graph (P6 / P7).
 
-The planner that uses it is :func:`cogarch.tabletop.planning.plan`.
+A task's planner reads the learnt transitions (:meth:`cogarch.agent.IntegratedModel.transitions`).
 """
 
 from cogarch.temporal.coupling import Temporal, TemporalModule
