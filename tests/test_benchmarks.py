@@ -40,3 +40,13 @@ def test_datasets_benchmark_scores_a_shape():
     for f in rows_20["accuracy"].values():
         assert f["worst"] <= f["mean"] <= 1.0 and f["worst_seed"] in (0, 1)
         assert f["met"] == (f["worst"] >= 0.95)
+
+
+def test_experiment_benchmark_books_the_whole_run_to_its_phases():
+    figures = run_benchmark("experiment.py", "--episodes", "1", "--steps", "2")
+    phases = figures["phases_s"]
+    assert set(phases) == {"world", "acting", "learning", "evaluation", "instructions", "report"}
+    assert all(v >= 0 for v in phases.values())
+    assert phases["learning"] > 0 and phases["acting"] > 0
+    assert abs(sum(phases.values()) - figures["total_s"]) < 0.05 * figures["total_s"]
+    assert len(figures["episode_rewards"]) == 1
