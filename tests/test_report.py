@@ -130,6 +130,34 @@ def _bhmm_graph(rng: np.random.Generator, states: int = 24) -> dict[str, Any]:
     return {"states": nodes, "transitions": triples, "bos": 0, "eos": states + 1}
 
 
+def _following(rng: np.random.Generator) -> dict[str, Any]:
+    def method() -> dict[str, Any]:
+        by_start = {s: float(rng.uniform(0.3, 1.0)) for s in ("empty", "holding")}
+        success = sum(by_start.values()) / 2
+        return {"success": success, "by_start": by_start, "mean_steps": 2.5, "n": 96}
+
+    sentences = [
+        {
+            "sentence": f"{c} wo {m}",
+            "object": c,
+            "motion": m,
+            "understood": {"object": c, "motion": m},
+            "planner": float(rng.uniform()),
+            "baseline": float(rng.uniform()),
+        }
+        for c in CATEGORIES
+        for m in MOTIONS
+    ]
+    return {
+        "layouts": [0, 1, 2],
+        "max_steps": 6,
+        "understood": 0.9375,
+        "planner": method(),
+        "baseline": method(),
+        "sentences": sentences,
+    }
+
+
 def make_results(seed: int = 3) -> dict[str, Any]:
     """A plausible results dictionary in the schema of docs/results.md."""
     rng = np.random.default_rng(seed)
@@ -154,6 +182,7 @@ def make_results(seed: int = 3) -> dict[str, Any]:
             "model2": _concept_space(rng, model2["sentences"]),
         },
         "bhmm_graph": _bhmm_graph(rng),
+        "instructions": _following(rng),
         "timing": {"total_s": 95.2, "learn_s_per_episode": [6.1] * 10, "decision_ms_median": 2.3},
     }
 
@@ -210,8 +239,11 @@ def test_report_is_balanced_html_with_no_external_resources(rendered: Path) -> N
     checker.close()
     assert checker.errors == [] and checker.stack == []
     assert {"html", "head", "body", "main", "table", "style"} <= set(checker.tags)
-    assert all(link.startswith("data:image/png;base64,") for link in checker.links)
-    assert len(checker.links) == len(FIGURES)
+    images = [link for link in checker.links if not link.startswith("#")]
+    assert all(link.startswith("data:image/png;base64,") for link in images)
+    assert len(images) == len(FIGURES)
+    anchors = set(re.findall(r'<section id="([^"]+)">', page))
+    assert {link[1:] for link in checker.links if link.startswith("#")} <= anchors
     assert not re.search(r"(https?:)?//[\w.-]+\.\w+/|@import|url\(", page)
 
 
@@ -240,6 +272,25 @@ def test_report_has_every_table_with_the_papers_numbers(
     example = results["generation"]["examples"][1]
     assert example["sentence"] in page
     assert "cogarch experiment --out DIR --seed 3" in page
+
+
+def test_report_opens_with_the_results_against_the_papers(
+    rendered: Path, results: dict[str, Any]
+) -> None:
+    page = rendered.read_text(encoding="utf-8")
+    first = page.index('<section id="results">')
+    assert first < page.index('<section id="table1">')
+    glance = page[first : page.index("</section>", first)]
+    accuracy = results["concept_accuracy"]
+    train, test = accuracy["train"]["object"], accuracy["test"]["object"]
+    assert f"{train:.3f} / {test:.3f}" in glance and "0.818 / 0.700" in glance
+    generation = results["generation"]
+    assert f"{generation['motion']['correct']}/{generation['n']}" in glance and "43/50" in glance
+    assert f"{results['instructions']['planner']['success']:.3f}" in glance
+    for anchor in ("table1", "fig8", "table2", "fig10", "instructions"):
+        assert f'href="#{anchor}"' in glance
+    # the settings come last, folded away
+    assert page.index("<details><summary>Configuration") > page.index('<section id="fig13">')
 
 
 def test_table2_marks_the_sentences_heard_in_training(
@@ -351,3 +402,15 @@ def test_bhmm_layout_follows_the_most_probable_path_from_bos() -> None:
     edges, layers = figures._graph_layout(graph, threshold=0.2)
     assert layers == [[0], [1], [2], [4]]
     assert (1, 3) not in edges and edges[(2, 4)] == 1.0
+
+
+def test_the_first_screen_of_the_page_holds_the_results(rendered: Path, tmp_path: Path) -> None:
+    """In a real browser at a laptop's window size, the whole results table is on screen."""
+    from browser import chromium_page
+
+    with chromium_page(tmp_path / "profile", width=1280, height=800) as page:
+        page.goto(rendered.as_uri())
+        box = page.locator("#results table").bounding_box()
+        rows = page.locator("#results table tbody tr").count()
+    assert box is not None and rows >= 10
+    assert box["y"] >= 0 and box["y"] + box["height"] <= 800

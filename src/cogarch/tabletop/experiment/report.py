@@ -5,7 +5,10 @@
 paper's evaluation (Table 1, Figs. 8–13, Table 2, and the instruction following of §6), the
 paper's numbers
 (:mod:`cogarch.tabletop.experiment.paper_numbers`) beside the run's, the figures embedded as base64
-data URIs and the style inline: the page references nothing outside itself.
+data URIs and the style inline: the page references nothing outside itself. The page opens with
+the answer: one table of the headline results beside the paper's (Table 1, Fig. 8, Table 2,
+Fig. 10, the instructions), each linked to its section; the timing and the configuration's
+settings (folded away) come last.
 
 The markup lives in the Jinja2 template ``templates/report.html.j2``, rendered with autoescaping
 on, so all text from the data is HTML-escaped. This module only turns the results into the
@@ -47,12 +50,14 @@ JUDGEMENT_MARKS: Final = {"correct": "○", "wrong": "×", "missing": "Δ"}
 
 @dataclass(frozen=True)
 class Cell:
-    """One ``<td>``: its text, CSS class, tooltip and the provenance tag of a paper number."""
+    """One ``<td>``: its text, CSS class, tooltip, the provenance tag of a paper number and the
+    page anchor it links to."""
 
     text: str
     css: str = ""
     title: str = ""
     tag: str = ""
+    href: str = ""
 
 
 @dataclass(frozen=True)
@@ -409,6 +414,66 @@ def _instructions(results: Results) -> tuple[Table, Table] | None:
     return Table(header, summary, caption), per_sentence
 
 
+# --- the results first ------------------------------------------------------------------------
+
+
+def _glance_row(result: str, ours: str, paper: str, anchor: str, tag: str = "") -> list[Cell]:
+    """One line of the summary: what (linked to its section), this run's figure, the paper's."""
+    return [Cell(result, href=f"#{anchor}"), Cell(ours, "num"), Cell(paper, "num", tag=tag)]
+
+
+def _glance(results: Results) -> Table | None:
+    """The page's first table: the run's headline figures beside the paper's (Table 1, Fig. 8,
+    Table 2, Fig. 10, the instructions of §6), each linked to the section below that details it.
+    None when the results hold none of them."""
+    rows: list[list[Cell]] = []
+    accuracy = results.get("concept_accuracy", {})
+    for concept in CONCEPTS:
+        if concept in accuracy.get("train", {}) and concept in accuracy.get("test", {}):
+            ours = f"{_number(accuracy['train'][concept])} / {_number(accuracy['test'][concept])}"
+            paper = " / ".join(_number(TABLE1[split][concept].value) for split in ("train", "test"))
+            rows.append(_glance_row(f"Table 1: {concept} (train / test)", ours, paper, "table1"))
+    rewards = results.get("episode_rewards")
+    if rewards:
+        ours = f"{rewards[0]:.1f} → {rewards[-1]:.1f}"
+        if "test_episode_reward" in results:
+            ours += f" (test {results['test_episode_reward']:.1f})"
+        label = "Fig. 8: reward, first → last episode"
+        rows.append(_glance_row(label, ours, "rises", "fig8", TRENDS["fig8"][0].tag))
+    model1 = results.get("understanding", {}).get("model1")
+    if model1:
+        n = int(model1.get("n", TABLE2_N))
+        ours = " / ".join(f"{round(float(model1[c]) * n)}/{n}" for c in CONCEPTS)
+        paper = " / ".join(f"{TABLE2_MODEL1[c].value}/{TABLE2_N}" for c in CONCEPTS)
+        label = f"Table 2, {MODEL_LABELS['model1']}: {' / '.join(CONCEPTS)}"
+        rows.append(_glance_row(label, ours, paper, "table2"))
+    generation = results.get("generation")
+    if generation:
+        n = generation["n"]
+        for concept in CONCEPTS:
+            if concept in generation:
+                paper = FIG10B.get(concept)
+                said = f"{paper['correct'].value}/{FIG10_N}" if paper else "nearly all (no count)"
+                ours = f"{generation[concept]['correct']}/{n}"
+                rows.append(_glance_row(f"Fig. 10: {concept} correct", ours, said, "fig10"))
+        ours = f"{generation['grammatical']}/{n}"
+        rows.append(_glance_row("Fig. 10: grammatical", ours, "nearly all (no count)", "fig10"))
+    following = results.get("instructions")
+    if following:
+        ours = (
+            f"{_number(following['planner']['success'])} "
+            f"(policy alone {_number(following['baseline']['success'])})"
+        )
+        rows.append(_glance_row("§6: instructions carried out", ours, "not run", "instructions"))
+        understood = _number(following["understood"])
+        rows.append(
+            _glance_row("§6: instructions understood", understood, "not run", "instructions")
+        )
+    if not rows:
+        return None
+    return Table(["result", "this run", "paper"], rows)
+
+
 # --- page ---------------------------------------------------------------------------------------
 
 
@@ -424,6 +489,7 @@ def render_html(results: Results, figures: Mapping[str, Path]) -> str:
         seed=results.get("seed"),
         figures={key: _data_uri(path) for key, path in figures.items()},
         trends=TRENDS,
+        glance=_glance(results),
         timing=_timing(results.get("timing", {})),
         config=_config(results.get("config", {})),
         table1=_table1(results),
