@@ -2,7 +2,9 @@
 
 Each step of an episode is what the robot recorded: a row of every sensor modality (here a
 non-negative feature histogram of the object it handled, from any extractor: bag of visual
-words, CNN activations; the motion it did, one-hot in the order of ``cogarch.names.MOTIONS``;
+words, CNN activations; the motor program it ran, one-hot in the order of
+``cogarch.tabletop.names.MOTIONS``, and what its arm did, here the same one-hot for brevity where
+a robot would give a histogram of its joint trajectory;
 the sign of the reward it got, one-hot in the order of ``REWARD_SIGNS``), what the partner said
 and the scalar reward. Here a few synthetic steps stand in for real recordings.
 
@@ -41,7 +43,12 @@ def recorded_episode(rng: np.random.Generator, repeats: int = 6) -> Episode:
     vision = np.stack([rng.multinomial(200, prototypes[CATEGORIES.index(c)]) for c, *_ in steps])
     motion = np.eye(len(MOTIONS))[[MOTIONS.index(m) for _, m, _, _ in steps]]
     signs = [REWARD_SIGNS.index(reward_sign(r)) for _, _, r, _ in steps]
-    observations = {"vision": vision, "motion": motion, "reward": np.eye(len(REWARD_SIGNS))[signs]}
+    observations = {
+        "vision": vision,
+        "motion": motion,
+        "motion_onehot": motion,
+        "reward": np.eye(len(REWARD_SIGNS))[signs],
+    }
     rewards = [r for _, _, r, _ in steps]
     return Episode(observations, [(u,) for *_, u in steps], rewards)
 

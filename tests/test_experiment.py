@@ -84,6 +84,18 @@ def test_results_json_has_every_key_of_the_contract(small_run):
     assert extra["per_pickup"]["n_train"] in (holdings, holdings + 1)
     assert 1 <= extra["per_pickup"]["n_test"] <= cfg.steps
 
+    # Table 1's motion column on the steps where the arm moved
+    motion = r["motion_accuracy"]
+    logs = _logs(small_run)
+    still = [
+        h and m == "pick_up"
+        for log in logs
+        for h, m in zip(log.was_holding, log.truth["motion"], strict=True)
+    ]
+    assert motion["still"]["train"] == pytest.approx(sum(still) / len(still))
+    for split in ("train", "test"):
+        assert _fraction(motion["moved"][split])
+
     # Fig. 8
     assert len(r["episode_rewards"]) == cfg.episodes
     assert all(isinstance(v, float) and math.isfinite(v) for v in r["episode_rewards"])
@@ -518,6 +530,23 @@ def test_per_pickup_accuracy_counts_each_toy_held_once():
         ["ball", "maraca", "maraca"], onehot[[0, 0, 0]], [True, False, True], names
     )
     assert (accuracy, n) == (0.5, 2)
+
+
+def test_motion_accuracy_leaves_out_the_pick_ups_that_moved_nothing():
+    # steps 2 and 4 are pick-ups chosen while holding (the arm stayed still): the model calls
+    # step 2 a shake; on the moved steps it is right but for step 5
+    truth = ["pick_up", "pick_up", "shake", "pick_up", "shake", "grasp"]
+    was_holding = [False, True, True, True, True, True]
+    onehot = np.eye(3)
+    posterior = onehot[[0, 1, 1, 0, 0, 2]]
+    names = ["pick_up", "shake", "grasp"]
+    scores = evaluate.motion_accuracy(
+        {"train": (posterior, truth, was_holding), "test": (posterior[:3], truth[:3], [False] * 3)},
+        names,
+        "pick_up",
+    )
+    assert scores.moved.train == pytest.approx(3 / 4) and scores.still.train == pytest.approx(2 / 6)
+    assert scores.moved.test == pytest.approx(2 / 3) and scores.still.test == 0.0
 
 
 def test_evaluations_on_the_learnt_model(small_run):

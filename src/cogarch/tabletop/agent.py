@@ -27,9 +27,16 @@ __all__ = ["AGENT", "PAPER_CONCEPTS", "onto_agent"]
 #: 50, where the nouns outnumber the verbs, pulled the motion concept to a partition that
 #: merges grasp with shake (train accuracy 0.72 against 0.92 at 10 on the tuning seeds 0-4;
 #: docs/tuning.md, "Batch start of the concepts").
+#: The motion concept reads two sensors: what the arm did (``motion``, the joint histogram of
+#: the executed trajectory) and the motor program the robot ran (``motion_onehot``, the
+#: paper's record of the motion chosen, §3.1.1: an efference copy, which any robot has of its
+#: own commands). A pick-up chosen while holding moves nothing; the command still says what
+#: the robot did (docs/world.md, "The motion sensed"). The command weighs 50, half the
+#: histogram: on two short tuning runs (seeds 0, 1; 4 episodes of 30 steps) it took Table 1's
+#: motion from 0.63 / 0.90 to 1.00 / 1.00.
 PAPER_CONCEPTS: Final = {
     "object": ConceptConfig(4, {"vision": 100.0, "words": 50.0}),
-    "motion": ConceptConfig(4, {"motion": 100.0, "words": 10.0}),
+    "motion": ConceptConfig(4, {"motion": 100.0, "motion_onehot": 50.0, "words": 10.0}),
     "reward": ConceptConfig(3, {"reward": 100.0, "words": 50.0}),
 }
 
@@ -50,7 +57,7 @@ AGENT: Final = AgentConfig(
         object_modality="vision",
         take_motion="pick_up",
     ),
-    labels={"motion": MOTIONS, "reward": REWARD_SIGNS},
+    labels={"motion": MOTIONS, "motion_onehot": MOTIONS, "reward": REWARD_SIGNS},
 )
 
 

@@ -32,6 +32,7 @@ from cogarch.tabletop.experiment.results import (
     JudgementCounts,
     LabelProbabilities,
     Labels,
+    MotionAccuracy,
     ObjectAccuracy,
     PickupScores,
     SplitScores,
@@ -147,6 +148,28 @@ def object_accuracy(
     return ObjectAccuracy(
         per_pickup=PickupScores(**per_pickup), vision_only=SplitScores(**vision_only)
     )
+
+
+def motion_accuracy(
+    splits: Mapping[str, tuple[np.ndarray, Sequence[str], Sequence[bool]]],
+    names: Sequence[str],
+    take_motion: str,
+) -> MotionAccuracy:
+    """Table 1's motion concept on the steps where the arm moved.
+
+    ``splits`` maps ``train`` / ``test`` to the split's motion posteriors (learnt, or recognised
+    for the test), the true motions (the motions chosen) and whether the robot held a toy before
+    each step; a step of ``take_motion`` chosen while holding moved nothing."""
+    moved: dict[str, float] = {}
+    still: dict[str, float] = {}
+    for split, (posterior, truth, was_holding) in splits.items():
+        mask = ~(np.asarray(was_holding, dtype=bool) & (np.asarray(truth) == take_motion))
+        predicted = posterior.argmax(axis=1)[mask]
+        moved[split] = matched_accuracy(
+            [t for t, m in zip(truth, mask, strict=True) if m], predicted, names
+        )
+        still[split] = float(1.0 - mask.mean())
+    return MotionAccuracy(moved=SplitScores(**moved), still=SplitScores(**still))
 
 
 def name_unlabelled(model: IntegratedModel, names: dict[str, list[str]]) -> None:

@@ -361,6 +361,19 @@ class Experiment:
                 ),
             }
             object_accuracy = evaluate.object_accuracy(model, splits, names["object"])
+        motion_accuracy = None
+        if "motion" in names and agent.action.take_motion is not None:
+            motion_splits = {
+                "train": (
+                    model.learnt_posteriors()["motion"],
+                    train_truth["motion"],
+                    [h for log in logs for h in log.was_holding],
+                ),
+                "test": (test_post["motion"], test_truth["motion"], test_log.was_holding),
+            }
+            motion_accuracy = evaluate.motion_accuracy(
+                motion_splits, names["motion"], agent.action.take_motion
+            )
         sentences = table2_sentences()
         heard = {u for log in logs for step in log.episode.utterances for u in step}
         offline = {}
@@ -379,6 +392,7 @@ class Experiment:
             "config": cfg.to_dict(),
             "concept_accuracy": table1,
             "object_accuracy": object_accuracy,
+            "motion_accuracy": motion_accuracy,
             "n_categories_in_use": model.concepts_.n_categories_in_use_,
             "episode_rewards": [float(log.episode.reward.sum()) for log in logs],
             "test_episode_reward": float(test_log.episode.reward.sum()),

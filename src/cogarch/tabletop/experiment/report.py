@@ -125,7 +125,8 @@ def _config(config: Mapping[str, Any]) -> Table:
 
 def _table1(results: Results) -> Table | None:
     """Table 1: concept accuracy on the training data and the test episode, paper beside; the
-    object concept also once per pick-up and from vision alone (beyond the paper)."""
+    object concept also once per pick-up and from vision alone, the motion concept on the steps
+    where the arm moved (beyond the paper)."""
     if "concept_accuracy" not in results:
         return None
     ours = results["concept_accuracy"]
@@ -145,6 +146,15 @@ def _table1(results: Results) -> Table | None:
         ):
             cells = [Cell(_number(scores[split]), "num") for split in ("train", "test")]
             rows.append([Cell(label), cells[0], Cell("—", "num"), cells[1], Cell("—", "num")])
+    motion = results.get("motion_accuracy")
+    if motion:
+        moved, still = motion["moved"], motion["still"]
+        cells = [
+            Cell(f"{_number(moved[split])} ({round(100 * still[split])} % of steps still)", "num")
+            for split in ("train", "test")
+        ]
+        label = "motion, steps where the arm moved"
+        rows.append([Cell(label), cells[0], Cell("—", "num"), cells[1], Cell("—", "num")])
     header = ["concept", "Data 1, 2 (ours)", "Data 1, 2 (paper)", "test (ours)", "test (paper)"]
     return Table(header, rows)
 

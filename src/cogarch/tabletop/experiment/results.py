@@ -90,6 +90,20 @@ class ObjectAccuracy:
 
 
 @dataclass(frozen=True, kw_only=True)
+class MotionAccuracy:
+    """The motion concept of Table 1 on the steps where the arm moved (beyond the paper).
+
+    A pick-up chosen while the hand holds a toy moves nothing (docs/world.md, "The motion
+    sensed"): its joint histogram is empty, and only the motor program the robot ran tells it
+    what it did. Table 1 counts every step; this counts only the steps with a trajectory."""
+
+    moved: SplitScores
+    """Table 1's motion accuracy (names of the training steps) on the steps where the arm moved."""
+    still: SplitScores
+    """Share of the steps where the arm did not move (a pick-up chosen while holding)."""
+
+
+@dataclass(frozen=True, kw_only=True)
 class Labels:
     """A label per lower concept: an object, a motion and a reward sign (canonical names)."""
 
@@ -413,6 +427,9 @@ class ExperimentResults(Results):
     object_accuracy: ObjectAccuracy | None = None
     """Table 1's object concept per pick-up and from vision alone; absent when the agent has no
     ``object`` concept, and from files written before it was added."""
+    motion_accuracy: MotionAccuracy | None = None
+    """Table 1's motion concept on the steps where the arm moved; absent when the agent has no
+    ``motion`` concept, and from files written before it was added."""
     n_categories_in_use: CategoryCounts | None = None
     """Per lower concept and ``top``, the online model's categories in use (the most probable
     category of at least one step learnt): at most K, or at most ``max_categories`` for a
