@@ -13,7 +13,7 @@ edit in the agent, the protocol or the evaluations.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
@@ -31,8 +31,10 @@ __all__ = [
     "DEFAULT_SENSORS",
     "JointHistogramSensor",
     "LabelledSensor",
+    "VELOCITY_EDGES",
     "Sensor",
     "StepFacts",
+    "joint_histogram",
     "make_sensor",
     "register_sensor",
     "registered_sensors",
@@ -40,6 +42,9 @@ __all__ = [
 
 
 _N_ENTRIES = len(CONFIGURATION_RANGE[0])  # 7 arm joints and the gripper
+#: Edges of the velocity bins, in units of an entry's nominal speed (fast and slow in either
+#: direction, still).
+VELOCITY_EDGES = (-0.6, -0.2, 0.2, 0.6)
 
 
 @dataclass(frozen=True)
@@ -126,11 +131,9 @@ class JointHistogramSensor:
     counts: int = 160
     labels: tuple[str, ...] = MOTIONS
 
-    _VELOCITY_EDGES = (-0.6, -0.2, 0.2, 0.6)
-
     @property
     def dim(self) -> int:
-        return _N_ENTRIES * (self.angle_bins + len(self._VELOCITY_EDGES) + 1)
+        return _N_ENTRIES * (self.angle_bins + len(VELOCITY_EDGES) + 1)
 
     @property
     def label_rows(self) -> np.ndarray:
@@ -141,24 +144,48 @@ class JointHistogramSensor:
 
     def histogram(self, trajectory: np.ndarray) -> np.ndarray:
         """The row (dim,) of a recorded trajectory (n, 8): n >= 2, or 0 for no motion."""
-        q = np.asarray(trajectory, dtype=np.float64)
-        if q.ndim != 2 or q.shape[1] != _N_ENTRIES or len(q) == 1:
-            raise InputError(f"a trajectory is (n >= 2, {_N_ENTRIES}) or empty, got {q.shape}")
-        if len(q) == 0:
-            return np.zeros(self.dim)
-        low, high = (np.asarray(r) for r in CONFIGURATION_RANGE)
-        angle = np.clip(((q - low) / (high - low) * self.angle_bins).astype(np.int64), 0, None)
-        angle = np.minimum(angle, self.angle_bins - 1)
-        speed = np.diff(q, axis=0) * self.execution.rate / self.execution.speeds
-        velocity = np.searchsorted(self._VELOCITY_EDGES, speed)  # 0 .. 4 per entry
-        parts = [
-            _time_shares(angle, self.angle_bins),
-            _time_shares(velocity, len(self._VELOCITY_EDGES) + 1),
-        ]
-        row = np.concatenate([np.concatenate(p) for p in zip(*parts, strict=True)])
-        return largest_remainder(row * self.counts / (2 * _N_ENTRIES), self.counts).astype(
-            np.float64
+        low, high = CONFIGURATION_RANGE
+        return joint_histogram(
+            trajectory,
+            self.execution.rate,
+            self.execution.speeds,
+            low,
+            high,
+            self.angle_bins,
+            self.counts,
         )
+
+
+def joint_histogram(
+    trajectory: np.ndarray,
+    rate: float,
+    speeds: Sequence[float] | np.ndarray,
+    low: Sequence[float],
+    high: Sequence[float],
+    angle_bins: int = 12,
+    counts: int = 160,
+) -> np.ndarray:
+    """:class:`JointHistogramSensor`'s row of a trajectory (n, e) of e entries (joint angles,
+    gripper opening) sampled ``rate`` times a second, on plain arrays: ``low`` / ``high`` are
+    every entry's range and ``speeds`` its nominal speed (the velocity bins' scale). The row has
+    ``e * (angle_bins + 5)`` values summing to ``counts``; an empty trajectory gives zeros."""
+    q = np.asarray(trajectory, dtype=np.float64)
+    low, high = np.asarray(low, dtype=np.float64), np.asarray(high, dtype=np.float64)
+    n_entries = len(low)
+    if q.ndim != 2 or q.shape[1] != n_entries or len(q) == 1:
+        raise InputError(f"a trajectory is (n >= 2, {n_entries}) or empty, got {q.shape}")
+    if len(q) == 0:
+        return np.zeros(n_entries * (angle_bins + len(VELOCITY_EDGES) + 1))
+    angle = np.clip(((q - low) / (high - low) * angle_bins).astype(np.int64), 0, None)
+    angle = np.minimum(angle, angle_bins - 1)
+    speed = np.diff(q, axis=0) * rate / np.asarray(speeds, dtype=np.float64)
+    velocity = np.searchsorted(VELOCITY_EDGES, speed)  # 0 .. 4 per entry
+    parts = [
+        _time_shares(angle, angle_bins),
+        _time_shares(velocity, len(VELOCITY_EDGES) + 1),
+    ]
+    row = np.concatenate([np.concatenate(p) for p in zip(*parts, strict=True)])
+    return largest_remainder(row * counts / (2 * n_entries), counts).astype(np.float64)
 
 
 def _time_shares(bins: np.ndarray, n_bins: int) -> list[np.ndarray]:
