@@ -262,6 +262,12 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         return self._group
 
     @property
+    def frame(self) -> Frame | None:
+        """The head camera's last image (colour and depth) the candidates were found in, or
+        None before the first ``reset``."""
+        return self._frame
+
+    @property
     def candidate_boxes(self) -> tuple[tuple[int, int, int, int], ...]:
         """The image box (row0, col0, row1, col1, exclusive) of every candidate on the desk, in
         the order of the observation's ``candidates`` rows (to show a person what was chosen)."""
