@@ -25,7 +25,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -43,6 +43,9 @@ from cogarch.tabletop.teach.store import DATABASE, StepRecord, Store
 from cogarch.tabletop.world import TabletopEnv
 from cogarch.tabletop.world.lexicon import LEXICON
 from cogarch.tabletop.world.sensors import StepFacts
+
+if TYPE_CHECKING:
+    from cogarch.tabletop.bags.write import BagRecorder
 
 __all__ = ["MODEL_DIR", "QUESTION", "Answered", "EpisodeReport", "Pending", "Session"]
 
@@ -136,6 +139,7 @@ class Session:
         self._z_bar = model.next_concept(None)
         self._held: tuple[np.ndarray | None, Box | None] = (None, None)
         self._replaying = False
+        self.recorder: BagRecorder | None = None  # --record-bag: the session as a ROS bag
         self.pending: Pending
 
     # ------------------------------------------------------------------ building
@@ -147,13 +151,17 @@ class Session:
         resume: bool = False,
         voice: bool = False,
         progress: Progress = _silent,
+        record_bag: str | Path | None = None,
     ) -> Session:
         """Start a session in ``out_dir``, or with ``resume`` continue the one it holds.
 
         ``settings`` are :class:`TeachConfig` fields; on resume they must agree with the
-        session's own (an InputError names the first that does not).
+        session's own (an InputError names the first that does not). ``record_bag``: record
+        the new session as a ROS bag there (:mod:`cogarch.tabletop.bags.write`).
         """
         out = Path(out_dir)
+        if record_bag is not None and resume:
+            raise InputError("--record-bag records a session from its start; not with --resume")
         settings = dict(settings or {})
         if resume:
             store = Store.open(out)
@@ -178,6 +186,10 @@ class Session:
             agent = sensed_config(config.agent, env)  # with the arm's motor repertoire
             model = IntegratedModel(LEXICON.words, agent, random_state=config.seed)
         session = cls(out, store, env, model, speaker)
+        if record_bag is not None:
+            from cogarch.tabletop.bags.write import BagRecorder
+
+            session.recorder = BagRecorder(record_bag, env, model.config)
         records = store.steps()
         if records:
             progress(f"replaying {len(records)} recorded steps")
@@ -227,7 +239,10 @@ class Session:
         else:
             features = before["candidates"][action[0]].copy()
             self._held = (self.env.render(), self.env.candidate_boxes[action[0]])
-        self._obs, _, _, _, info = self.env.step(np.asarray(action, dtype=np.int64))
+        if self.recorder is None:
+            self._obs, _, _, _, info = self.env.step(np.asarray(action, dtype=np.int64))
+        else:
+            self._obs, _, _, _, info = self.recorder.act(self.env, action, self.episode)
         return before, info, features
 
     def _begin_step(self) -> None:
@@ -292,6 +307,8 @@ class Session:
             time.time(),
         )
         self.store.record_step(record)
+        if self.recorder is not None:
+            self.recorder.heard(feedback.reward, [" ".join(u.words) for u in feedback.utterances])
         outcome = self._take(record, feedback)
         self._announce()
         return outcome
@@ -366,5 +383,7 @@ class Session:
         """Wait for the voice, close the world and the database."""
         if self.voice is not None:
             self.voice.close()
+        if self.recorder is not None:
+            self.recorder.close()
         self.env.close()
         self.store.close()
