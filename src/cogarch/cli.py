@@ -1,7 +1,7 @@
 """The ``cogarch`` command line.
 
 - ``cogarch experiment --out DIR [--seed N] [--episodes 10] [--steps 50] [--resume]
-  [--agent FILE] [--partner FILE] [--instructions 3]``
+  [--agent FILE] [--partner FILE] [--instructions 3] [--record-bag PATH]``
 - ``cogarch understand DIR "sentence"`` → one JSON object on stdout
 - ``cogarch describe DIR --object ID --motion NAME`` → the robot's sentence
 - ``cogarch sweep --out DIR --seeds 100-109 [--task tabletop] [--grid FILE] [--agent FILE]
@@ -9,8 +9,9 @@
   ``sweep.json``, ``sweep.html``
 - ``cogarch sweep-report DIR [--task NAME]`` rebuilds ``sweep.json`` and ``sweep.html`` from the
   runs
-- ``cogarch teach --out RUN [--web | --terminal] [--resume] [--voice]``; ``cogarch teach
-  --export RUN DIR``
+- ``cogarch teach --out RUN [--web | --terminal] [--resume] [--voice] [--record-bag PATH]``;
+  ``cogarch teach --export RUN DIR``
+- ``cogarch import-bag BAG... --map FILE --out DIR``: a robot's ROS bags as a dataset directory
 - ``cogarch instruct DIR "sentence" [--seed N] [--holding TOY] [--json]`` → plan and follow
   an instruction
 - ``cogarch --version``; ``python -m cogarch`` is the same command.
@@ -136,6 +137,23 @@ def _check_out(out: Path, resume: bool, run: Experiment) -> None:
         _note(f"no checkpoint in {out} to resume from; starting from scratch")
 
 
+_RECORD_BAG = "record the robot as a ROS bag: PATH.bag (ROS 1) or a ROS 2 bag directory PATH"
+
+
+def _bags_extra(path: Path | None) -> Path | None:
+    """``path`` (a bag to record), checking first that the ``bags`` extra is installed."""
+    if path is not None:
+        _need_bags()
+    return path
+
+
+def _need_bags() -> None:
+    try:
+        import rosbags  # noqa: F401
+    except ImportError:
+        raise InputError("ROS bags need the 'bags' extra: pip install 'cogarch[bags]'") from None
+
+
 @app.command()
 def experiment(
     out: Annotated[Path, typer.Option(help="run directory (results, report, model)")],
@@ -168,6 +186,7 @@ def experiment(
     instructions: Annotated[
         int, typer.Option(min=0, help="desk layouts of the instruction-following evaluation")
     ] = 3,
+    record_bag: Annotated[Path | None, typer.Option(help=_RECORD_BAG)] = None,
 ) -> None:
     """Run the paper's experiment on the simulated world and write the report."""
     _import_world()
@@ -187,7 +206,7 @@ def experiment(
         partner=partner_config,
         instruction_layouts=instructions,
     )
-    run = Experiment(out, config)
+    run = Experiment(out, config, record_bag=_bags_extra(record_bag))
     _check_out(out, resume, run)
     with RichProgress(episodes, steps) as progress:
         results = run.run(resume=resume, progress=progress)
@@ -341,6 +360,20 @@ def learn(
     if accuracy:
         typer.echo("accuracy " + ", ".join(f"{c} {a:.3f}" for c, a in accuracy.items()))
     typer.echo(f"report: {out / 'report.html'}")
+
+
+@app.command("import-bag")
+def import_bag(
+    bags: Annotated[list[Path], typer.Argument(help="ROS 1 .bag files or ROS 2 bag directories")],
+    mapping: Annotated[Path, typer.Option("--map", help="TOML mapping of topics to modalities")],
+    out: Annotated[Path, typer.Option(help="dataset directory to create")],
+) -> None:
+    """Turn a robot's ROS bags into a dataset directory for cogarch learn."""
+    _need_bags()
+    _import_world()
+    from cogarch.tabletop.bags.importer import import_bags, summary
+
+    typer.echo(summary(import_bags(bags, mapping, out), out))
 
 
 @app.command()
@@ -511,6 +544,7 @@ def teach(
         tuple[Path, Path] | None,
         typer.Option(metavar="RUN DIR", help="write the session RUN as the dataset DIR and stop"),
     ] = None,
+    record_bag: Annotated[Path | None, typer.Option(help=_RECORD_BAG)] = None,
 ) -> None:
     """Teach the robot yourself: it acts, you reward it and talk, it learns after each episode."""
     if export is not None:
@@ -555,6 +589,7 @@ def teach(
         resume=resume,
         voice=voice,
         progress=_note,
+        record_bag=_bags_extra(record_bag),
     )
     try:
         if sock is not None:

@@ -231,9 +231,16 @@ def _replay(env: TabletopEnv, logs: list[EpisodeLog]) -> dict[str, Any]:
 class Experiment:
     """One run of the protocol in ``out_dir`` (checkpoints, model, results, report)."""
 
-    def __init__(self, out_dir: str | Path, config: ExperimentConfig | None = None) -> None:
+    def __init__(
+        self,
+        out_dir: str | Path,
+        config: ExperimentConfig | None = None,
+        record_bag: str | Path | None = None,
+    ) -> None:
         self.out = Path(out_dir)
         self.config = ExperimentConfig() if config is None else config
+        #: Record the learning episodes as a ROS bag there (:mod:`cogarch.tabletop.bags.write`).
+        self.record_bag = record_bag
 
     @property
     def checkpoint_dir(self) -> Path:
@@ -278,6 +285,8 @@ class Experiment:
         cfg = self.config
         if not resume and (self.checkpoint_dir.exists() or (self.out / "results.json").exists()):
             raise InputError(f"{self.out} already holds a run; use --resume or another --out")
+        if resume and self.record_bag is not None:
+            raise InputError("--record-bag records a run from its start; not with --resume")
         t0 = time.perf_counter()
         # Before the world is built (seconds of rendering): a checkpoint of another
         # configuration must fail at once.
@@ -293,15 +302,23 @@ class Experiment:
         else:
             model, logs, learn_s = state
             obs = _replay(env, logs)
+        recorder = None
+        if self.record_bag is not None:
+            from cogarch.tabletop.bags.write import BagRecorder
+
+            recorder = BagRecorder(self.record_bag, env, agent)
         for e in range(len(logs), cfg.episodes):
             progress("episode", index=e, total=cfg.episodes)
-            log, obs = run_episode(env, model, cfg.steps, obs, progress)
+            world = env if recorder is None else recorder.world(env, e)
+            log, obs = run_episode(world, model, cfg.steps, obs, progress)
             start = time.perf_counter()
             progress("phase", name=f"learning episode {e + 1}")
             model.learn_episode(log.episode)
             learn_s.append(time.perf_counter() - start)
             logs.append(log)
             self._save_checkpoint(model, logs, learn_s)
+        if recorder is not None:
+            recorder.close()
         progress("phase", name="test episode")
         obs, _ = env.reset(options={"group": "test"})
         test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
