@@ -11,7 +11,7 @@ OUT ?= runs/default
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[ja,teach,test,sweep]'
+	$(BIN)/python -m pip install --quiet -e '.[ja,teach,test,sweep,bags]'
 	rm -f $(VENV)/.installed-*
 	touch $@
 
@@ -24,7 +24,7 @@ experiment: $(STAMP)
 	$(BIN)/cogarch experiment --out $(OUT)
 
 bench: $(STAMP)
-	$(BIN)/python -m pip install --quiet -e '.[ja,teach,test,sweep,bench]'
+	$(BIN)/python -m pip install --quiet -e '.[ja,teach,test,sweep,bags,bench]'
 	$(BIN)/python benchmarks/mlda_throughput.py
 	$(BIN)/python benchmarks/world_step.py
 	$(BIN)/python benchmarks/language_accuracy.py
@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/long_run.py
 	$(BIN)/python benchmarks/sweep.py
 	$(BIN)/python benchmarks/teach.py
+	$(BIN)/python benchmarks/import_bag.py
 
 # Debian's chromium (the browser test drives it with Playwright) and espeak-ng (`cogarch teach
 # --voice`); nothing is installed when both are there already.

@@ -16,6 +16,7 @@ from rosbags.rosbag1 import Writer as Writer1
 from rosbags.rosbag2 import Writer as Writer2
 
 from cogarch.data import read_dataset
+from cogarch.data.learn import learn
 from cogarch.tabletop.bags.importer import import_bags
 from cogarch.tabletop.bags.mapping import BagError, MappingError, read_mapping
 from cogarch.tabletop.bags.read import read_bags
@@ -334,3 +335,49 @@ def test_mapping_mistakes_name_the_key(tmp_path, mapping) -> None:
     mapping.write_text(text)
     with pytest.raises(BagError, match="no bag to import"):
         read_bags([], read_mapping(mapping))
+
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "bags"
+ARM = ("joint1", "joint2", "joint3", "joint4", "joint5", "joint6", "joint7", "finger_joint1")
+
+
+def test_the_real_set_up_mapping_reads_its_topics_and_learns(tmp_path) -> None:
+    """examples/bags/realsense.toml on a bag of its topics (RealSense-style 16UC1 depth, a
+    bgr8 colour stream at 15 Hz, joint states at 50 Hz), learnt with examples/bags/agent.toml."""
+    rgb, depth = scene()
+    mm = np.round(depth * 1000).astype("<u2")
+    mm[:5] = 0  # no reading on the top rows
+    messages: list[Msg] = []
+    for k in range(4):
+        t = 3.0 * k
+        messages.append(string("/grasp/started", t, ""))
+        for i in range(50):
+            q = np.array([0.1, 0.2, 0.0, -1.0, 0.0, 1.5, 0.0, 0.04]) + 0.01 * i * (k % 2)
+            fields = {
+                "name": list(ARM),
+                "position": q,
+                "velocity": np.zeros(0),
+                "effort": np.zeros(0),
+            }
+            messages.append(("/joint_states", "sensor_msgs/msg/JointState", t + 0.02 * i, fields))
+        for f in range(15):
+            messages.append(image("/camera/color/image_raw", t + f / 15, rgb[:, :, ::-1], "bgr8"))
+            messages.append(
+                image("/camera/aligned_depth_to_color/image_raw", t + f / 15 + 0.01, mm, "16UC1")
+            )
+        messages.append(string("/speech/text", t + 0.5, ["a red box", "you shook it"][k % 2]))
+        messages.append(number("/reward_button", t + 0.9, (-1.0) ** k))
+        messages.append(string("/grasp/ended", t + 1.0, ""))
+    bag = write_bag(tmp_path / "session.bag", messages)
+    data = tmp_path / "data"
+    import_bags([bag], EXAMPLES / "realsense.toml", data)
+    dataset = read_dataset(data)
+    assert dataset.n_rows == 4 and dataset.dims["motion"] == 8 * (12 + 5)
+    assert dataset.observations["vision"].sum(axis=1).min() > 0  # the box was found each time
+    assert dataset.observations["reward"].argmax(axis=1).tolist() == [2, 0, 2, 0]
+    assert dataset.utterances[1] == ("you shook it",)
+    # Still (k even) and moving (k odd) grasps give different joint histograms.
+    motion = dataset.observations["motion"]
+    assert np.array_equal(motion[0], motion[2]) and not np.array_equal(motion[0], motion[1])
+    results = learn(data, EXAMPLES / "agent.toml", tmp_path / "run", seed=0)
+    assert results["data"]["n_rows"] == 4

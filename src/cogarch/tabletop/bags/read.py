@@ -178,17 +178,21 @@ class _Bag:
                 [values[topic][i] for i in order],
             )
 
-    def message(self, topic: str, index: int) -> Any:
-        """The message ``index`` of ``topic`` (for images, read now)."""
-        stream = self.streams[topic]
-        t = int(stream.times[index])
-        connection = self.connections[topic]
+    def fetch(self, wanted: dict[str, set[int]]) -> dict[tuple[str, int], Any]:
+        """The messages ``wanted`` (topic → indices in its stream), read in one pass over
+        their topics and decoded (the others are skipped undecoded)."""
+        connections = [self.connections[topic] for topic in wanted]
+        seen = dict.fromkeys(wanted, -1)
+        out = {}
         try:
-            for c, _, raw in self.reader.messages(connections=[connection], start=t, stop=t + 1):
-                return self.reader.deserialize(raw, c.msgtype)
+            for connection, _, raw in self.reader.messages(connections=connections):
+                topic = connection.topic
+                seen[topic] += 1
+                if seen[topic] in wanted[topic]:
+                    out[topic, seen[topic]] = self.reader.deserialize(raw, connection.msgtype)
         except _READ_ERRORS as exc:
-            raise self.fail(topic, t, f"unreadable message ({exc})") from None
-        raise self.fail(topic, t, "the message could not be read back")  # pragma: no cover
+            raise BagError(f"{self.name}: truncated or unreadable bag ({exc})") from None
+        return out
 
 
 def _number(bag: _Bag, topic: str):
@@ -494,6 +498,15 @@ class _Import:
 
     def _frames(self, bag: _Bag) -> None:
         """Decode the images this bag's windows use (each once)."""
+        wanted: dict[str, set[int]] = {}
+        for name, view in self.views:
+            source = self.mapping.modalities[name]
+            if view is not None and view.bag == bag.index:
+                assert isinstance(source, CameraSource)
+                wanted.setdefault(source.image, set()).add(view.image)
+                if view.depth is not None and source.depth is not None:
+                    wanted.setdefault(source.depth, set()).add(view.depth)
+        messages = bag.fetch(wanted) if wanted else {}
         for name, view in self.views:
             if view is None or view.bag != bag.index:
                 continue
@@ -501,7 +514,7 @@ class _Import:
                 continue
             source = self.mapping.modalities[name]
             assert isinstance(source, CameraSource)
-            rgb = _colour(bag, source.image, bag.message(source.image, view.image), view.time)
+            rgb = _colour(bag, source.image, messages[source.image, view.image], view.time)
             h, w = rgb.shape[:2]
             first = self.sizes.setdefault(
                 source.image, (h, w, f"{bag.name} at {bag.at(view.time)}")
@@ -518,7 +531,7 @@ class _Import:
                 depth = np.full((h, w), far, dtype=np.float32)
             else:
                 t = int(bag.streams[source.depth].times[view.depth])
-                depth = _depth(bag, source.depth, bag.message(source.depth, view.depth), t, far)
+                depth = _depth(bag, source.depth, messages[source.depth, view.depth], t, far)
                 if depth.shape != (h, w):
                     raise bag.fail(
                         source.depth,

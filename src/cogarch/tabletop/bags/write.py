@@ -13,7 +13,7 @@ topics back to the rows the robot learnt, so that ``cogarch import-bag`` gives t
 Time runs on a simulated clock from :data:`START`: a step begins with its events, the joint
 states follow ``1 / rate`` s apart, the partner answers :data:`ANSWER_S` after the motion ends,
 the camera looks :data:`LOOK_S` after it, and the next step begins :data:`NEXT_S` after it. A
-path ending in ``.bag`` is a ROS 1 bag (lz4 chunks), any other a ROS 2 bag directory (SQLite,
+path ending in ``.bag`` is a ROS 1 bag (bz2 chunks), any other a ROS 2 bag directory (SQLite,
 zstd); either is written under a temporary name and renamed when the recording closes, so a
 killed run leaves no bag that looks whole.
 """
@@ -91,7 +91,7 @@ class BagRecorder:
         target = self._tmp / self.path.name
         if self.version == 1:
             self._writer: Writer1 | Writer2 = Writer1(target)
-            self._writer.set_compression(Writer1.CompressionFormat.LZ4)
+            self._writer.set_compression(Writer1.CompressionFormat.BZ2)
         else:
             self._writer = Writer2(target, version=9)
             self._writer.set_compression(CompressionMode.FILE, CompressionFormat.ZSTD)
