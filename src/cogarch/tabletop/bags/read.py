@@ -64,8 +64,8 @@ from cogarch.tabletop.world.sensors import joint_histogram
 __all__ = ["Imported", "read_bags"]
 
 _READ_ERRORS = (AnyReaderError, Ros1ReaderError, Ros2ReaderError, SerdeError, TypesysError)
-COLOUR_ENCODINGS = ("rgb8", "bgr8", "mono8")
-DEPTH_ENCODINGS = ("16UC1", "32FC1")
+COLOUR_ENCODINGS = {"rgb8": 3, "bgr8": 3, "mono8": 1}  # bytes per pixel
+DEPTH_ENCODINGS = {"16UC1": 2, "32FC1": 4}  # millimetres, metres
 Box = tuple[int, int, int, int]
 
 
@@ -240,41 +240,39 @@ def _text(msg: Any, t: int) -> str:
     return str(msg.data)
 
 
-def _colour(bag: _Bag, topic: str, msg: Any, t: int) -> np.ndarray:
+def _pixels(bag: _Bag, topic: str, msg: Any, t: int, sizes: dict[str, int]) -> np.ndarray:
+    """An Image message's rows (H, W * bytes per pixel) uint8, its encoding one of ``sizes``
+    (encoding → bytes per pixel)."""
     h, w, encoding = int(msg.height), int(msg.width), str(msg.encoding)
-    if encoding not in COLOUR_ENCODINGS:
-        raise bag.fail(
-            topic, t, f"image encoding {encoding!r}; read are {', '.join(COLOUR_ENCODINGS)}"
-        )
-    channels = 1 if encoding == "mono8" else 3
+    if encoding not in sizes:
+        raise bag.fail(topic, t, f"image encoding {encoding!r}; read are {', '.join(sizes)}")
+    size, step = sizes[encoding], int(msg.step)
     data = np.asarray(msg.data, dtype=np.uint8)
-    if int(msg.step) < w * channels or data.size < h * int(msg.step):
-        raise bag.fail(topic, t, f"a {w}x{h} {encoding} image needs {h * w * channels} bytes")
-    pixels = data[: h * int(msg.step)].reshape(h, int(msg.step))[:, : w * channels]
-    if encoding == "mono8":
+    if step < w * size or data.size < h * step:
+        raise bag.fail(topic, t, f"a {w}x{h} {encoding} image needs {h * w * size} bytes")
+    return np.ascontiguousarray(data[: h * step].reshape(h, step)[:, : w * size])
+
+
+def _colour(bag: _Bag, topic: str, msg: Any, t: int) -> np.ndarray:
+    """RGB (H, W, 3) uint8 of an rgb8, bgr8 or mono8 image."""
+    pixels = _pixels(bag, topic, msg, t, COLOUR_ENCODINGS)
+    h, w = int(msg.height), int(msg.width)
+    if msg.encoding == "mono8":
         return np.repeat(pixels[:, :, None], 3, axis=2)
     rgb = pixels.reshape(h, w, 3)
-    return np.ascontiguousarray(rgb[:, :, ::-1] if encoding == "bgr8" else rgb)
+    return np.ascontiguousarray(rgb[:, :, ::-1] if msg.encoding == "bgr8" else rgb)
 
 
 def _depth(bag: _Bag, topic: str, msg: Any, t: int, far: float) -> np.ndarray:
     """Metric depth (H, W) float32, ``far`` where the sensor saw nothing (0, NaN, inf)."""
-    h, w, encoding = int(msg.height), int(msg.width), str(msg.encoding)
-    if encoding not in DEPTH_ENCODINGS:
-        raise bag.fail(
-            topic, t, f"depth encoding {encoding!r}; read are {', '.join(DEPTH_ENCODINGS)}"
-        )
-    size = 2 if encoding == "16UC1" else 4
-    data = np.asarray(msg.data, dtype=np.uint8)
-    if int(msg.step) < w * size or data.size < h * int(msg.step):
-        raise bag.fail(topic, t, f"a {w}x{h} {encoding} image needs {h * w * size} bytes")
-    rows = data[: h * int(msg.step)].reshape(h, int(msg.step))[:, : w * size]
+    rows = _pixels(bag, topic, msg, t, DEPTH_ENCODINGS)
     order = ">" if msg.is_bigendian else "<"
-    kind = f"{order}u2" if size == 2 else f"{order}f4"
-    values = np.ascontiguousarray(rows).view(kind).reshape(h, w)
-    depth = (
-        values.astype(np.float32) / np.float32(1000.0) if size == 2 else values.astype(np.float32)
-    )
+    millimetres = msg.encoding == "16UC1"
+    values = rows.view(f"{order}u2" if millimetres else f"{order}f4")
+    values = values.reshape(int(msg.height), int(msg.width))
+    depth = values.astype(np.float32)
+    if millimetres:
+        depth /= np.float32(1000.0)
     return np.where(np.isfinite(depth) & (depth > 0), depth, np.float32(far)).astype(np.float32)
 
 
