@@ -3,7 +3,9 @@
 Imports each example bag of examples/bags (the simulated robot's, ROS 1 and ROS 2) with its
 mapping, in process, ``--repeats`` times, and reports the recording's duration (its first to
 last message), the median import time (reading, joint histograms, segmentation, the codebook
-learnt on the bag's images, the visual features, the dataset written) and their ratio.
+learnt on the bag's images, the visual features, the dataset written), wall-clock and CPU
+(the process's, all threads: what the import costs on a machine other jobs also load), and the
+recording's duration over each.
 
     python benchmarks/import_bag.py [--repeats 3] [--json]
 """
@@ -35,18 +37,21 @@ def main() -> None:
         bag = EXAMPLES / name
         with AnyReader([bag]) as reader:
             real_s = reader.duration / 1e9
-        times = []
+        wall, cpu = [], []
         with tempfile.TemporaryDirectory() as tmp:
             for i in range(args.repeats):
-                start = time.perf_counter()
+                start, start_cpu = time.perf_counter(), time.process_time()
                 imported = import_bags([bag], EXAMPLES / "sim.toml", Path(tmp) / f"data{i}")
-                times.append(time.perf_counter() - start)
-        import_s = statistics.median(times)
+                wall.append(time.perf_counter() - start)
+                cpu.append(time.process_time() - start_cpu)
+        import_s, cpu_s = statistics.median(wall), statistics.median(cpu)
         figures[name] = {
             "rows": imported.dataset.n_rows,
             "real_time_s": round(real_s, 3),
             "import_s": round(import_s, 3),
+            "import_cpu_s": round(cpu_s, 3),
             "times_real_time": round(real_s / import_s, 1),
+            "times_real_time_cpu": round(real_s / cpu_s, 1),
         }
     if args.json:
         print(json.dumps({"bags": figures}))
@@ -54,7 +59,8 @@ def main() -> None:
     for name, f in figures.items():
         print(
             f"{name}: {f['rows']} rows, recording {f['real_time_s']:.1f} s, import "
-            f"{f['import_s']:.2f} s: {f['times_real_time']:.1f}x real time"
+            f"{f['import_s']:.2f} s ({f['import_cpu_s']:.2f} s CPU): {f['times_real_time']:.1f}x "
+            f"real time ({f['times_real_time_cpu']:.1f}x by CPU)"
         )
 
 

@@ -123,3 +123,24 @@ def test_the_example_bags_import_alike_and_learn(tmp_path: Path) -> None:
     done = cogarch("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("accuracy object ")
+
+
+def test_the_import_benchmark_runs_faster_than_real_time() -> None:
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(EXAMPLES.parents[1] / "benchmarks" / "import_bag.py"),
+            "--repeats",
+            "1",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    figures = json.loads(done.stdout.strip().splitlines()[-1])["bags"]
+    assert set(figures) == {"sim.bag", "sim_ros2"}
+    for f in figures.values():
+        assert f["rows"] == 8 and f["real_time_s"] > 50
+        assert f["times_real_time_cpu"] >= 10  # wall-clock depends on the machine's load
