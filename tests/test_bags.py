@@ -108,12 +108,15 @@ def cogarch(*args: object) -> subprocess.CompletedProcess[str]:
 def test_the_example_bags_import_alike_and_learn(tmp_path: Path) -> None:
     sizes = sum(f.stat().st_size for f in EXAMPLES.rglob("*") if f.is_file())
     assert sizes < 5 * 2**20
+    readme = (EXAMPLES / "README.md").read_text(encoding="utf-8")
     made = {}
     for bag in ("sim.bag", "sim_ros2"):
         out = tmp_path / bag
         done = cogarch("import-bag", EXAMPLES / bag, "--map", MAPPING, "--out", out)
         assert done.returncode == 0, done.stderr
         assert f"dataset {out}: 8 rows in 2 episodes" in done.stdout
+        shown = done.stdout.strip().replace(str(out), "data")
+        assert f"\n    {shown}\n" in readme, shown  # what the README says it prints
         made[bag] = read_dataset(out)
     ros1, ros2 = made.values()
     for modality, rows in ros1.observations.items():
@@ -123,6 +126,7 @@ def test_the_example_bags_import_alike_and_learn(tmp_path: Path) -> None:
     done = cogarch("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("accuracy object ")
+    assert f"\n    {done.stdout.splitlines()[0]}\n" in readme  # what `cogarch learn` prints
 
 
 def test_the_import_benchmark_runs_faster_than_real_time() -> None:

@@ -364,7 +364,10 @@ def learn(
 
 @app.command("import-bag")
 def import_bag(
-    bags: Annotated[list[Path], typer.Argument(help="ROS 1 .bag files or ROS 2 bag directories")],
+    bags: Annotated[
+        list[Path],
+        typer.Argument(metavar="BAG", help="ROS 1 .bag files or ROS 2 bag directories"),
+    ],
     mapping: Annotated[Path, typer.Option("--map", help="TOML mapping of topics to modalities")],
     out: Annotated[Path, typer.Option(help="dataset directory to create")],
 ) -> None:

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Collection, Sequence
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -67,6 +67,8 @@ _READ_ERRORS = (AnyReaderError, Ros1ReaderError, Ros2ReaderError, SerdeError, Ty
 COLOUR_ENCODINGS = {"rgb8": 3, "bgr8": 3, "mono8": 1}  # bytes per pixel
 DEPTH_ENCODINGS = {"16UC1": 2, "32FC1": 4}  # millimetres, metres
 Box = tuple[int, int, int, int]
+#: A message's value for the rows, from the message and its time (ns; to name it in errors).
+Decoder = Callable[[Any, int], Any]
 
 
 @dataclass(frozen=True)
@@ -120,7 +122,7 @@ class _View:
 class _Bag:
     """One open bag: its streams for the mapping's topics."""
 
-    def __init__(self, index: int, path: Path, mapping: BagMapping, reader: AnyReader) -> None:
+    def __init__(self, index: int, path: Path, reader: AnyReader) -> None:
         self.index, self.path, self.name, self.reader = index, path, str(path), reader
         if reader.message_count == 0:
             raise BagError(f"{self.name}: empty bag (no message)")
@@ -151,7 +153,7 @@ class _Bag:
                 f"reads {expected}"
             )
 
-    def read(self, decoders: dict[str, Any]) -> None:
+    def read(self, decoders: dict[str, Decoder | None]) -> None:
         """Read every topic of ``decoders`` (topic → decode(msg, t) or None: times only)."""
         wanted = [self.connections[t] for t in decoders]
         times: dict[str, list[int]] = {t: [] for t in decoders}
@@ -195,7 +197,7 @@ class _Bag:
         return out
 
 
-def _number(bag: _Bag, topic: str):
+def _number(bag: _Bag, topic: str) -> Decoder:
     def decode(msg: Any, t: int) -> float:
         value = float(msg.data)
         if not np.isfinite(value):
@@ -205,7 +207,7 @@ def _number(bag: _Bag, topic: str):
     return decode
 
 
-def _array(bag: _Bag, topic: str):
+def _array(bag: _Bag, topic: str) -> Decoder:
     def decode(msg: Any, t: int) -> np.ndarray:
         row = np.atleast_1d(np.asarray(msg.data, dtype=np.float64))
         if row.ndim != 1 or not np.all(np.isfinite(row)) or np.any(row < 0):
@@ -215,7 +217,7 @@ def _array(bag: _Bag, topic: str):
     return decode
 
 
-def _joints(bag: _Bag, source: JointSource):
+def _joints(bag: _Bag, source: JointSource) -> Decoder:
     def decode(msg: Any, t: int) -> np.ndarray:
         names = list(msg.name)
         missing = [j for j in source.joints if j not in names]
@@ -320,7 +322,6 @@ class _Import:
 
     # ---------------------------------------------------------------- one bag
     def bag(self, index: int, path: Path) -> None:
-        m = self.mapping
         if not path.exists():
             raise BagError(f"{path}: no such bag (a ROS 1 .bag file or a ROS 2 bag directory)")
         try:
@@ -329,15 +330,16 @@ class _Import:
         except _READ_ERRORS as exc:
             raise BagError(f"{path}: not a readable ROS bag ({exc})") from None
         try:
-            bag = _Bag(index, path, m, reader)
+            bag = _Bag(index, path, reader)
             bag.read(self._decoders(bag))
             self._rows(bag)
             self._frames(bag)
         finally:
             reader.close()
 
-    def _decoders(self, bag: _Bag) -> dict[str, Any]:
-        m, decoders = self.mapping, {}
+    def _decoders(self, bag: _Bag) -> dict[str, Decoder | None]:
+        m = self.mapping
+        decoders: dict[str, Decoder | None] = {}
         for topic in m.cut.topics():
             bag.check(topic, None, "[cut]")
             decoders[topic] = None

@@ -105,7 +105,7 @@ class BagRecorder:
         self._seq = 0
         self._steps = 0
         self._episode: int | None = None
-        self._pending: tuple[list[Message], int, Frame, dict[str, Any]] | None = None
+        self._pending: tuple[list[Message], int, Frame] | None = None
         self._write(
             [
                 ("agent", START, self._string(json.dumps(agent.to_dict(), indent=1))),
@@ -199,7 +199,7 @@ class BagRecorder:
             messages.append(("joints", at, msg))
         end = t + max(len(info["trajectory"]) - 1, 0) * dt
         assert env.frame is not None
-        self._pending = (messages, end, env.frame, info)
+        self._pending = (messages, end, env.frame)
         return result
 
     def heard(self, reward: float, utterances: Sequence[str]) -> None:
@@ -207,7 +207,7 @@ class BagRecorder:
         step is written."""
         if self._pending is None:
             raise InputError("the recorder has no step to answer; call act first")
-        messages, end, frame, _ = self._pending
+        messages, end, frame = self._pending
         answer = end + _ns(ANSWER_S)
         messages.append(("reward", answer, self._type("std_msgs/msg/Float64")(data=float(reward))))
         messages.append(("reward_sign", answer, self._string(reward_sign(float(reward)))))
