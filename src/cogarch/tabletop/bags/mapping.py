@@ -114,9 +114,9 @@ class JointSource:
 @dataclass(frozen=True)
 class CameraSource:
     """The ``camera`` sensor: colour ``image`` and optional ``depth`` topics, the object acted
-    on chosen by ``select``: ``target``, the candidate under the latest RegionOfInterest of
-    ``target`` (the object stays the one acted on until the next target: a held toy), in the
-    latest image before it; ``largest`` or ``centre``, the largest candidate or the one nearest
+    on chosen by ``select``: ``target``, the candidate whose box overlaps the latest
+    RegionOfInterest of ``target`` most (intersection over union at least 0.5), in the latest
+    image before it (the object stays the one acted on until the next target: a held toy); ``largest`` or ``centre``, the largest candidate or the one nearest
     the image centre, in the window's latest image. ``camera``: CameraConfig fields (``fov``,
     ``far``...; the image size comes from the images), ``segmenter``: SegmenterConfig fields,
     ``features``: BovwColourExtractor arguments, ``seed``: the codebook's k-means seed,
