@@ -2,7 +2,7 @@
 as a ROS 1 bag imports as the dataset ``cogarch teach --export`` writes for it (the codebook
 fixed to the session's), and learns the same Table 1; the example bags of examples/bags (ROS 1
 and ROS 2, recorded by ``cogarch experiment --record-bag``) import alike through the command
-line and learn."""
+line and learn; the experiment's loop records as the robot sensed."""
 
 from __future__ import annotations
 
@@ -15,14 +15,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cogarch.agent import AgentConfig
+from cogarch.agent import AgentConfig, IntegratedModel
 from cogarch.data import read_dataset
 from cogarch.data.learn import learn
 from cogarch.errors import InputError
+from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.bags.importer import AGENT_FILE, import_bags
+from cogarch.tabletop.bags.write import BagRecorder
+from cogarch.tabletop.experiment.protocol import make_world, run_episode, sensed_config
 from cogarch.tabletop.teach.export import export_session
 from cogarch.tabletop.teach.session import Session
 from cogarch.tabletop.world.features import FeatureExtractor
+from cogarch.tabletop.world.recognizer import VOCABULARY
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "bags"
 MAPPING = EXAMPLES / "sim.toml"
@@ -148,3 +152,30 @@ def test_the_import_benchmark_runs_faster_than_real_time() -> None:
     for f in figures.values():
         assert f["rows"] == 8 and f["real_time_s"] > 50
         assert f["times_real_time_cpu"] >= 10  # wall-clock depends on the machine's load
+
+
+def test_an_experiments_episodes_import_as_the_robot_sensed_them(tmp_path: Path) -> None:
+    """The protocol's loop (run_episode) on a recorded world: the bag's rows are the episodes'
+    observations and what the robot heard, row for row."""
+    env = make_world(1)
+    try:
+        agent = sensed_config(AGENT, env)
+        model = IntegratedModel(VOCABULARY, agent, random_state=1)
+        obs, _ = env.reset(seed=1)
+        recorder = BagRecorder(tmp_path / "run", env, agent)  # a ROS 2 bag directory
+        logs = []
+        for episode in range(2):
+            log, obs = run_episode(recorder.world(env, episode), model, 3, obs)
+            logs.append(log)
+        recorder.close()
+    finally:
+        env.close()
+    data = import_bags([tmp_path / "run"], MAPPING, tmp_path / "data", extractor=env.extractor)
+    dataset = data.dataset
+    for modality, rows in dataset.observations.items():
+        expected = np.concatenate([log.episode.observations[modality] for log in logs])
+        assert np.array_equal(rows, expected), modality
+    heard = [tuple(u) for log in logs for u in log.episode.utterances]
+    assert dataset.utterances == heard
+    assert dataset.labels["motion"] == [m for log in logs for m in log.truth["motion"]]
+    assert AgentConfig.from_dict(data.agent) == agent
