@@ -205,6 +205,27 @@ def test_fixed_windows_and_episodes_from_a_topic(tmp_path, mapping) -> None:
     assert data.observations["motion"][1].sum() == 0 < data.observations["motion"][0].sum()
 
 
+COMMAND = """
+[modalities.program]
+sensor = "command"
+topic = "/command"
+labels = ["reach", "squeeze"]
+"""
+
+
+def test_the_motor_program_run_is_a_one_hot_and_an_unknown_one_is_refused(
+    tmp_path, mapping
+) -> None:
+    mapping.write_text(mapping.read_text() + COMMAND)
+    programs = ["squeeze", "reach", "squeeze"]
+    messages = grasps(3) + [string("/command", 2.0 * k + 0.05, p) for k, p in enumerate(programs)]
+    data = read_bags([write_bag(tmp_path / "one.bag", messages)], read_mapping(mapping)).dataset
+    assert data.observations["program"].tolist() == [[0, 1], [1, 0], [0, 1]]
+    messages[-1] = string("/command", 4.05, "wave")
+    line = fails(tmp_path, mapping, [write_bag(tmp_path / "wave.bag", messages)])
+    assert "wave.bag: /command at 4.050 s: 'wave' is not a motor program (reach, squeeze)" in line
+
+
 COLOUR_MAPPING = """
 [cut]
 by = "message"

@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 57000000000
-    message_count: 1001
+    message_count: 1009
     path: sim_ros2.db3.zstd
     starting_time:
       nanoseconds_since_epoch: 1767225600000000000
-  message_count: 1001
+  message_count: 1009
   relative_file_paths:
   - sim_ros2.db3.zstd
   ros_distro: rosbags
@@ -27,6 +27,14 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 8
+    topic_metadata:
+      name: /arm/command
+      offered_qos_profiles: []
+      serialization_format: cdr
+      type: std_msgs/msg/String
+      type_description_hash: 
+        RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18
   - message_count: 9
     topic_metadata:
       name: /head_camera/color/image_raw

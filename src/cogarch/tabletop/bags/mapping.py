@@ -44,6 +44,7 @@ __all__ = [
     "JointSource",
     "BagMapping",
     "MappingError",
+    "CommandSource",
     "NumericSource",
     "Source",
     "Speech",
@@ -116,8 +117,9 @@ class CameraSource:
     """The ``camera`` sensor: colour ``image`` and optional ``depth`` topics, the object acted
     on chosen by ``select``: ``target``, the candidate whose box overlaps the latest
     RegionOfInterest of ``target`` most (intersection over union at least 0.5), in the latest
-    image before it (the object stays the one acted on until the next target: a held toy); ``largest`` or ``centre``, the largest candidate or the one nearest
-    the image centre, in the window's latest image. ``camera``: CameraConfig fields (``fov``,
+    image before it (the object stays the one acted on until the next target: a held toy);
+    ``largest`` or ``centre``, the largest candidate or the one nearest the image centre, in
+    the window's latest image. ``camera``: CameraConfig fields (``fov``,
     ``far``...; the image size comes from the images), ``segmenter``: SegmenterConfig fields,
     ``features``: BovwColourExtractor arguments, ``seed``: the codebook's k-means seed,
     ``sync``: the largest gap (s) between an image and its depth image."""
@@ -153,7 +155,22 @@ class NumericSource:
         return (self.topic,)
 
 
-Source = JointSource | CameraSource | NumericSource
+@dataclass(frozen=True)
+class CommandSource:
+    """The ``command`` sensor: the one-hot, over ``labels``, of the window's last message of a
+    ``std_msgs/String`` topic naming the motor program the robot ran (an efference copy, as the
+    simulated robot's ``motion_onehot``; docs/world.md, "The motion sensed"). No message is a
+    row of zeros when not ``required``."""
+
+    topic: str
+    labels: tuple[str, ...]
+    required: bool = True
+
+    def topics(self) -> tuple[str, ...]:
+        return (self.topic,)
+
+
+Source = JointSource | CameraSource | NumericSource | CommandSource
 
 
 @dataclass(frozen=True)
@@ -346,16 +363,30 @@ def _numeric(t: _Table, sensor: str) -> NumericSource:
     return source
 
 
-_SENSORS = {"joints": _joints, "camera": _camera}
+def _command(t: _Table) -> CommandSource:
+    topic = t.topic("topic")
+    labels = t.required("labels", list, "a list of the motor programs' names")
+    if (
+        not labels
+        or not all(isinstance(v, str) and v for v in labels)
+        or len(set(labels)) != len(labels)
+    ):
+        raise t._fail("labels", "a list of distinct names")
+    source = CommandSource(topic, tuple(labels), t.get("required", bool, "true or false", True))
+    t.done()
+    return source
+
+
+_SENSORS = {"joints": _joints, "camera": _camera, "command": _command}
 
 
 def _source(t: _Table) -> Source:
-    sensor = t.required("sensor", str, "joints, camera, reward or array")
+    sensor = t.required("sensor", str, "joints, camera, command, reward or array")
     if sensor in _SENSORS:
         return _SENSORS[sensor](t)
     if sensor in ("reward", "array"):
         return _numeric(t, sensor)
-    raise t._fail("sensor", "one of joints, camera, reward, array")
+    raise t._fail("sensor", "one of joints, camera, command, reward, array")
 
 
 def read_mapping(path: str | os.PathLike[str]) -> BagMapping:

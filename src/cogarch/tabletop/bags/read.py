@@ -42,6 +42,7 @@ from cogarch.tabletop.bags.mapping import (
     BagError,
     BagMapping,
     CameraSource,
+    CommandSource,
     JointSource,
     MappingError,
     NumericSource,
@@ -361,6 +362,9 @@ class _Import:
                 if source.target is not None:
                     bag.check(source.target, (ROI,), use)
                     decoders[source.target] = _roi
+            elif isinstance(source, CommandSource):
+                bag.check(source.topic, (STRING,), use)
+                decoders[source.topic] = _text
             elif source.sensor == "reward":
                 bag.check(source.topic, NUMBER_TYPES, use)
                 decoders[source.topic] = _number(bag, source.topic)
@@ -447,6 +451,8 @@ class _Import:
         if isinstance(source, CameraSource):
             self.views.append((name, self._view(bag, source, start, end, number)))
             return None  # filled in once the codebook is learnt
+        if isinstance(source, CommandSource):
+            return self._command(bag, source, start, end, number)
         assert isinstance(source, NumericSource)
         stream = bag.streams[source.topic]
         values = stream.values[stream.between(start, end)]
@@ -459,6 +465,25 @@ class _Import:
         if values:
             return values[-1]
         return None  # no message, not required: zeros as wide as the others
+
+    def _command(
+        self, bag: _Bag, source: CommandSource, start: int, end: int, number: int
+    ) -> np.ndarray:
+        """The one-hot of the window's last motor program (zeros when none, not required)."""
+        stream = bag.streams[source.topic]
+        span = stream.between(start, end)
+        row = np.zeros(len(source.labels))
+        if not stream.values[span]:
+            if source.required:
+                raise self._missing(bag, source.topic, start, end, number)
+            return row
+        program = stream.values[span][-1]
+        if program not in source.labels:
+            at = int(stream.times[span][-1])
+            known = ", ".join(source.labels)
+            raise bag.fail(source.topic, at, f"{program!r} is not a motor program ({known})")
+        row[source.labels.index(program)] = 1.0
+        return row
 
     def _view(
         self, bag: _Bag, source: CameraSource, start: int, end: int, number: int

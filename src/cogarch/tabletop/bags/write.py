@@ -45,6 +45,7 @@ __all__ = ["ANSWER_S", "JOINTS", "LOOK_S", "NEXT_S", "START", "TOPICS", "BagReco
 #: The topics recorded, by what they carry, with their message types.
 TOPICS: Final = {
     "joints": ("/joint_states", JOINT_STATE),
+    "command": ("/arm/command", STRING),
     "image": ("/head_camera/color/image_raw", IMAGE),
     "depth": ("/head_camera/depth/image_raw", IMAGE),
     "target": ("/head_camera/target", ROI),
@@ -182,6 +183,7 @@ class BagRecorder:
                 x_offset=c0, y_offset=r0, height=r1 - r0, width=c1 - c0, do_rectify=False
             )
             messages.append(("target", t, roi))
+        messages.append(("command", t, self._string(info["motion"])))  # the program run
         for key in ("object_id", "motion"):
             messages.append((key, t, self._string(info[key])))
         messages.append(("object", t, self._string(info["category"])))
