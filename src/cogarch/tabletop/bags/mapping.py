@@ -295,15 +295,21 @@ def _positive_int(t: _Table, key: str, default: int) -> int:
     return value
 
 
-def _joints(t: _Table) -> JointSource:
-    topic = t.topic("topic")
-    names = t.required("joints", list, "a list of joint names")
+def _distinct_names(t: _Table, key: str, what: str) -> list[str]:
+    """``key``: a non-empty list of distinct non-empty strings."""
+    names = t.required(key, list, f"a list of {what}")
     if (
         not names
         or not all(isinstance(n, str) and n for n in names)
         or len(set(names)) != len(names)
     ):
-        raise t._fail("joints", "a list of distinct joint names")
+        raise t._fail(key, f"a list of distinct {what}")
+    return names
+
+
+def _joints(t: _Table) -> JointSource:
+    topic = t.topic("topic")
+    names = _distinct_names(t, "joints", "joint names")
     n = len(names)
     arm = Execution()
     default_range = CONFIGURATION_RANGE if n == len(CONFIGURATION_RANGE[0]) else ((), ())
@@ -365,13 +371,7 @@ def _numeric(t: _Table, sensor: str) -> NumericSource:
 
 def _command(t: _Table) -> CommandSource:
     topic = t.topic("topic")
-    labels = t.required("labels", list, "a list of the motor programs' names")
-    if (
-        not labels
-        or not all(isinstance(v, str) and v for v in labels)
-        or len(set(labels)) != len(labels)
-    ):
-        raise t._fail("labels", "a list of distinct names")
+    labels = _distinct_names(t, "labels", "motor program names")
     source = CommandSource(topic, tuple(labels), t.get("required", bool, "true or false", True))
     t.done()
     return source
