@@ -90,8 +90,48 @@ def gibbs_sweeps(
     only, and an empty one is picked (by walking the empty ones) only when the draw falls in
     the lump, which is how a new category is opened: the truncation level K_max costs little
     while few categories are in use. Without ``sparse`` (a fixed K) every category is visited
-    in index order, as in the dense sampler.
+    in index order, as in the dense sampler. Each case runs its own compiled copy of
+    :func:`_sweeps` (``sparse`` is a constant there), so a fixed K pays nothing for the lump.
     """
+    if sparse:
+        _sweeps(
+            doc, feat, mod, z, start, stop, n_dk, n_wk, n_mk, dim, beta, alpha, prior,
+            prior_offset, n_sweeps, update_global, True, rng_state, burn_in, acc,
+        )  # fmt: skip
+    else:
+        _sweeps(
+            doc, feat, mod, z, start, stop, n_dk, n_wk, n_mk, dim, beta, alpha, prior,
+            prior_offset, n_sweeps, update_global, False, rng_state, burn_in, acc,
+        )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _sweeps(
+    doc: np.ndarray,
+    feat: np.ndarray,
+    mod: np.ndarray,
+    z: np.ndarray,
+    start: int,
+    stop: int,
+    n_dk: np.ndarray,
+    n_wk: np.ndarray,
+    n_mk: np.ndarray,
+    dim: np.ndarray,
+    beta: np.ndarray,
+    alpha: np.ndarray,
+    prior: np.ndarray,
+    prior_offset: int,
+    n_sweeps: int,
+    update_global: bool,
+    sparse: bool,
+    rng_state: np.ndarray,
+    burn_in: int,
+    acc: np.ndarray,
+) -> None:
+    """The body of :func:`gibbs_sweeps`, inlined into it once per value of ``sparse``: every
+    test of ``sparse`` is then decided at compile time, and without it the loop over the
+    categories is the plain ``k = 0 … K-1`` (no indirection through ``live``), which the
+    compiler can unroll and vectorise."""
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
     inv_den = np.empty((n_mod, n_k))
@@ -126,7 +166,7 @@ def gibbs_sweeps(
                 lump = 0.0
                 for k in range(n_k):
                     q[k] = (n_dk[d, k] + alpha[k]) * prior[row_d, k] * inv_den[m, k]
-                    if slot[k] < 0:
+                    if sparse and slot[k] < 0:
                         lump += q[k]
             w = feat[i]
             b = beta[m]
@@ -140,10 +180,11 @@ def gibbs_sweeps(
                 if update_global:
                     n_wk[w, old] -= 1
                     n_mk[m, old] -= 1
-                    used[old] -= 1
+                    if sparse:
+                        used[old] -= 1
                     inv_den[m, old] = 1.0 / (n_mk[m, old] + dim[m] * b)
                 q[old] = (n_dk[d, old] + alpha[old]) * prior[row_d, old] * inv_den[m, old]
-                if slot[old] < 0:  # recognition: an empty category's factor changed
+                if sparse and slot[old] < 0:  # recognition: an empty category's factor changed
                     lump += q[old] - q_kept
                 elif sparse and update_global and used[old] == 0:  # the category empties
                     n_live -= 1
@@ -152,19 +193,20 @@ def gibbs_sweeps(
                     slot[moved] = slot[old]
                     slot[old] = -1
                     lump += q[old]
+            n_loop = n_live if sparse else n_k
             total = 0.0
             row = n_wk[w]
-            for j in range(n_live):
-                k = live[j]
+            for j in range(n_loop):
+                k = live[j] if sparse else j
                 total += q[k] * (row[k] + b)
                 cum[j] = total
-            empty_mass = max(lump, 0.0) * b if n_live < n_k else 0.0
+            empty_mass = max(lump, 0.0) * b if sparse and n_live < n_k else 0.0
             u = _uniform(rng_state) * (total + empty_mass)
             if u < total or empty_mass == 0.0:
                 j = 0
-                while j < n_live - 1 and cum[j] <= u:
+                while j < n_loop - 1 and cum[j] <= u:
                     j += 1
-                new = live[j]
+                new = live[j] if sparse else j
             else:  # a draw among the empty categories, each by its q[k] β_m
                 u = (u - total) / b
                 new = -1
@@ -180,7 +222,8 @@ def gibbs_sweeps(
             if update_global:
                 n_wk[w, new] += 1
                 n_mk[m, new] += 1
-                used[new] += 1
+                if sparse:
+                    used[new] += 1
             if new == old:  # the usual case once mixed: the counts are back, so are the terms
                 inv_den[m, new] = inv_kept
                 q[new] = q_kept
@@ -188,7 +231,7 @@ def gibbs_sweeps(
                 if update_global:
                     inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
                 q[new] = (n_dk[d, new] + alpha[new]) * prior[row_d, new] * inv_den[m, new]
-            if slot[new] < 0:
+            if sparse and slot[new] < 0:
                 if update_global:  # a category opens
                     lump -= q_before
                     live[n_live] = new
