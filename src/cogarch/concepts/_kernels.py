@@ -134,10 +134,15 @@ def _sweeps(
     compiler can unroll and vectorise."""
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
+    # inv_den[m, k] = 1 / (N_mk + W_m β_m), and inv_less[m, k] the same with one token fewer
+    # (kept for N_mk ≥ 1), so that taking a token out needs no division
     inv_den = np.empty((n_mod, n_k))
+    inv_less = np.zeros((n_mod, n_k))
     for m in range(n_mod):
         for k in range(n_k):
             inv_den[m, k] = 1.0 / (n_mk[m, k] + dim[m] * beta[m])
+            if n_mk[m, k] > 0:
+                inv_less[m, k] = 1.0 / ((n_mk[m, k] - 1) + dim[m] * beta[m])
     # live[:n_live] are the categories visited by the loop; slot[k] is k's place there, or -1
     # for an empty category (sparse only), whose q[k] is then part of ``lump``.
     used = _tokens_per_category(n_mk)
@@ -182,7 +187,7 @@ def _sweeps(
                     n_mk[m, old] -= 1
                     if sparse:
                         used[old] -= 1
-                    inv_den[m, old] = 1.0 / (n_mk[m, old] + dim[m] * b)
+                    inv_den[m, old] = inv_less[m, old]
                 q[old] = (n_dk[d, old] + alpha[old]) * prior[row_d, old] * inv_den[m, old]
                 if sparse and slot[old] < 0:  # recognition: an empty category's factor changed
                     lump += q[old] - q_kept
@@ -201,7 +206,7 @@ def _sweeps(
                 total += q[k] * (row[k] + b)
                 cum[j] = total
             empty_mass = max(lump, 0.0) * b if sparse and n_live < n_k else 0.0
-            u = _uniform(rng_state) * (total + empty_mass)
+            u = _uniform(rng_state) * ((total + empty_mass) if sparse else total)
             if u < total or empty_mass == 0.0:
                 j = 0
                 while j < n_loop - 1 and cum[j] <= u:
@@ -229,6 +234,9 @@ def _sweeps(
                 q[new] = q_kept
             else:
                 if update_global:
+                    if old >= 0 and n_mk[m, old] > 0:
+                        inv_less[m, old] = 1.0 / ((n_mk[m, old] - 1) + dim[m] * b)
+                    inv_less[m, new] = inv_den[m, new]
                     inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
                 q[new] = (n_dk[d, new] + alpha[new]) * prior[row_d, new] * inv_den[m, new]
             if sparse and slot[new] < 0:
