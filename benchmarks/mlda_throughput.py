@@ -5,9 +5,9 @@ document (1,000,000 tokens). Both samplers start from a random assignment, use Î
 the same number of sweeps on one core, and only the sweeps are timed, in CPU time of the
 process (a machine shared with other work then slows neither by the time it spends elsewhere);
 the two alternate over several runs and the medians are compared, so the remaining noise
-(caches shared with that work) hits both alike. tomotopy sees the
-same tokens as one vocabulary of 4146 words (plain LDA is MLDA with one modality; the per-token
-work is the same). Our timing includes the log-likelihood we record after every sweep.
+(caches shared with that work) hits both alike. tomotopy sees the same tokens as one vocabulary
+of 4146 words (plain LDA is MLDA with one modality; the per-token work is the same). Our timing
+includes the log-likelihood we record after every sweep.
 
 The ``auto`` case times ``n_categories = "auto"`` (the weak-limit HDP prior truncated at
 K_max = 20, with the global weights redrawn every sweep) against our fixed K = 4 on the same
@@ -109,21 +109,32 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
+REPO = Path(__file__).resolve().parent.parent
+
+
+def is_commit(ref: str) -> bool:
+    """Whether ``ref`` names a commit of the repository this script is in."""
+    found = subprocess.run(
+        ["git", "-C", str(REPO), "rev-parse", "--verify", "--quiet", f"{ref}^{{commit}}"],
+        capture_output=True,
+    )
+    return found.returncode == 0
+
+
 @contextlib.contextmanager
 def baseline_worktree(ref: str) -> Iterator[Path]:
     """The commit ``ref`` checked out in a temporary ``git worktree``, removed afterwards."""
-    repo = Path(__file__).resolve().parent.parent
     with tempfile.TemporaryDirectory(prefix="mlda-baseline-") as tmp:
         tree = Path(tmp) / "tree"
         subprocess.run(
-            ["git", "-C", str(repo), "worktree", "add", "--detach", "-q", str(tree), ref],
+            ["git", "-C", str(REPO), "worktree", "add", "--detach", "-q", str(tree), ref],
             check=True,
         )
         try:
             yield tree
         finally:
             subprocess.run(
-                ["git", "-C", str(repo), "worktree", "remove", "--force", str(tree)], check=True
+                ["git", "-C", str(REPO), "worktree", "remove", "--force", str(tree)], check=True
             )
 
 
@@ -181,10 +192,12 @@ def main() -> None:
     if args.serve is not None:
         serve(args.serve)
         return
+    if args.baseline and not is_commit(args.baseline):
+        parser.error(f"--baseline {args.baseline}: not a commit of this repository")
     import tomotopy as tp
 
     X = corpus()
-    results: dict[str, dict[str, float] | str] = {"cpu": cpu_name(), "tomotopy_isa": tp.isa}
+    results: dict[str, dict | str] = {"cpu": cpu_name(), "tomotopy_isa": tp.isa}
     if args.baseline:
         results["baseline_ref"] = args.baseline
     with contextlib.ExitStack() as stack:
@@ -207,9 +220,10 @@ def main() -> None:
                 stack.callback(child.wait)
                 stack.callback(child.stdin.close)
             rate = medians(timers, args.sweeps, args.repeats)
-            results[case] = rate | {"ratio": rate["ours"] / rate["tomotopy"]}
+            row = rate | {"ratio": rate["ours"] / rate["tomotopy"]}
             if tree is not None:
-                results[case]["over_baseline"] = rate["ours"] / rate["baseline"]
+                row["over_baseline"] = rate["ours"] / rate["baseline"]
+            results[case] = row
     if args.json:
         print(json.dumps(results))
         return

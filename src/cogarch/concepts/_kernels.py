@@ -2,12 +2,20 @@
 
 Layout, chosen for speed: tokens are flat arrays sorted by document and, within a
 document, by modality; ``n_wk`` is feature-major ``(V_total, K)`` so the K counts read for one
-token are contiguous; ``1 / (N_mk + W_m beta_m)`` is cached per (modality, category) and only the
-two entries a move touches are recomputed; the document factor ``(N_jk + alpha) P(z=k | upper)``
-times that cached inverse is kept in one length-K buffer per (document, modality) run, so the
-inner loop is one multiply-add per category; the random stream is xoshiro256** (fast, seeded
-from the caller's numpy generator); no allocation happens per token. The sweep kernel releases
-the GIL, so independent MLDAs can sample in parallel threads.
+token are contiguous; ``1 / (N_mk + W_m beta_m)`` is cached per (modality, category), and so is
+the same with one token fewer, so that taking a token out needs no division and only a move to
+another category computes one; the document factor ``(N_jk + alpha) P(z=k | upper)`` times that
+cached inverse is kept in one length-K buffer per (document, modality) run, so the inner loop is
+one multiply-add per category; the random stream is xoshiro256** (fast, seeded from the
+caller's numpy generator); no allocation happens per token. A fixed K and
+``n_categories = "auto"`` run separately compiled copies of one sweep body. The sweep kernel
+releases the GIL, so independent MLDAs can sample in parallel threads.
+
+The running sum over the categories is added in index order, one term after the other, and the
+draw is the first category whose partial sum exceeds ``u · total``: the rounding of that order
+decides draws near a boundary, so another summation order (vectorised or blocked) would change
+the random stream and with it every result. At a large K that chain of dependent additions and
+the search after it are most of what a token costs.
 """
 
 from __future__ import annotations
@@ -181,14 +189,17 @@ def _sweeps(
             if old >= 0:
                 q_kept = q[old]
                 inv_kept = inv_den[m, old]
-                n_dk[d, old] -= 1
+                in_doc = n_dk[d, old] - 1
+                n_dk[d, old] = in_doc
+                inv_old = inv_kept
                 if update_global:
                     n_wk[w, old] -= 1
                     n_mk[m, old] -= 1
                     if sparse:
                         used[old] -= 1
-                    inv_den[m, old] = inv_less[m, old]
-                q[old] = (n_dk[d, old] + alpha[old]) * prior[row_d, old] * inv_den[m, old]
+                    inv_old = inv_less[m, old]
+                    inv_den[m, old] = inv_old
+                q[old] = (in_doc + alpha[old]) * prior[row_d, old] * inv_old
                 if sparse and slot[old] < 0:  # recognition: an empty category's factor changed
                     lump += q[old] - q_kept
                 elif sparse and update_global and used[old] == 0:  # the category empties
@@ -223,7 +234,8 @@ def _sweeps(
                             break
             z[i] = new
             q_before = q[new]
-            n_dk[d, new] += 1
+            in_doc = n_dk[d, new] + 1
+            n_dk[d, new] = in_doc
             if update_global:
                 n_wk[w, new] += 1
                 n_mk[m, new] += 1
@@ -238,7 +250,7 @@ def _sweeps(
                         inv_less[m, old] = 1.0 / ((n_mk[m, old] - 1) + dim[m] * b)
                     inv_less[m, new] = inv_den[m, new]
                     inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
-                q[new] = (n_dk[d, new] + alpha[new]) * prior[row_d, new] * inv_den[m, new]
+                q[new] = (in_doc + alpha[new]) * prior[row_d, new] * inv_den[m, new]
             if sparse and slot[new] < 0:
                 if update_global:  # a category opens
                     lump -= q_before
