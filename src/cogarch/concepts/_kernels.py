@@ -2,12 +2,20 @@
 
 Layout, chosen for speed: tokens are flat arrays sorted by document and, within a
 document, by modality; ``n_wk`` is feature-major ``(V_total, K)`` so the K counts read for one
-token are contiguous; ``1 / (N_mk + W_m beta_m)`` is cached per (modality, category) and only the
-two entries a move touches are recomputed; the document factor ``(N_jk + alpha) P(z=k | upper)``
-times that cached inverse is kept in one length-K buffer per (document, modality) run, so the
-inner loop is one multiply-add per category; the random stream is xoshiro256** (fast, seeded
-from the caller's numpy generator); no allocation happens per token. The sweep kernel releases
-the GIL, so independent MLDAs can sample in parallel threads.
+token are contiguous; ``1 / (N_mk + W_m beta_m)`` is cached per (modality, category), and so is
+the same with one token fewer, so that taking a token out needs no division and only a move to
+another category computes one; the document factor ``(N_jk + alpha) P(z=k | upper)`` times that
+cached inverse is kept in one length-K buffer per (document, modality) run, so the inner loop is
+one multiply-add per category; the random stream is xoshiro256** (fast, seeded from the
+caller's numpy generator); no allocation happens per token. A fixed K and
+``n_categories = "auto"`` run separately compiled copies of one sweep body. The sweep kernel
+releases the GIL, so independent MLDAs can sample in parallel threads.
+
+The running sum over the categories is added in index order, one term after the other, and the
+draw is the first category whose partial sum exceeds ``u · total``: the rounding of that order
+decides draws near a boundary, so another summation order (vectorised or blocked) would change
+the random stream and with it every result. At a large K that chain of dependent additions and
+the search after it are most of what a token costs.
 """
 
 from __future__ import annotations
@@ -90,14 +98,59 @@ def gibbs_sweeps(
     only, and an empty one is picked (by walking the empty ones) only when the draw falls in
     the lump, which is how a new category is opened: the truncation level K_max costs little
     while few categories are in use. Without ``sparse`` (a fixed K) every category is visited
-    in index order, as in the dense sampler.
+    in index order, as in the dense sampler. Each case runs its own compiled copy of
+    :func:`_sweeps` (``sparse`` is a constant there), so a fixed K pays nothing for the lump.
     """
+    if sparse:
+        _sweeps(
+            doc, feat, mod, z, start, stop, n_dk, n_wk, n_mk, dim, beta, alpha, prior,
+            prior_offset, n_sweeps, update_global, True, rng_state, burn_in, acc,
+        )  # fmt: skip
+    else:
+        _sweeps(
+            doc, feat, mod, z, start, stop, n_dk, n_wk, n_mk, dim, beta, alpha, prior,
+            prior_offset, n_sweeps, update_global, False, rng_state, burn_in, acc,
+        )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _sweeps(
+    doc: np.ndarray,
+    feat: np.ndarray,
+    mod: np.ndarray,
+    z: np.ndarray,
+    start: int,
+    stop: int,
+    n_dk: np.ndarray,
+    n_wk: np.ndarray,
+    n_mk: np.ndarray,
+    dim: np.ndarray,
+    beta: np.ndarray,
+    alpha: np.ndarray,
+    prior: np.ndarray,
+    prior_offset: int,
+    n_sweeps: int,
+    update_global: bool,
+    sparse: bool,
+    rng_state: np.ndarray,
+    burn_in: int,
+    acc: np.ndarray,
+) -> None:
+    """The body of :func:`gibbs_sweeps`, inlined into it once per value of ``sparse``: every
+    test of ``sparse`` is then decided at compile time, and without it the loop over the
+    categories is the plain ``k = 0 … K-1`` (no indirection through ``live``), which the
+    compiler can unroll and vectorise."""
     n_k = n_dk.shape[1]
     n_mod = n_mk.shape[0]
+    # inv_den[m, k] = 1 / (N_mk + W_m β_m), and inv_less[m, k] the same with one token fewer
+    # (kept for N_mk ≥ 1), so that taking a token out needs no division
     inv_den = np.empty((n_mod, n_k))
+    inv_less = np.zeros((n_mod, n_k))
     for m in range(n_mod):
         for k in range(n_k):
             inv_den[m, k] = 1.0 / (n_mk[m, k] + dim[m] * beta[m])
+            if n_mk[m, k] > 0:
+                inv_less[m, k] = 1.0 / ((n_mk[m, k] - 1) + dim[m] * beta[m])
     # live[:n_live] are the categories visited by the loop; slot[k] is k's place there, or -1
     # for an empty category (sparse only), whose q[k] is then part of ``lump``.
     used = _tokens_per_category(n_mk)
@@ -126,7 +179,7 @@ def gibbs_sweeps(
                 lump = 0.0
                 for k in range(n_k):
                     q[k] = (n_dk[d, k] + alpha[k]) * prior[row_d, k] * inv_den[m, k]
-                    if slot[k] < 0:
+                    if sparse and slot[k] < 0:
                         lump += q[k]
             w = feat[i]
             b = beta[m]
@@ -136,14 +189,18 @@ def gibbs_sweeps(
             if old >= 0:
                 q_kept = q[old]
                 inv_kept = inv_den[m, old]
-                n_dk[d, old] -= 1
+                in_doc = n_dk[d, old] - 1
+                n_dk[d, old] = in_doc
+                inv_old = inv_kept
                 if update_global:
                     n_wk[w, old] -= 1
                     n_mk[m, old] -= 1
-                    used[old] -= 1
-                    inv_den[m, old] = 1.0 / (n_mk[m, old] + dim[m] * b)
-                q[old] = (n_dk[d, old] + alpha[old]) * prior[row_d, old] * inv_den[m, old]
-                if slot[old] < 0:  # recognition: an empty category's factor changed
+                    if sparse:
+                        used[old] -= 1
+                    inv_old = inv_less[m, old]
+                    inv_den[m, old] = inv_old
+                q[old] = (in_doc + alpha[old]) * prior[row_d, old] * inv_old
+                if sparse and slot[old] < 0:  # recognition: an empty category's factor changed
                     lump += q[old] - q_kept
                 elif sparse and update_global and used[old] == 0:  # the category empties
                     n_live -= 1
@@ -152,19 +209,20 @@ def gibbs_sweeps(
                     slot[moved] = slot[old]
                     slot[old] = -1
                     lump += q[old]
+            n_loop = n_live if sparse else n_k
             total = 0.0
             row = n_wk[w]
-            for j in range(n_live):
-                k = live[j]
+            for j in range(n_loop):
+                k = live[j] if sparse else j
                 total += q[k] * (row[k] + b)
                 cum[j] = total
-            empty_mass = max(lump, 0.0) * b if n_live < n_k else 0.0
-            u = _uniform(rng_state) * (total + empty_mass)
+            empty_mass = max(lump, 0.0) * b if sparse and n_live < n_k else 0.0
+            u = _uniform(rng_state) * ((total + empty_mass) if sparse else total)
             if u < total or empty_mass == 0.0:
                 j = 0
-                while j < n_live - 1 and cum[j] <= u:
+                while j < n_loop - 1 and cum[j] <= u:
                     j += 1
-                new = live[j]
+                new = live[j] if sparse else j
             else:  # a draw among the empty categories, each by its q[k] β_m
                 u = (u - total) / b
                 new = -1
@@ -176,19 +234,24 @@ def gibbs_sweeps(
                             break
             z[i] = new
             q_before = q[new]
-            n_dk[d, new] += 1
+            in_doc = n_dk[d, new] + 1
+            n_dk[d, new] = in_doc
             if update_global:
                 n_wk[w, new] += 1
                 n_mk[m, new] += 1
-                used[new] += 1
+                if sparse:
+                    used[new] += 1
             if new == old:  # the usual case once mixed: the counts are back, so are the terms
                 inv_den[m, new] = inv_kept
                 q[new] = q_kept
             else:
                 if update_global:
+                    if old >= 0 and n_mk[m, old] > 0:
+                        inv_less[m, old] = 1.0 / ((n_mk[m, old] - 1) + dim[m] * b)
+                    inv_less[m, new] = inv_den[m, new]
                     inv_den[m, new] = 1.0 / (n_mk[m, new] + dim[m] * b)
-                q[new] = (n_dk[d, new] + alpha[new]) * prior[row_d, new] * inv_den[m, new]
-            if slot[new] < 0:
+                q[new] = (in_doc + alpha[new]) * prior[row_d, new] * inv_den[m, new]
+            if sparse and slot[new] < 0:
                 if update_global:  # a category opens
                     lump -= q_before
                     live[n_live] = new
