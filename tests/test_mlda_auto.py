@@ -399,8 +399,17 @@ def test_parameters_are_checked() -> None:
 AUTO = {"n_categories": "auto", "max_categories": 8}
 
 
+CORPUS_MODALITIES = ("vision", "motion", "reward", "words")
+"""What :func:`planted.multilayer_corpus` records."""
+
+
 def auto_config(**top) -> AgentConfig:
-    concepts = {c: {**AGENT.to_dict()["concepts"][c], **AUTO} for c in AGENT.concepts}
+    """The tabletop robot on "auto", reading the synthetic corpus's modalities only (no motor
+    program: the corpus's motion rows stand for the arm's)."""
+    concepts = {}
+    for name, spec in AGENT.to_dict()["concepts"].items():
+        kept = {m: w for m, w in spec["modalities"].items() if m in CORPUS_MODALITIES}
+        concepts[name] = {**spec, **AUTO, "modalities": kept}
     return AGENT.with_changes(
         {
             "concepts": concepts,
