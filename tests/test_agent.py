@@ -119,6 +119,7 @@ def make_episode(
     observations = {
         "vision": np.stack(vision),
         "motion": np.eye(len(MOTIONS))[motion],
+        "motion_onehot": np.eye(len(MOTIONS))[motion],  # the program run, as the arm's record
         "reward": np.eye(len(REWARD_SIGNS))[[REWARD_SIGNS.index(reward_sign(r)) for r in reward]],
     }
     return Episode(observations, utterances, reward), truth
@@ -829,7 +830,7 @@ modalities = { vision = 100, words = 50 }
 
 [concepts.motion]
 n_categories = 4
-modalities = { motion = 100.0, words = 10.0 }
+modalities = { motion = 100.0, motion_onehot = 50.0, words = 10.0 }
 
 [concepts.reward]
 n_categories = 3
@@ -860,6 +861,7 @@ take_motion = "pick_up"
 
 [labels]
 motion = ["pick_up", "grasp", "shake", "clean_up"]
+motion_onehot = ["pick_up", "grasp", "shake", "clean_up"]
 reward = ["negative", "zero", "positive"]
 """
 
@@ -939,6 +941,7 @@ def test_a_zero_mass_leaves_a_modality_out(tmp_path):
     rows = {
         "vision": np.eye(4)[[0, 1, 2, 3] * 2] * 5.0,
         "motion": np.eye(4)[[1, 2] * 4],
+        "motion_onehot": np.eye(4)[[1, 2] * 4],
         "reward": np.eye(3)[[0, 1] * 4],
     }
     model.fit([Episode(rows, [("boru wo huru",)] * 8, np.zeros(8))])
