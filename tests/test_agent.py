@@ -444,8 +444,12 @@ def test_understand_returns_canonical_labels(learnt):
             np.testing.assert_allclose(prediction.distribution.sum(), 1.0)
             assert prediction.probability == pytest.approx(prediction.distribution.max())
         assert u.unknown_words == ()
+    # One sentence alone is understood as within the batch (its own recognition chain). Two
+    # 30-step episodes teach the nouns, not yet the verbs (the motion's distribution is still
+    # broad, so its argmax varies with the chain): the object is compared.
     (single,) = learnt.understand(SENTENCES[0])
-    assert single["motion"].label == results[0]["motion"].label
+    assert single["object"].label == results[0]["object"].label
+    assert single["object"].probability > 0.5
 
 
 def test_understand_with_object_names(episodes):
