@@ -17,7 +17,6 @@ from __future__ import annotations
 from collections.abc import Hashable, Sequence
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from cogarch.errors import InputError
 
@@ -55,6 +54,8 @@ def matching(
             raise InputError(f"category index {n_k - 1} out of range for {n_categories}")
         n_k = n_categories
     table = _confusion(truth, predicted, labels, n_k)
+    from scipy.optimize import linear_sum_assignment  # a heavy import: here, when used
+
     rows, cols = linear_sum_assignment(-table)
     names = [labels[int(np.argmax(table[:, k]))] for k in range(n_k)]
     for r, c in zip(rows, cols, strict=True):
@@ -78,6 +79,8 @@ def hungarian_matching(truth: Sequence[Hashable], predicted: np.ndarray) -> dict
     predicted = np.asarray(predicted, dtype=np.int64)
     labels = sorted(set(truth))
     n_k = int(predicted.max()) + 1 if predicted.size else 1
+    from scipy.optimize import linear_sum_assignment
+
     rows, cols = linear_sum_assignment(-_confusion(truth, predicted, labels, n_k))
     return {int(c): labels[r] for r, c in zip(rows, cols, strict=True)}
 

@@ -1,15 +1,25 @@
-"""Largest-remainder rounding: real amounts to integer counts with a prescribed total.
+"""Numerical helpers: largest-remainder rounding and the log-gamma function.
 
-Used where histograms become token counts (:func:`cogarch.concepts.tokens.scale_counts`, the
+:func:`largest_remainder` turns real amounts into integer counts with a prescribed total; used
+where histograms become token counts (:func:`cogarch.concepts.tokens.scale_counts`, the
 modality weights ω of the mMLDA) and where the colour histogram of an object is scaled to a
-fixed number of counts (a task's feature extractor).
+fixed number of counts (a task's feature extractor). :func:`gammaln` is scipy's, imported when
+first called, so that a command that never evaluates a Dirichlet-multinomial likelihood
+(``cogarch understand``) does not pay for importing ``scipy.special``.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["largest_remainder"]
+__all__ = ["gammaln", "largest_remainder"]
+
+
+def gammaln(x: np.ndarray | float) -> np.ndarray:
+    """``log Γ(x)`` elementwise: :func:`scipy.special.gammaln`, imported on first use."""
+    from scipy.special import gammaln as log_gamma
+
+    return log_gamma(x)
 
 
 def largest_remainder(values: np.ndarray, totals: np.ndarray | None = None) -> np.ndarray:

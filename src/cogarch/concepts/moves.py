@@ -36,10 +36,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import gammaln
 
 from cogarch.concepts._kernels import split_sweeps
 from cogarch.concepts.tokens import Tokens
+from cogarch.numerics import gammaln
 
 __all__ = ["Split", "best_merge", "propose_split"]
 

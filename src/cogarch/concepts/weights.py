@@ -27,9 +27,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy.special import gammaln
 
 from cogarch.concepts._kernels import table_counts
+from cogarch.numerics import gammaln
 
 __all__ = ["DocumentPrior", "SymmetricPrior", "WeakLimitPrior"]
 

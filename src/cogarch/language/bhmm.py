@@ -53,12 +53,11 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
-from scipy.special import gammaln
 
 from cogarch.agent_config import LanguageConfig, section_keywords
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.language._bhmm_kernels import count, gibbs_sweep, initialise, type_moves
+from cogarch.numerics import gammaln
 from cogarch.persistence import (
     as_generator,
     generator_from_state,
@@ -416,6 +415,8 @@ class BHMM:
         other = (claims[:, None] != FUNCTION_STATE) & (claims[:, None] != concepts[None, :])
         # a state claimed by another concept ranks below every unclaimed one
         score = np.where(other, mass - mass.max() - 1.0, mass)
+        from scipy.optimize import linear_sum_assignment  # a heavy import: here, when used
+
         _, chosen = linear_sum_assignment(score.T, maximize=True)
         rest = np.setdiff1d(np.arange(self.n_states), chosen)
         order = np.concatenate([[BOS], 1 + chosen, 1 + rest, [self.eos]])
