@@ -28,7 +28,7 @@ import json
 import os
 import sys
 import warnings
-from importlib.metadata import version as installed_version
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, Final, TextIO
 
@@ -45,8 +45,10 @@ if TYPE_CHECKING:
 
 app = typer.Typer(
     add_completion=False,
-    no_args_is_help=True,
     pretty_exceptions_enable=False,
+    # Plain help (click's): typer's Rich help imports Rich's Markdown, tracebacks and syntax
+    # highlighting, which made ``cogarch --help`` take twice as long (benchmarks/cli.py).
+    rich_markup_mode=None,
     help="Integrated cognitive architecture for robot learning of action and language.",
 )
 
@@ -86,12 +88,15 @@ def _import_world() -> None:
 
 def _print_version(value: bool) -> None:
     if value:
-        typer.echo(f"cogarch {installed_version('cogarch')}")
+        from cogarch import __version__
+
+        typer.echo(f"cogarch {__version__}")
         raise typer.Exit()
 
 
-@app.callback()
+@app.callback(invoke_without_command=True)
 def _root(
+    ctx: typer.Context,
     version: Annotated[
         bool,
         typer.Option(
@@ -100,6 +105,9 @@ def _root(
     ] = False,
 ) -> None:
     """Integrated cognitive architecture for robot learning of action and language."""
+    if ctx.invoked_subcommand is None:  # a bare ``cogarch``: the help, as a usage error
+        typer.echo(ctx.get_help())
+        raise typer.Exit(2)
 
 
 def _load_model(run_dir: Path) -> IntegratedModel:
@@ -169,7 +177,9 @@ def experiment(
         int, typer.Option(min=0, help="desk layouts of the instruction-following evaluation")
     ] = 3,
 ) -> None:
-    """Run the paper's experiment on the simulated world and write the report."""
+    """Run the paper's experiment in the simulated world.
+
+    Writes results.json, the report (report.html) and the learnt model into --out."""
     _import_world()
     agent_config = _agent_config(agent)
     from cogarch.tabletop.experiment.progress import RichProgress
@@ -204,7 +214,10 @@ def understand(
     run_dir: Annotated[Path, typer.Argument(help="a run directory")],
     sentence: Annotated[str, typer.Argument(help="a sentence, read by the model's tokenizer")],
 ) -> None:
-    """Print what a sentence means to the robot, as one JSON object (Fig. 5C)."""
+    """Print what a sentence means to the robot, as JSON.
+
+    Fig. 5C: each concept's most probable value and its distribution, and the words the robot
+    does not know."""
     model = _load_model(run_dir)
     if model.config.word_modality is None:
         raise InputError(f"{run_dir}: this model learnt no words, so it cannot read a sentence")
@@ -224,7 +237,9 @@ def describe(
     object_id: Annotated[str, typer.Option("--object", help="toy id, e.g. ball_1")],
     motion: Annotated[str, typer.Option(help=f"one of {', '.join(MOTIONS)}")],
 ) -> None:
-    """Let the robot look at a toy, do a motion, and say what happened (Fig. 5D)."""
+    """Let the robot do a motion on a toy and say what happened.
+
+    Fig. 5D: the robot looks at the toy, does the motion, and describes it in a sentence."""
     from cogarch.tabletop.world.objects import toy
     from cogarch.tabletop.world.partner import RIGHT_MOTION, reward_for
 
@@ -266,8 +281,10 @@ def instruct(
         str | None, typer.Option(help="start with this test toy in the hand, e.g. maraca_5")
     ] = None,
 ) -> None:
-    """Understand an instruction, plan toward it and carry it out in the simulated world
-    (paper §6); whether it was done is judged by the world."""
+    """Follow an instruction in the simulated world (paper §6).
+
+    The robot understands the instruction, plans toward it and carries it out; whether it was
+    done is judged by the world."""
     from cogarch.tabletop.planning.instruct import read_instruction
 
     model = _load_model(run_dir)
@@ -333,7 +350,9 @@ def learn(
     out: Annotated[Path, typer.Option(help="run directory to create")],
     seed: Annotated[int, typer.Option(help="seed of the learning")] = 0,
 ) -> None:
-    """Learn the architecture from a robot's own recordings (a dataset directory)."""
+    """Learn the architecture from a dataset directory.
+
+    The dataset holds a robot's own recordings, one file per modality."""
     from cogarch.data.learn import learn as learn_dataset
 
     results = learn_dataset(data, config, out, seed=seed)
@@ -352,8 +371,10 @@ def predict(
         bool, typer.Option(help="the robot's sentence about each row (runs with a BHMM)")
     ] = True,
 ) -> None:
-    """Categories, predicted modalities and the robot's sentence for new rows (CSV or JSON
-    on stdout; categories and list positions count from 0, rows from 1)."""
+    """Predict categories, modalities and sentences for new rows.
+
+    The categories, the predicted modalities and the robot's sentence for each row, as CSV or
+    JSON on stdout; categories and list positions count from 0, rows from 1."""
     from cogarch.data.predict import predict as predict_rows
     from cogarch.data.predict import to_csv, to_json
 
@@ -382,7 +403,7 @@ def sweep(
     grid: Annotated[
         Path | None,
         typer.Option(
-            exists=True, dir_okay=False, help=r"TOML or JSON \[conditions.NAME] tables of overrides"
+            exists=True, dir_okay=False, help="TOML or JSON [conditions.NAME] tables of overrides"
         ),
     ] = None,
     agent: Annotated[
@@ -405,8 +426,10 @@ def sweep(
         bool, typer.Option(help="skip finished runs and continue killed ones")
     ] = False,
 ) -> None:
-    """Run the task (the experiment) for every condition × seed on Ray, and summarise them.
-    --episodes, --steps and --agent are overrides of the task's configuration, as a grid's."""
+    """Run every condition × seed of a task on Ray, and summarise.
+
+    The task is the experiment unless --task names another. --episodes, --steps and --agent
+    are overrides of the task's configuration, as a grid's."""
     _sweep_tasks()
     from cogarch.config import load_mapping
     from cogarch.sweep.plan import SweepPlan, load_grid, parse_seeds
@@ -460,7 +483,7 @@ def sweep_report(
         bool, typer.Option("--markdown", help="also print the table as Markdown")
     ] = False,
 ) -> None:
-    """Rebuild sweep.json and sweep.html from a sweep's run directories."""
+    """Rebuild sweep.json and sweep.html from a sweep's runs."""
     _sweep_tasks()
     from cogarch.sweep.aggregate import write_summary
     from cogarch.sweep.report import render_markdown, write_html
@@ -512,7 +535,9 @@ def teach(
         typer.Option(metavar="RUN DIR", help="write the session RUN as the dataset DIR and stop"),
     ] = None,
 ) -> None:
-    """Teach the robot yourself: it acts, you reward it and talk, it learns after each episode."""
+    """Teach the robot yourself, on a web page or in the terminal.
+
+    The robot acts, you reward it and talk, and it learns after each episode."""
     if export is not None:
         from cogarch.tabletop.teach.export import AGENT_FILE, export_session
 
@@ -584,22 +609,35 @@ def _run_config(run_dir: Path) -> ExperimentConfig:
     return ExperimentConfig.from_dict(config)
 
 
-def main() -> None:
-    """Entry point: user errors become one line on stderr and exit status 2; bugs keep their
-    traceback; cogarch's warnings are one line on stderr."""
+def run(argv: Sequence[str] | None = None) -> int:
+    """The command with the arguments ``argv`` (default: the process's); its exit status.
+
+    User errors become one line on stderr and status 2; bugs keep their traceback; cogarch's
+    warnings are one line on stderr. The process's warning display is restored on return, so
+    that the command can also run inside another program (the tests run it in-process).
+    """
     # One BLAS thread, set before any command imports numpy: the hot paths are small matrix
     # products and our own threads use the cores; on a loaded 2-core machine OpenBLAS threads
     # made them over ten times slower (docs/world.md).
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    warnings.showwarning = _show_warning
+    shown, warnings.showwarning = warnings.showwarning, _show_warning
     try:
-        code = app(standalone_mode=False)  # the code of a typer.Exit (Ctrl-C is 130)
+        code = app(args=argv, standalone_mode=False)  # a typer.Exit's code (Ctrl-C is 130)
     except TyperException as exc:  # usage errors: unknown command, missing or bad parameter
-        message = _one_line(exc.format_message())
-        if message:  # empty for a bare ``cogarch``, whose help typer has printed already
-            typer.echo(f"error: {message}", err=True)
-        sys.exit(2)
+        typer.echo(f"error: {_one_line(exc.format_message())}", err=True)
+        return 2
     except CogarchError as exc:
         typer.echo(f"error: {_one_line(str(exc))}", err=True)
-        sys.exit(2)
-    sys.exit(code if isinstance(code, int) else 0)
+        return 2
+    finally:
+        warnings.showwarning = shown
+    return code if isinstance(code, int) else 0
+
+
+def main() -> None:
+    """Entry point of the ``cogarch`` console script and of ``python -m cogarch``."""
+    sys.exit(run())
+
+
+if __name__ == "__main__":  # python -m cogarch.cli
+    main()
