@@ -1,4 +1,10 @@
-"""Tests of the ``cogarch`` command line, through the installed console script.
+"""Tests of the ``cogarch`` command line.
+
+Most commands run in this process (:func:`invoke`: :func:`cogarch.cli.run` with stdout and
+stderr captured by typer's test runner), which spares the start of a Python process per case;
+a few run through the installed console script (:func:`cogarch`), for the entry point itself:
+one JSON line on stdout, warnings and errors as one line on the real stderr, ``--version``,
+``python -m cogarch`` and a bare ``cogarch``.
 
 ``understand`` and ``describe`` work from the shared small run's directory; errors (bad
 arguments, missing or corrupt run directories, empty sentences, an ``--out`` that is a file)
@@ -11,14 +17,19 @@ The error and warning machinery itself is tested in ``tests/test_errors.py``.
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 import sys
+from collections.abc import Callable
+from dataclasses import dataclass
 from importlib.metadata import version
 from pathlib import Path
 
 import pytest
+from typer.testing import CliRunner
 
+from cogarch import cli
 from cogarch.agent import IntegratedModel
 from cogarch.tabletop.names import CATEGORIES, MOTIONS, REWARD_SIGNS
 from cogarch.tabletop.world.recognizer import VOCABULARY
@@ -30,12 +41,35 @@ VALUES = {"object": CATEGORIES, "motion": MOTIONS, "reward": REWARD_SIGNS}
 
 
 def cogarch(*args: str | Path, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    """``cogarch ARGS`` through the installed console script, in a new process."""
     return subprocess.run(
         [str(COGARCH), *map(str, args)], capture_output=True, text=True, timeout=timeout
     )
 
 
-def assert_one_line_error(result: subprocess.CompletedProcess[str], match: str = "") -> str:
+@dataclass(frozen=True)
+class Ran:
+    """What :func:`invoke` saw: the exit status and the two streams (as a finished process)."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+def invoke(*args: str | Path) -> Ran:
+    """``cogarch ARGS`` in this process: :func:`cogarch.cli.run`, the console script's body,
+    with stdout and stderr captured (and the environment it sets restored afterwards)."""
+    blas = "OPENBLAS_NUM_THREADS"
+    runner = CliRunner()
+    with runner.isolation(env={blas: os.environ.get(blas)}) as (stdout, stderr, _):
+        code = cli.run([str(a) for a in args])
+        sys.stdout.flush()
+        sys.stderr.flush()
+        out, err = stdout.getvalue(), stderr.getvalue()
+    return Ran(code, out.decode(runner.charset), err.decode(runner.charset))
+
+
+def assert_one_line_error(result: subprocess.CompletedProcess[str] | Ran, match: str = "") -> str:
     """Exit status 2, nothing on stdout, exactly one line on stderr, no traceback."""
     assert result.returncode == 2, (result.returncode, result.stdout, result.stderr)
     assert result.stdout == ""
@@ -46,8 +80,11 @@ def assert_one_line_error(result: subprocess.CompletedProcess[str], match: str =
     return lines[0]
 
 
-def understanding(run_dir: Path, sentence: str) -> dict:
-    result = cogarch("understand", run_dir, sentence)
+Command = Callable[..., Ran | subprocess.CompletedProcess[str]]
+
+
+def understanding(run_dir: Path, sentence: str, run: Command = invoke) -> dict:
+    result = run("understand", run_dir, sentence)
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
     assert len(lines) == 1, result.stdout
@@ -58,7 +95,7 @@ def understanding(run_dir: Path, sentence: str) -> dict:
 
 
 def test_understand_prints_one_json_object(small_run):
-    out = understanding(small_run.out, "boru wo nigiru no ha ii ne")
+    out = understanding(small_run.out, "boru wo nigiru no ha ii ne", run=cogarch)
     assert set(out) >= {"object", "motion", "reward", "probabilities"}
     for concept, values in VALUES.items():
         assert out[concept] in values
@@ -187,14 +224,22 @@ def test_errors_exit_2_with_one_line(small_run, broken_dirs, case):
     args, match = ERRORS[case]
     dirs = {**broken_dirs, "run": small_run.out}
     argv = [a.format(**{k: str(v) for k, v in dirs.items()}) for a in args]
-    assert_one_line_error(cogarch(*argv), match)
+    assert_one_line_error(invoke(*argv), match)
     assert not (broken_dirs["empty"] / "results.json").exists()
+
+
+@pytest.mark.parametrize("case", ["understand, corrupt model", "unknown command"])
+def test_the_console_script_prints_the_same_one_line_error(small_run, broken_dirs, case):
+    args, match = ERRORS[case]
+    dirs = {**broken_dirs, "run": small_run.out}
+    argv = [a.format(**{k: str(v) for k, v in dirs.items()}) for a in args]
+    assert assert_one_line_error(cogarch(*argv), match) == assert_one_line_error(invoke(*argv))
 
 
 # ---------------------------------------------------------------------------- experiment
 
 
-def notes(result: subprocess.CompletedProcess[str]) -> list[str]:
+def notes(result: subprocess.CompletedProcess[str] | Ran) -> list[str]:
     return [line for line in result.stderr.splitlines() if line.startswith("note: ")]
 
 
@@ -226,7 +271,7 @@ def test_experiment_writes_a_run(tmp_path):
     for name in ("report.html", "model", "checkpoints/episode_001"):
         assert (out / name).exists(), name
     # a finished run resumes to the same results (but for timings)
-    again = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
+    again = invoke("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
                     "--agent", overrides, "--partner", partner, "--resume",
                     "--instructions", "0")  # fmt: skip
     assert again.returncode == 0, again.stderr
@@ -254,7 +299,7 @@ def test_experiment_overrides_are_checked(tmp_path, file, content, match):
     bad.write_text(content)
     out = tmp_path / "run"
     option = "--" + bad.stem  # --agent or --partner
-    assert_one_line_error(cogarch("experiment", "--out", out, option, bad), match)
+    assert_one_line_error(invoke("experiment", "--out", out, option, bad), match)
     assert not out.exists()  # nothing was started
 
 
@@ -304,3 +349,18 @@ def test_the_progress_count_shows_a_bars_total_and_nothing_for_a_phase() -> None
     column = CountColumn()
     assert column.render(bars.tasks[steps]).plain == "3/50"
     assert column.render(bars.tasks[phase]).plain == ""
+
+
+def test_the_cli_benchmark_times_both_commands(small_run):
+    done = subprocess.run(
+        [sys.executable, str(Path(__file__).parents[1] / "benchmarks" / "cli.py"), "--json",
+         "--runs", "1", "--run-dir", str(small_run.out)],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    figures = json.loads(done.stdout)
+    assert figures["runs"] == 1 and "ratio" not in figures  # no --baseline, no ratio
+    times = figures["current"]
+    assert set(times) == {"help_s", "help_cpu_s", "understand_s", "understand_cpu_s"}
+    assert all(t > 0 for t in times.values())
+    assert times["understand_cpu_s"] > times["help_cpu_s"]  # it loads the model and reads

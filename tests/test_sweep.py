@@ -2,12 +2,14 @@
 a kill, failures. (The sweep of any task, without the tabletop: tests/test_sweep_task.py.)
 
 One small sweep (the shared small configuration, 2 conditions × seeds 0 and 1) is started with
-one worker and killed (the whole process group, Ray's processes with it) while its second run
-is between checkpoints; ``--resume`` with two workers must skip the finished run, continue the
-killed one from its checkpoint and run the rest. One run is made to fail (its run directory is
+one worker and killed (its whole process group) while its second run is between checkpoints;
+``--resume`` with two workers must skip the finished run, continue the killed one from its
+checkpoint and run the rest. Both commands join one local Ray started for this module (Ray
+ends a killed driver's tasks), so Ray starts once. One run is made to fail (its run directory is
 a file): it is reported with its error and the others finish. The finished runs' results.json
 must equal those of ``cogarch experiment``'s code run alone (timings aside). Grid files and
-seed lists with errors fail before anything runs, with one line and exit status 2.
+seed lists with errors fail before anything runs, with one line and exit status 2 (run in this
+process: tests/test_cli.py's ``invoke``).
 """
 
 from __future__ import annotations
@@ -17,16 +19,19 @@ import os
 import signal
 import subprocess
 import time
+from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 from cogarch.sweep.aggregate import run_metrics, summarize
 from cogarch.sweep.plan import SweepPlan, parse_seeds
+from cogarch.sweep.runner import _start_ray
 from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 from cogarch.tabletop.sweep_task import METRICS
-from test_cli import COGARCH, assert_one_line_error, cogarch
+from test_cli import COGARCH, assert_one_line_error, cogarch, invoke
 
 pytest_plugins = ["experiment_fixtures"]
 
@@ -57,7 +62,26 @@ def wait_for(path: Path, process: subprocess.Popen, timeout: float = 240) -> Non
 
 
 @pytest.fixture(scope="module")
-def sweep(tmp_path_factory, small_run):
+def local_ray() -> Iterator[Any]:
+    """A local Ray with 2 CPUs (the ``ray`` module), started once for this module as ``cogarch
+    sweep`` starts one (:func:`cogarch.sweep.runner._start_ray`) and stopped at its end."""
+    ray = _start_ray(None, 2)
+    try:
+        yield ray
+    finally:
+        ray.shutdown()
+
+
+def wait_idle(ray: Any, timeout: float = 60) -> None:
+    """Until every CPU of ``ray`` is free again (Ray has ended a killed driver's tasks)."""
+    deadline = time.monotonic() + timeout
+    while ray.available_resources().get("CPU", 0) < ray.cluster_resources()["CPU"]:
+        assert time.monotonic() < deadline, f"Ray's CPUs still busy after {timeout} s"
+        time.sleep(0.2)
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory, small_run, local_ray):
     """The sweep, killed mid-run and resumed: (directory, what was seen, resume's process)."""
     root = tmp_path_factory.mktemp("sweep")
     agent = root / "agent.json"
@@ -68,6 +92,7 @@ def sweep(tmp_path_factory, small_run):
     args = [
         "sweep", "--out", out, "--seeds", "0-1", "--grid", grid, "--agent", agent,
         "--episodes", str(small_run.config.episodes), "--steps", str(small_run.config.steps),
+        "--address", local_ray.get_runtime_context().gcs_address,
     ]  # fmt: skip
     (out / "runs" / "model2").mkdir(parents=True)
     (out / "runs" / "model2" / "1").write_text("a file where the run's directory should be")
@@ -82,6 +107,7 @@ def sweep(tmp_path_factory, small_run):
     finally:
         os.killpg(first.pid, signal.SIGKILL)
         first.communicate()
+    wait_idle(local_ray)
     seen = {
         "finished_before": (out / "runs" / "model1" / "0" / "results.json").read_bytes(),
         "killed_had_results": (out / "runs" / "model1" / "1" / "results.json").exists(),
@@ -188,7 +214,7 @@ def test_sweep_report_rebuilds_the_summary_from_the_run_directories(sweep):
 def test_a_bad_grid_file_gives_one_line_and_runs_nothing(tmp_path, grid, match):
     path = tmp_path / "grid.toml"
     path.write_text(grid)
-    result = cogarch("sweep", "--out", tmp_path / "out", "--seeds", "0", "--grid", path)
+    result = invoke("sweep", "--out", tmp_path / "out", "--seeds", "0", "--grid", path)
     line = assert_one_line_error(result, match)
     assert str(path) in line
     assert not (tmp_path / "out").exists()
@@ -198,21 +224,21 @@ def test_a_bad_grid_file_gives_one_line_and_runs_nothing(tmp_path, grid, match):
     ("seeds", "match"), [("3-1", "runs backwards"), ("1,x", "'x'"), ("1,1-2", "twice")]
 )
 def test_bad_seeds_give_one_line(tmp_path, seeds, match):
-    result = cogarch("sweep", "--out", tmp_path / "out", "--seeds", seeds)
+    result = invoke("sweep", "--out", tmp_path / "out", "--seeds", seeds)
     assert_one_line_error(result, match)
 
 
 def test_a_bad_agent_file_gives_one_line_naming_the_file(tmp_path):
     path = tmp_path / "agent.toml"
     path.write_text("[sampler]\nn_itr = 3\n")
-    result = cogarch("sweep", "--out", tmp_path / "out", "--seeds", "0", "--agent", path)
+    result = invoke("sweep", "--out", tmp_path / "out", "--seeds", "0", "--agent", path)
     line = assert_one_line_error(result, "sampler.n_itr: unknown key")
     assert f"{path}: sampler.n_itr" in line
     assert not (tmp_path / "out").exists()
 
 
 def test_sweep_report_of_a_directory_without_a_sweep_gives_one_line(tmp_path):
-    assert_one_line_error(cogarch("sweep-report", tmp_path), "holds no sweep")
+    assert_one_line_error(invoke("sweep-report", tmp_path), "holds no sweep")
 
 
 def test_seeds_and_conditions_make_every_run(small_run):

@@ -26,7 +26,7 @@ from cogarch.sweep.report import render_markdown, write_html
 from cogarch.sweep.runner import ERROR_FILE, PLAN_FILE, RunOutcome, Sweep, execute_run
 from cogarch.sweep.task import ENTRY_POINT_GROUP, get_task, registered_tasks, task_module
 from sweep_toy import FAILURE, NAME, ToyTask
-from test_cli import assert_one_line_error, cogarch
+from test_cli import assert_one_line_error, invoke
 
 TESTS = Path(__file__).resolve().parent
 ROOT = TESTS.parent
@@ -168,6 +168,6 @@ def test_the_tabletop_task_is_declared_by_its_entry_point():
 
 
 def test_an_unknown_task_gives_one_line(tmp_path):
-    result = cogarch("sweep", "--out", tmp_path / "out", "--seeds", "0", "--task", "nope")
+    result = invoke("sweep", "--out", tmp_path / "out", "--seeds", "0", "--task", "nope")
     assert_one_line_error(result, "unknown sweep task 'nope' (known: tabletop")
     assert not (tmp_path / "out").exists()
