@@ -1,0 +1,128 @@
+"""How fast the command line answers: ``cogarch --help`` and ``cogarch understand RUN SENTENCE``.
+
+Each command is started as a new process, as a user starts it (``python -m cogarch``, the same
+command as the console script), ``--runs`` times; the figures are the medians of its wall time
+and of its CPU time (user + system: on a machine shared with other work, the steadier of the
+two). The run directory is made once, by a short experiment of this tree (2 episodes x 12
+steps, no instruction evaluation), and every tree reads the same one. Before the timed runs
+each tree runs every command once untimed, so that numba's on-disk cache exists (a fresh
+checkout compiles its kernels at its first run).
+
+With ``--baseline REF`` the same commands of commit REF (checked out into a temporary ``git
+worktree``, run with its own ``PYTHONPATH``) are timed in the same invocation, alternating with
+this tree's runs so that both see the same load, and the ratios this tree / REF are printed.
+
+    python benchmarks/cli.py [--json] [--baseline REF] [--runs 7] [--run-dir DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Iterator
+from contextlib import ExitStack, contextmanager
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+SENTENCE = "boru wo nigiru no ha ii ne"
+SHORT_RUN = ("--episodes", "2", "--steps", "12", "--instructions", "0")
+"""The experiment that makes the run directory: short, its model saved as a full run's."""
+
+
+def commands(run_dir: Path) -> dict[str, list[str]]:
+    """The timed commands by name: their arguments after ``python -m cogarch``."""
+    return {"help": ["--help"], "understand": ["understand", str(run_dir), SENTENCE]}
+
+
+def cogarch(source: Path, args: list[str]) -> tuple[float, float]:
+    """Wall and CPU seconds of ``python -m cogarch ARGS`` with ``source`` (a tree's ``src``)
+    first on the path; a failing command stops the benchmark with its stderr."""
+    env = {**os.environ, "PYTHONPATH": str(source)}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    done = subprocess.run(
+        [sys.executable, "-m", "cogarch", *args], env=env, capture_output=True, text=True
+    )
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if done.returncode != 0:
+        sys.exit(f"cogarch {' '.join(args)} ({source}) failed:\n{done.stderr}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
+
+
+@contextmanager
+def worktree(ref: str) -> Iterator[Path]:
+    """Commit ``ref`` checked out into a temporary git worktree (removed afterwards)."""
+    with tempfile.TemporaryDirectory(prefix="cogarch-baseline-") as tmp:
+        path = Path(tmp) / "tree"
+        git = ["git", "-C", str(ROOT)]
+        subprocess.run([*git, "worktree", "add", "--detach", "-q", str(path), ref], check=True)
+        try:
+            yield path
+        finally:
+            subprocess.run([*git, "worktree", "remove", "--force", str(path)], check=True)
+
+
+def time_trees(trees: dict[str, Path], run_dir: Path, runs: int) -> dict[str, dict[str, float]]:
+    """Median wall and CPU seconds of every command of every tree (``trees``: name → ``src``),
+    as ``{tree: {"help_s": .., "help_cpu_s": .., "understand_s": .., ...}}``."""
+    todo = commands(run_dir)
+    for source in trees.values():  # untimed: numba's cache
+        for args in todo.values():
+            cogarch(source, args)
+    times: dict[str, dict[str, list[tuple[float, float]]]] = {
+        tree: {name: [] for name in todo} for tree in trees
+    }
+    for _ in range(runs):
+        for name, args in todo.items():
+            for tree, source in trees.items():
+                times[tree][name].append(cogarch(source, args))
+    figures: dict[str, dict[str, float]] = {}
+    for tree, by_command in times.items():
+        figures[tree] = {}
+        for name, pairs in by_command.items():
+            figures[tree][f"{name}_s"] = statistics.median(wall for wall, _ in pairs)
+            figures[tree][f"{name}_cpu_s"] = statistics.median(cpu for _, cpu in pairs)
+    return figures
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--baseline", metavar="REF", help="also time this commit (git ref)")
+    parser.add_argument("--runs", type=int, default=7, help="timed runs of each command")
+    parser.add_argument("--run-dir", type=Path, help="the run directory (default: made in temp)")
+    args = parser.parse_args()
+    with ExitStack() as stack:
+        tmp = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="cogarch-cli-")))
+        run_dir = args.run_dir or tmp / "run"
+        if not (run_dir / "model").is_dir():
+            cogarch(ROOT / "src", ["experiment", "--out", str(run_dir), *SHORT_RUN])
+        trees = {"current": ROOT / "src"}
+        if args.baseline:
+            trees["baseline"] = stack.enter_context(worktree(args.baseline)) / "src"
+        figures = time_trees(trees, run_dir, args.runs)
+    report: dict[str, object] = {**figures, "runs": args.runs}
+    ratio = {}
+    if args.baseline:
+        ratio = {k: figures["current"][k] / figures["baseline"][k] for k in figures["current"]}
+        report |= {"baseline_ref": args.baseline, "ratio": ratio}
+    if args.json:
+        print(json.dumps(report))
+        return
+    for tree, values in figures.items():
+        print(f"{tree:>9}: " + ", ".join(f"{k} {v:.3f}" for k, v in values.items()))
+    if ratio:
+        print("    ratio: " + ", ".join(f"{k} {v:.2f}" for k, v in ratio.items()))
+
+
+if __name__ == "__main__":
+    main()
