@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/long_run.py
 	$(BIN)/python benchmarks/sweep.py
 	$(BIN)/python benchmarks/teach.py
+	$(BIN)/python benchmarks/cli.py
 
 # Debian's chromium (the browser test drives it with Playwright) and espeak-ng (`cogarch teach
 # --voice`); nothing is installed when both are there already.

@@ -3,10 +3,11 @@
 Each command is started as a new process, as a user starts it (``python -m cogarch``, the same
 command as the console script), ``--runs`` times; the figures are the medians of its wall time
 and of its CPU time (user + system: on a machine shared with other work, the steadier of the
-two). The run directory is made once, by a short experiment of this tree (2 episodes x 12
-steps, no instruction evaluation), and every tree reads the same one. Before the timed runs
-each tree runs every command once untimed, so that numba's on-disk cache exists (a fresh
-checkout compiles its kernels at its first run).
+two). Each tree reads a run directory made once by its own code (a short experiment: 2
+episodes x 12 steps, no instruction evaluation; an older release cannot read a newer model's
+configuration), kept in ``--run-dir`` if given. Before the timed runs each tree runs every
+command once untimed, so that numba's on-disk cache exists (a fresh checkout compiles its
+kernels at its first run).
 
 With ``--baseline REF`` the same commands of commit REF (checked out into a temporary ``git
 worktree``, run with its own ``PYTHONPATH``) are timed in the same invocation, alternating with
@@ -71,20 +72,26 @@ def worktree(ref: str) -> Iterator[Path]:
             subprocess.run([*git, "worktree", "remove", "--force", str(path)], check=True)
 
 
-def time_trees(trees: dict[str, Path], run_dir: Path, runs: int) -> dict[str, dict[str, float]]:
+def time_trees(trees: dict[str, Path], runs_in: Path, runs: int) -> dict[str, dict[str, float]]:
     """Median wall and CPU seconds of every command of every tree (``trees``: name → ``src``),
-    as ``{tree: {"help_s": .., "help_cpu_s": .., "understand_s": .., ...}}``."""
-    todo = commands(run_dir)
-    for source in trees.values():  # untimed: numba's cache
-        for args in todo.values():
+    as ``{tree: {"help_s": .., "help_cpu_s": .., "understand_s": .., ...}}``; each tree's run
+    directory is ``runs_in/<tree>`` (made by the tree if missing)."""
+    todo = {}
+    for tree, source in trees.items():
+        run_dir = runs_in / tree
+        if not (run_dir / "model").is_dir():
+            cogarch(source, ["experiment", "--out", str(run_dir), *SHORT_RUN])
+        todo[tree] = commands(run_dir)
+        for args in todo[tree].values():  # untimed: numba's cache
             cogarch(source, args)
+    names = list(commands(runs_in))
     times: dict[str, dict[str, list[tuple[float, float]]]] = {
-        tree: {name: [] for name in todo} for tree in trees
+        tree: {name: [] for name in names} for tree in trees
     }
     for _ in range(runs):
-        for name, args in todo.items():
+        for name in names:
             for tree, source in trees.items():
-                times[tree][name].append(cogarch(source, args))
+                times[tree][name].append(cogarch(source, todo[tree][name]))
     figures: dict[str, dict[str, float]] = {}
     for tree, by_command in times.items():
         figures[tree] = {}
@@ -99,17 +106,16 @@ def main() -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--baseline", metavar="REF", help="also time this commit (git ref)")
     parser.add_argument("--runs", type=int, default=7, help="timed runs of each command")
-    parser.add_argument("--run-dir", type=Path, help="the run directory (default: made in temp)")
+    parser.add_argument(
+        "--run-dir", type=Path, help="keep the trees' run directories here (default: temp)"
+    )
     args = parser.parse_args()
     with ExitStack() as stack:
         tmp = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="cogarch-cli-")))
-        run_dir = args.run_dir or tmp / "run"
-        if not (run_dir / "model").is_dir():
-            cogarch(ROOT / "src", ["experiment", "--out", str(run_dir), *SHORT_RUN])
         trees = {"current": ROOT / "src"}
         if args.baseline:
             trees["baseline"] = stack.enter_context(worktree(args.baseline)) / "src"
-        figures = time_trees(trees, run_dir, args.runs)
+        figures = time_trees(trees, args.run_dir or tmp, args.runs)
     report: dict[str, object] = {**figures, "runs": args.runs}
     ratio = {}
     if args.baseline:

@@ -351,10 +351,11 @@ def test_the_progress_count_shows_a_bars_total_and_nothing_for_a_phase() -> None
     assert column.render(bars.tasks[phase]).plain == ""
 
 
-def test_the_cli_benchmark_times_both_commands(small_run):
+def test_the_cli_benchmark_times_both_commands(small_run, tmp_path):
+    (tmp_path / "current").symlink_to(small_run.out)  # the run directory of this tree
     done = subprocess.run(
         [sys.executable, str(Path(__file__).parents[1] / "benchmarks" / "cli.py"), "--json",
-         "--runs", "1", "--run-dir", str(small_run.out)],
+         "--runs", "1", "--run-dir", str(tmp_path)],
         capture_output=True, text=True, timeout=300,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
