@@ -10,8 +10,9 @@ command once untimed, so that numba's on-disk cache exists (a fresh checkout com
 kernels at its first run).
 
 With ``--baseline REF`` the same commands of commit REF (checked out into a temporary ``git
-worktree``, run with its own ``PYTHONPATH``) are timed in the same invocation, alternating with
-this tree's runs so that both see the same load, and the ratios this tree / REF are printed.
+worktree``: ``benchmarks/baseline.py``; run with its own ``PYTHONPATH``) are timed in the same
+invocation, alternating with this tree's runs so that both see the same load, and the ratios
+this tree / REF are printed.
 
     python benchmarks/cli.py [--json] [--baseline REF] [--runs 7] [--run-dir DIR]
 """
@@ -27,9 +28,10 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Iterator
-from contextlib import ExitStack, contextmanager
+from contextlib import ExitStack
 from pathlib import Path
+
+from baseline import checkout, ratio
 
 ROOT = Path(__file__).resolve().parent.parent
 SENTENCE = "boru wo nigiru no ha ii ne"
@@ -57,19 +59,6 @@ def cogarch(source: Path, args: list[str]) -> tuple[float, float]:
         sys.exit(f"cogarch {' '.join(args)} ({source}) failed:\n{done.stderr}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return wall, cpu
-
-
-@contextmanager
-def worktree(ref: str) -> Iterator[Path]:
-    """Commit ``ref`` checked out into a temporary git worktree (removed afterwards)."""
-    with tempfile.TemporaryDirectory(prefix="cogarch-baseline-") as tmp:
-        path = Path(tmp) / "tree"
-        git = ["git", "-C", str(ROOT)]
-        subprocess.run([*git, "worktree", "add", "--detach", "-q", str(path), ref], check=True)
-        try:
-            yield path
-        finally:
-            subprocess.run([*git, "worktree", "remove", "--force", str(path)], check=True)
 
 
 def time_trees(trees: dict[str, Path], runs_in: Path, runs: int) -> dict[str, dict[str, float]]:
@@ -114,20 +103,20 @@ def main() -> None:
         tmp = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="cogarch-cli-")))
         trees = {"current": ROOT / "src"}
         if args.baseline:
-            trees["baseline"] = stack.enter_context(worktree(args.baseline)) / "src"
+            trees["baseline"] = stack.enter_context(checkout(args.baseline)) / "src"
         figures = time_trees(trees, args.run_dir or tmp, args.runs)
     report: dict[str, object] = {**figures, "runs": args.runs}
-    ratio = {}
+    ratios = {}
     if args.baseline:
-        ratio = {k: figures["current"][k] / figures["baseline"][k] for k in figures["current"]}
-        report |= {"baseline_ref": args.baseline, "ratio": ratio}
+        ratios = {k: ratio(v, figures["baseline"][k]) for k, v in figures["current"].items()}
+        report |= {"baseline_ref": args.baseline, "ratio": ratios}
     if args.json:
         print(json.dumps(report))
         return
     for tree, values in figures.items():
         print(f"{tree:>9}: " + ", ".join(f"{k} {v:.3f}" for k, v in values.items()))
-    if ratio:
-        print("    ratio: " + ", ".join(f"{k} {v:.2f}" for k, v in ratio.items()))
+    if ratios:
+        print("    ratio: " + ", ".join(f"{k} {v:.2f}" for k, v in ratios.items()))
 
 
 if __name__ == "__main__":
