@@ -331,6 +331,42 @@ def test_python_dash_m_is_the_same_command():
     )
 
 
+def test_the_help_gives_each_commands_first_sentence_whole():
+    result = invoke("--help")
+    assert result.returncode == 0 and result.stderr == ""
+    listed = result.stdout.split("Commands:\n")[1].splitlines()
+    assert {line.split()[0] for line in listed} >= {"experiment", "understand", "describe"}
+    for line in listed:  # click cuts a sentence too long for its column with "..."
+        assert line.endswith(".") and not line.endswith("..."), line
+
+
+HEAVY_IMPORTS = """
+import json, sys
+from cogarch.cli import run
+heavy = ("rich", "numpy", "numba", "scipy", "pydantic", "importlib.metadata", "pybullet", "cv2")
+assert run(["--help"]) == 0
+print(json.dumps([m for m in heavy if m in sys.modules]), file=sys.stderr)
+assert run(["understand", sys.argv[1], "boru wo tsukame"]) == 0
+print(json.dumps([m for m in heavy + ("scipy.optimize", "scipy.special") if m in sys.modules]),
+      file=sys.stderr)
+"""
+
+
+def test_a_command_imports_only_what_it_uses(small_run):
+    done = subprocess.run(
+        [sys.executable, "-c", HEAVY_IMPORTS, str(small_run.out)],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    after_help, after_understand = map(json.loads, done.stderr.splitlines())
+    assert after_help == []  # neither the model's libraries nor Rich's help
+    # understand: numba (the recognition's kernel) and what numba itself loads, pydantic (typer
+    # checks a command's arguments with it); no optimizer, no log-gamma (no likelihood is
+    # evaluated), no world, no Rich
+    expected = {"numpy", "numba", "scipy", "pydantic", "importlib.metadata"}
+    assert set(after_understand) <= expected
+
+
 def test_no_arguments_prints_the_help():
     result = cogarch()
     assert result.returncode == 2

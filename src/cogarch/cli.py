@@ -390,7 +390,9 @@ def import_bag(
     mapping: Annotated[Path, typer.Option("--map", help="TOML mapping of topics to modalities")],
     out: Annotated[Path, typer.Option(help="dataset directory to create")],
 ) -> None:
-    """Turn a robot's ROS bags into a dataset directory for cogarch learn."""
+    """Turn a robot's ROS bags into a dataset directory.
+
+    The dataset is what cogarch learn reads."""
     _need_bags()
     _import_world()
     from cogarch.tabletop.bags.importer import import_bags, summary
