@@ -11,6 +11,7 @@ and a task's planner reads its transitions (:meth:`IntegratedModel.transitions`)
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -18,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from cogarch.agent_config import AgentConfig, Credit, section_keywords
+from cogarch.agent_config import AgentConfig, Credit, RefitSweeps, section_keywords
 from cogarch.concepts import ConceptFactory, ConceptSpec, MultilayerMLDA, concept_model_class
 from cogarch.errors import ConfigError, InputError, InternalError, ModelFileError, NotFittedError
 from cogarch.experience import Episode
@@ -129,6 +130,7 @@ class IntegratedModel:
         )
         self.temporal_ = self._new_temporal()
         self.episodes_: list[Episode] = []
+        self._motion_shares: list[np.ndarray] = []  # per learnt episode, :meth:`_shares`
         self.category_names_: dict[str, tuple[str, ...]] = {}
 
     def _new_temporal(self) -> Temporal | None:
@@ -217,6 +219,11 @@ class IntegratedModel:
         on the episodes up to it). The language module keeps its own rule
         (``language.refit_episodes``); the episode's utterances join it as online.
 
+        With ``sampler.refit_sweeps = "scaled"`` (:class:`~cogarch.agent_config.RefitSweeps`)
+        every chain and round sweeps ``ceil(n_iter × s / S)`` times, ``s`` the episode's steps
+        and ``S`` all steps so far, so that the re-learning costs what learning the first
+        episode did instead of growing with the steps.
+
         The mMLDA's streams come from a seed drawn from the model's refit stream, which is
         saved with the model, so that a loaded model refits as the one saved would have.
         """
@@ -226,7 +233,11 @@ class IntegratedModel:
         data = self._observations(everything, None if words is None else self.language_.bags_)
         self.concepts_.random_state = int(self._refit_rng.integers(2**63))
         self.temporal_ = self._new_temporal()
-        self.concepts_.fit(data, self._couplings([len(e) for e in episodes]))
+        sampler = self.config.sampler
+        n_iter = None
+        if sampler.refit_sweeps is RefitSweeps.SCALED:
+            n_iter = max(1, math.ceil(sampler.n_iter * len(episode) / len(everything)))
+        self.concepts_.fit(data, self._couplings([len(e) for e in episodes]), n_iter)
         self.episodes_ = episodes
         self._learn_transitions(episodes)
         if self.policy_ is not None:
@@ -320,7 +331,7 @@ class IntegratedModel:
                         "policy.credit: 'action' credits the motion done, and this agent names "
                         "no action (set action.*, or policy.credit = 'concept')"
                     )
-                likelihood = self._motion_likelihood(episodes)
+                likelihood = self._motion_likelihood(len(episodes))
             self.policy_.update(
                 np.concatenate(states),
                 np.concatenate(nexts),
@@ -329,10 +340,10 @@ class IntegratedModel:
                 action_likelihood=likelihood,
             )
 
-    def _motion_likelihood(self, episodes: Sequence[Episode]) -> np.ndarray:
+    def _motion_likelihood(self, n_episodes: int) -> np.ndarray:
         """``P(w^M_t | z = k)`` of the motion done at every step after the first of each of
-        ``episodes``, from every top concept (Eq. 1), ``(n, K)``: what :attr:`Credit.ACTION`
-        credits.
+        the first ``n_episodes`` episodes learnt, from every top concept (Eq. 1), ``(n, K)``:
+        what :attr:`Credit.ACTION` credits.
 
         Eq. 1 is linear in ``z̄``, so ``P(w^M_t | z̄) = Σ_k z̄_k P(w^M_t | k)``. The motion
         modality's row is the one-hot motion done, or, sensed as a histogram, read as its
@@ -340,19 +351,34 @@ class IntegratedModel:
         step that sensed no motion (a pick-up while holding moves nothing) is read as uniform
         over the motions, so its responsibilities equal π and it credits nothing."""
         action = self.config.action
-        rows = self.config.motion_repertoire
         eye = np.eye(self.config.top.n_slots)
-        table = motion_distribution(self.concepts_, eye, action, rows)  # (K, L)
-        done = np.concatenate([e.observations[action.motion_modality][1:] for e in episodes])
-        totals = done.sum(axis=1, keepdims=True)
-        moved = totals[:, 0] > 0
-        shares = np.full((len(done), table.shape[1]), 1.0 / table.shape[1])
-        sensed = done[moved] / totals[moved]
-        if rows is None:
-            shares[moved] = sensed
-        elif moved.any():
-            shares[moved] = mixture_shares(sensed, np.asarray(rows, dtype=np.float64))
-        return shares @ table.T
+        table = motion_distribution(self.concepts_, eye, action, self.config.motion_repertoire)
+        return np.concatenate([self._shares(i) for i in range(n_episodes)]) @ table.T
+
+    def _shares(self, index: int) -> np.ndarray:
+        """The motion done at every step after the first of learnt episode ``index`` as its
+        shares of the motions, ``(n, L)`` (:meth:`_motion_likelihood`).
+
+        A step's row never changes once recorded, so each episode's shares are computed once,
+        from its own rows, when a policy update first needs them, and kept: the policy update
+        after every episode then reads them instead of solving the mixture of every step learnt
+        again (that cost grew with the steps learnt, and the mixture's EM iterations with it).
+        A loaded model computes them again the same way, so it continues as the saved one."""
+        while len(self._motion_shares) <= index:
+            episode = self.episodes_[len(self._motion_shares)]
+            rows = self.config.motion_repertoire
+            done = episode.observations[str(self.config.action.motion_modality)][1:]
+            n_labels = done.shape[1] if rows is None else len(rows)  # Eq. 1's values
+            totals = done.sum(axis=1, keepdims=True)
+            moved = totals[:, 0] > 0
+            shares = np.full((len(done), n_labels), 1.0 / n_labels)
+            sensed = done[moved] / totals[moved]
+            if rows is None:
+                shares[moved] = sensed
+            elif moved.any():
+                shares[moved] = mixture_shares(sensed, np.asarray(rows, dtype=np.float64))
+            self._motion_shares.append(shares)
+        return self._motion_shares[index]
 
     # ------------------------------------------------------------------ Fig. 5A / 5B
     def categorize(

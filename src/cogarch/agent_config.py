@@ -39,6 +39,7 @@ __all__ = [
     "GenerationConfig",
     "LanguageConfig",
     "PolicyConfig",
+    "RefitSweeps",
     "SamplerConfig",
     "Start",
     "TemporalConfig",
@@ -119,6 +120,14 @@ class TopConfig:
         return self.max_categories if self.n_categories == AUTO else int(self.n_categories)
 
 
+class RefitSweeps(StrEnum):
+    """How many sweeps the batch start's re-learning of the concepts takes
+    (:attr:`SamplerConfig.refit_sweeps`)."""
+
+    FULL = "full"  #: ``n_iter`` per chain and round, as learning from scratch: its cost grows
+    SCALED = "scaled"  #: ``n_iter`` × the episode's steps / the steps so far: a constant cost
+
+
 @dataclass(frozen=True)
 class SamplerConfig:
     """Gibbs settings of every MLDA and of the message passing (Algorithm 1, Appendix B).
@@ -138,6 +147,14 @@ class SamplerConfig:
     ``language.refit_episodes`` is for the BHMM: online, the first episodes' assignments are
     made while the concepts are poor and are never revisited (motions sensed as histograms merge
     there); :meth:`cogarch.agent.IntegratedModel.learn_episode`, docs/tuning.md.
+    ``refit_sweeps`` (:class:`RefitSweeps`): with ``"full"`` each such re-learning sweeps every
+    step so far ``n_iter`` times per chain and per round, so the k-th costs k times the first
+    and several times an online episode; ``"scaled"`` gives each chain and round
+    ``ceil(n_iter × s / S)`` sweeps, ``s`` the new episode's steps and ``S`` all steps so far,
+    so that every re-learning samples as many tokens as learning the first episode did.
+    Documents of hundreds of tokens settle in a few sweeps once their categories exist, and
+    the kept chain's log joint and the tuning seeds' results bear that out (docs/tuning.md,
+    "Cost of the batch start").
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
@@ -151,6 +168,7 @@ class SamplerConfig:
     seat_sweeps: int = bounded(10, low=1)
     split_merge: bool = True
     refit_episodes: int = bounded(5, low=0)
+    refit_sweeps: RefitSweeps = RefitSweeps.SCALED
 
     def __post_init__(self) -> None:
         check(self)

@@ -221,9 +221,12 @@ class MLDA:
         return arr / arr.sum(axis=1, keepdims=True)
 
     # ------------------------------------------------------------------ learning
-    def fit(self, X: Sequence[np.ndarray], prior: np.ndarray | None = None) -> MLDA:
+    def fit(
+        self, X: Sequence[np.ndarray], prior: np.ndarray | None = None, n_iter: int | None = None
+    ) -> MLDA:
         """Learn from scratch on ``X`` (list of ``(n_docs, dim_m)`` arrays) from a random start
-        (under ``"auto"``, from documents seated one by one, :meth:`_seat`)."""
+        (under ``"auto"``, from documents seated one by one, :meth:`_seat`): ``n_init`` chains
+        of ``n_iter`` sweeps each (``self.n_iter`` by default), the most probable kept."""
         X_checked, n_docs = check_histograms(X, None, allow_missing=False)
         self._check_params(len(X_checked))
         self._set_dims([b.shape[1] for b in X_checked])
@@ -236,9 +239,12 @@ class MLDA:
         self._first_active_token = 0
         self._prior = self._check_prior(prior, n_docs)
         best: tuple[float, dict[str, Any]] | None = None
+        sweeps = self.n_iter if n_iter is None else n_iter
+        if sweeps < 1:
+            raise InputError(f"n_iter must be >= 1 to learn from scratch, got {sweeps}")
         for _ in range(self.n_init):
             self._start(n_docs)
-            self._sweep(self.n_iter)
+            self._sweep(sweeps)
             if best is None or self.log_likelihood_[-1] > best[0]:
                 best = (self.log_likelihood_[-1], self._chain())
         assert best is not None
@@ -338,7 +344,7 @@ class MLDA:
         sample). ``theta_`` then covers every document; its earlier rows do not change.
         """
         if not hasattr(self, "_tokens"):
-            return self.fit(X_new, prior)
+            return self.fit(X_new, prior, n_iter)
         X_checked, n_new = check_histograms(X_new, self.dims_, allow_missing=False)
         n_old = self._n_dk.shape[0]
         new = tokenize(self._counts(X_checked), self.offsets_, n_old)

@@ -222,14 +222,21 @@ class MultilayerMLDA:
             self.vocabulary_size_ = size
 
     # ------------------------------------------------------------------ learning
-    def fit(self, data: Observations, couplings: Sequence[Coupling] = ()) -> MultilayerMLDA:
+    def fit(
+        self, data: Observations, couplings: Sequence[Coupling] = (), n_iter: int | None = None
+    ) -> MultilayerMLDA:
         """Learn from scratch: Algorithm 1's ``n_rounds`` rounds on ``data``.
 
         ``data`` maps a modality name (``vision``, ``motion``, ``reward``, ``words``, …) to an
         ``(n_docs, dim)`` array; a modality shared by several concepts (the words) is given once.
+        ``n_iter`` replaces, for this fit, the sweeps of every learning call of the concept
+        models (each chain's and each round's; ``sampler.n_iter`` by default): the agent's batch
+        start gives fewer where it re-learns more steps
+        (:attr:`~cogarch.agent_config.SamplerConfig.refit_sweeps`). A concept model whose
+        ``partial_fit`` and ``resample`` take no ``n_iter`` keyword learns with its own.
         """
         self._build()
-        return self.partial_fit(data, couplings)
+        return self._learn(data, couplings, n_iter)
 
     def partial_fit(self, data: Observations, couplings: Sequence[Coupling] = ()) -> MultilayerMLDA:
         """Online learning of one episode: earlier documents stay fixed in every MLDA.
@@ -241,6 +248,12 @@ class MultilayerMLDA:
         learns without its words and learns again from scratch, by a fresh model of its kind,
         whenever those links change (:meth:`LowerConceptModule.learn`).
         """
+        return self._learn(data, couplings, None)
+
+    def _learn(
+        self, data: Observations, couplings: Sequence[Coupling], n_iter: int | None
+    ) -> MultilayerMLDA:
+        """The learning call of :meth:`fit` and :meth:`partial_fit` (``n_iter``: :meth:`fit`)."""
         if not hasattr(self, "lower_"):
             self._build()
         self._check_words(data)
@@ -254,9 +267,9 @@ class MultilayerMLDA:
         }
         for name, module in lower.items():
             restart = None if online or name not in linked else self._restarter(name)
-            module.learn(data, seat_only=online and module.spec.auto, restart=restart)
+            module.learn(data, online and module.spec.auto, restart, n_iter)
         if top is not None:
-            top.learn()
+            top.learn(n_iter)
         graph.run(schedule, self.sampler.n_rounds)
         self.lower_.update({name: module.model for name, module in lower.items()})
         self._fitted = True

@@ -27,8 +27,10 @@ first update learns it with ``partial_fit``, later rounds resample with the new 
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable, Mapping, Sequence
 from enum import StrEnum
+from typing import Any
 
 import numpy as np
 
@@ -52,6 +54,16 @@ def n_docs(data: Observations) -> int:
     return sizes.pop()
 
 
+def sweeps(model: ConceptModel, n_iter: int | None) -> dict[str, Any]:
+    """The keywords that give ``model``'s learning calls ``n_iter`` sweeps instead of its own:
+    none when ``n_iter`` is ``None`` or the model's ``partial_fit`` and ``resample`` take no
+    ``n_iter`` (a registered model need not; :func:`~cogarch.concepts.register_concept_model`)."""
+    calls = (model.partial_fit, model.resample)
+    if n_iter is None or any("n_iter" not in inspect.signature(c).parameters for c in calls):
+        return {}
+    return {"n_iter": n_iter}
+
+
 class Task(StrEnum):
     """What a module does at its next update."""
 
@@ -70,11 +82,13 @@ class _Staged:
         data: list[np.ndarray | None],
         n_docs: int,
         restart: Callable[[], ConceptModel] | None = None,
+        n_iter: int | None = None,
     ) -> None:
         self.task = task
         self.data = data
         self.n_docs = n_docs
         self.restart = restart
+        self.n_iter = n_iter  # the sweeps of each learning call, when not the model's own
         self.links: np.ndarray | None = None  # the word links of the model's latest start
 
 
@@ -114,8 +128,10 @@ class LowerConceptModule(Module):
         data: Observations,
         seat_only: bool = False,
         restart: Callable[[], ConceptModel] | None = None,
+        n_iter: int | None = None,
     ) -> None:
-        """Stage an episode's observations: the next update learns them (partial_fit).
+        """Stage an episode's observations: the next update learns them (partial_fit), and
+        every update samples ``n_iter`` sweeps where given (:func:`sweeps`).
 
         With ``seat_only`` (an online episode of a concept with ``n_categories = "auto"``),
         that update only seats the rows (:meth:`~cogarch.concepts.MLDA.partial_fit` with no
@@ -136,7 +152,7 @@ class LowerConceptModule(Module):
         """
         task = Task.SEAT if seat_only else Task.LEARN
         rows = self._select(data, allow_missing=False)
-        self._staged = _Staged(task, rows, n_docs(data), restart)
+        self._staged = _Staged(task, rows, n_docs(data), restart, n_iter)
         self._applied_weights = None
 
     def recognize(self, data: Observations) -> None:
@@ -175,10 +191,10 @@ class LowerConceptModule(Module):
         assert staged.restart is not None
         rows = self._weighted(staged.data, weights)
         fresh = staged.restart()
-        fresh.partial_fit(rows, None)
+        fresh.partial_fit(rows, None, **sweeps(fresh, staged.n_iter))
         m = self.spec.word_index
         self.model.replace_modality(m, rows[m])
-        self.model.resample(None)
+        self.model.resample(None, **sweeps(self.model, staged.n_iter))
         return fresh if fresh.log_likelihood_[-1] > self.model.log_likelihood_[-1] else self.model
 
     def update(self, inbox: Mapping[str, Message]) -> Mapping[str, np.ndarray]:
@@ -200,7 +216,8 @@ class LowerConceptModule(Module):
             if staged.restart is not None:  # no word is the concept's yet
                 n_words = np.shape(staged.data[self.spec.word_index])[1]
                 staged.links, weights = np.zeros(n_words, dtype=np.bool_), np.zeros(n_words)
-            self.model.partial_fit(self._weighted(staged.data, weights), prior)
+            data = self._weighted(staged.data, weights)
+            self.model.partial_fit(data, prior, **sweeps(self.model, staged.n_iter))
             staged.task = Task.RESAMPLE
         elif (
             staged.restart is not None
@@ -216,7 +233,7 @@ class LowerConceptModule(Module):
             if weights is not None and self._applied_weights is not weights:
                 m = self.spec.word_index
                 self.model.replace_modality(m, self._weighted(staged.data, weights)[m])
-            self.model.resample(prior)
+            self.model.resample(prior, **sweeps(self.model, staged.n_iter))
         self._applied_weights = weights
         self.last_posterior_ = self.model.posterior(latest=True)
         sent = {"posterior": self.last_posterior_}
@@ -244,10 +261,13 @@ class TopConceptModule(Module):
         self.outputs = {c: Port(c, "categorical", (None, n)) for c, n in concepts.items()}
         self.outputs["posterior"] = Port("posterior", "categorical", (None, k))
         self._task: Task | None = None
+        self._n_iter: int | None = None
 
-    def learn(self) -> None:
-        """The next update learns the incoming posteriors as new documents (partial_fit)."""
+    def learn(self, n_iter: int | None = None) -> None:
+        """The next update learns the incoming posteriors as new documents (partial_fit), and
+        every update samples ``n_iter`` sweeps where given (:func:`sweeps`)."""
         self._task = Task.LEARN
+        self._n_iter = n_iter
 
     def recognize(self) -> None:
         """The next updates recognise the incoming posteriors with frozen parameters."""
@@ -263,13 +283,13 @@ class TopConceptModule(Module):
         if self._task is Task.RECOGNIZE:
             theta = self.model.transform(data, prior)
         elif self._task is Task.LEARN:
-            self.model.partial_fit(data, prior)
+            self.model.partial_fit(data, prior, **sweeps(self.model, self._n_iter))
             self._task = Task.RESAMPLE
             theta = self.model.posterior(latest=True)
         else:
             for m, block in enumerate(data):
                 self.model.replace_modality(m, block)
-            self.model.resample(prior)
+            self.model.resample(prior, **sweeps(self.model, self._n_iter))
             theta = self.model.posterior(latest=True)
         self.last_theta_ = theta
         sent = {c: self.model.predict_modality(m, theta) for m, c in enumerate(self.concepts)}
