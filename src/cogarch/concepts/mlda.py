@@ -235,6 +235,7 @@ class MLDA:
         ).copy()
         self._rng = as_generator(self.random_state)
         self._tokens = tokenize(self._counts(X_checked), self.offsets_, 0)
+        self._buffers: tuple[np.ndarray, ...] | None = None  # :meth:`_set_active_tokens`
         self._first_active_doc = 0
         self._first_active_token = 0
         self._prior = self._check_prior(prior, n_docs)
@@ -350,12 +351,7 @@ class MLDA:
         new = tokenize(self._counts(X_checked), self.offsets_, n_old)
         self._first_active_doc = n_old
         self._first_active_token = self._tokens.size
-        self._tokens = Tokens(
-            np.concatenate([self._tokens.doc, new.doc]),
-            np.concatenate([self._tokens.feat, new.feat]),
-            np.concatenate([self._tokens.mod, new.mod]),
-        )
-        self._z = np.concatenate([self._z, np.full(new.size, -1, dtype=np.int32)])
+        self._set_active_tokens(new, np.full(new.size, -1, dtype=np.int32))
         self._n_dk = np.vstack([self._n_dk, np.zeros((n_new, self.n_slots), np.int32)])
         self._prior = self._check_prior(prior, n_new)
         if self.auto:
@@ -473,13 +469,29 @@ class MLDA:
         feat = np.concatenate([t.feat[survivors], added.feat])
         z = np.concatenate([self._z[survivors], np.full(added.size, -1, dtype=np.int32)])
         order = np.argsort(doc.astype(np.int64) * len(self.dims_) + mod, kind="stable")
-        self._tokens = Tokens(
-            np.concatenate([t.doc[:a], doc[order]]),
-            np.concatenate([t.feat[:a], feat[order]]),
-            np.concatenate([t.mod[:a], mod[order]]),
-        )
-        self._z = np.concatenate([self._z[:a], z[order]])
+        self._set_active_tokens(Tokens(doc[order], feat[order], mod[order]), z[order])
         return self
+
+    def _set_active_tokens(self, active: Tokens, z: np.ndarray) -> None:
+        """The tokens from ``_first_active_token`` on become ``active``, assigned ``z``.
+
+        The token arrays and ``_z`` are views of buffers that grow by doubling, so an online
+        call and every :meth:`replace_modality` rewrite only the active tokens: the frozen ones
+        before them stay in place instead of being copied at each call (a copy that grew with
+        the documents learnt)."""
+        a, t = self._first_active_token, self._tokens
+        n = a + active.size
+        buffers = getattr(self, "_buffers", None)
+        if buffers is None or buffers[0].size < n:
+            size = max(n, 2 * (0 if buffers is None else buffers[0].size))
+            grown = tuple(np.empty(size, dtype=np.int32) for _ in range(4))
+            for buffer, current in zip(grown, (t.doc, t.feat, t.mod, self._z), strict=True):
+                buffer[:a] = current[:a]
+            self._buffers = buffers = grown
+        for buffer, part in zip(buffers, (active.doc, active.feat, active.mod, z), strict=True):
+            buffer[a:n] = part
+        self._tokens = Tokens(buffers[0][:n], buffers[1][:n], buffers[2][:n])
+        self._z = buffers[3][:n]
 
     def _sweep(self, n_sweeps: int) -> None:
         """Run the kernel over the active tokens, recording the log joint after each sweep.

@@ -37,19 +37,53 @@ __all__ = ["DocumentPrior", "SymmetricPrior", "WeakLimitPrior"]
 class _FrozenDocTerms:
     """``Σ_j [lnΓ(Σα) − lnΓ(N_j + Σα) + Σ_k (lnΓ(N_jk + α_k) − lnΓ(α_k))]`` over the frozen
     documents ``j < first_doc``, from the histogram of their nonzero ``N_jk`` per category
-    (at most one entry per distinct count, however many documents share it)."""
+    (at most one entry per distinct count, however many documents share it).
 
-    def __init__(self, n_dk: np.ndarray, first_doc: int, alpha_sum: float) -> None:
-        frozen = n_dk[:first_doc]
-        rows, ks = np.nonzero(frozen)
-        pairs, self._times = np.unique(np.stack([ks, frozen[rows, ks]]), axis=1, return_counts=True)
-        self._k, self._c = pairs
-        n_j = frozen.sum(axis=1)
-        self._const = float(first_doc * gammaln(alpha_sum) - gammaln(n_j + alpha_sum).sum())
+    A frozen document's counts never change, so :meth:`freeze` adds only the documents frozen
+    since its last call to the histogram (and keeps each one's ``lnΓ(N_j + Σα)``): an online
+    call's set-up then does not grow with the documents learnt before. The histogram's entries
+    are integers, so the terms are those of one computed from every frozen document at once.
+    """
+
+    def __init__(self, n_categories: int, alpha_sum: float) -> None:
+        self._alpha_sum = alpha_sum
+        self._clear(n_categories)
+
+    def _clear(self, n_categories: int) -> None:
+        """No document frozen."""
+        self._times = np.zeros((n_categories, 1), dtype=np.int64)  # [k, N_jk]: documents
+        self._log_norms = np.zeros(0)  # lnΓ(N_j + Σα) of each frozen document
+        self._k = self._c = self._n = np.zeros(0, dtype=np.int64)
+        self._const = 0.0
+
+    def freeze(self, n_dk: np.ndarray, first_doc: int) -> None:
+        """The documents before ``first_doc`` are the frozen ones from now on (earlier ones
+        included; a smaller ``first_doc`` than before starts the histogram again)."""
+        done = self._log_norms.size
+        if first_doc < done:
+            self._clear(n_dk.shape[1])
+            done = 0
+        if first_doc == done and done:
+            return
+        added = n_dk[done:first_doc]
+        rows, ks = np.nonzero(added)
+        counts = added[rows, ks].astype(np.int64)
+        width = max(self._times.shape[1], int(counts.max(initial=0)) + 1)
+        if width > self._times.shape[1]:
+            grown = np.zeros((self._times.shape[0], width), dtype=np.int64)
+            grown[:, : self._times.shape[1]] = self._times
+            self._times = grown
+        np.add.at(self._times, (ks, counts), 1)
+        self._log_norms = np.concatenate(
+            [self._log_norms, gammaln(added.sum(axis=1) + self._alpha_sum)]
+        )
+        self._k, self._c = np.nonzero(self._times)
+        self._n = self._times[self._k, self._c]
+        self._const = float(first_doc * gammaln(self._alpha_sum) - self._log_norms.sum())
 
     def value(self, alpha: np.ndarray) -> float:
         a = alpha[self._k]
-        return self._const + float(np.sum(self._times * (gammaln(self._c + a) - gammaln(a))))
+        return self._const + float(np.sum(self._n * (gammaln(self._c + a) - gammaln(a))))
 
 
 class SymmetricPrior:
@@ -60,10 +94,12 @@ class SymmetricPrior:
     def __init__(self, n_categories: int, alpha: float) -> None:
         self.alpha = np.full(n_categories, float(alpha))
         self.alpha_sum = n_categories * float(alpha)
+        self._frozen_terms = _FrozenDocTerms(n_categories, self.alpha_sum)
 
     def start_call(self, n_dk: np.ndarray, first_doc: int) -> None:
         """A learning call begins with the documents before ``first_doc`` frozen."""
-        self._frozen = _FrozenDocTerms(n_dk, first_doc, self.alpha_sum).value(self.alpha)
+        self._frozen_terms.freeze(n_dk, first_doc)
+        self._frozen = self._frozen_terms.value(self.alpha)
 
     def frozen_terms(self) -> float:
         """The frozen documents' terms of the log joint (constant within a call)."""
@@ -96,6 +132,7 @@ class WeakLimitPrior:
         self._frozen_docs = 0
         self._frozen_tables = np.zeros(n_categories, dtype=np.int64)
         self._active_tables = np.zeros(n_categories, dtype=np.int64)
+        self._frozen = _FrozenDocTerms(n_categories, self.alpha_sum)
 
     @property
     def alpha(self) -> np.ndarray:
@@ -114,7 +151,7 @@ class WeakLimitPrior:
             self._frozen_tables = self._frozen_tables + self._active_tables
             self._active_tables = np.zeros_like(self._active_tables)
             self._frozen_docs = first_doc
-        self._frozen = _FrozenDocTerms(n_dk, first_doc, self.alpha_sum)
+        self._frozen.freeze(n_dk, first_doc)
 
     def frozen_terms(self) -> float:
         """The frozen documents' terms of the log joint at the current β."""
