@@ -648,6 +648,21 @@ def test_the_first_refit_episodes_relearn_the_concepts_then_the_online_rule_take
     np.testing.assert_array_equal(again.policy_.weights_, model.policy_.weights_)
 
 
+@pytest.mark.parametrize(("refit_sweeps", "sweeps"), [("full", 20), ("scaled", 10)])
+def test_a_scaled_refit_sweeps_in_proportion_to_the_new_steps(episodes, refit_sweeps, sweeps):
+    """``sampler.refit_sweeps``: re-learning two episodes of equal length, "scaled" gives every
+    chain and round of every concept model ``ceil(n_iter × 30 / 60)`` sweeps, "full" ``n_iter``
+    (the kept chain's log joint has one entry per sweep of its rounds); the first episode, learnt
+    from scratch on its own, has ``n_iter`` either way."""
+    (first, _), (second, _) = episodes
+    model = new_model(changes={"sampler": {"refit_episodes": 2, "refit_sweeps": refit_sweeps}})
+    model.learn_episode(first)
+    rounds, n_iter = CONFIG.sampler.n_rounds, CONFIG.sampler.n_iter
+    assert {len(v) for v in model.concepts_.log_likelihood_.values()} == {n_iter * rounds}
+    model.learn_episode(second)
+    assert {len(v) for v in model.concepts_.log_likelihood_.values()} == {sweeps * rounds}
+
+
 def test_a_refit_relearns_the_policy_on_the_new_concepts(episodes):
     """After a refit, λ is what the online rule gives from a fresh random start on the new
     posteriors: one REINFORCE step after each episode, on the episodes up to it (Eqs. 6–7,

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import cogarch.agent as agent_module
 from cogarch.agent import IntegratedModel
 from cogarch.agent_config import AgentConfig
 from cogarch.errors import ConfigError, InputError
@@ -177,4 +178,22 @@ def test_motion_credit_reads_a_sensed_motion_through_the_repertoire(monkeypatch)
     assert still.sum() == 1
     np.testing.assert_allclose(likelihood[still], 1.0 / len(MOTIONS))
     moved = done[~still] / done[~still].sum(axis=1, keepdims=True)
-    np.testing.assert_allclose(likelihood[~still], mixture_shares(moved, rows) @ table.T)
+    # each episode's mixture is found by its own EM, to within EM's tolerance of this one's
+    expected = mixture_shares(moved, rows) @ table.T
+    np.testing.assert_allclose(likelihood[~still], expected, rtol=0.0, atol=1e-6)
+
+
+def test_each_episodes_sensed_motions_are_read_once(monkeypatch) -> None:
+    """The motion credit reads every earlier episode's motions as the mixture found when that
+    episode was first credited: each later update solves only the new episode's steps (a
+    refit's re-learning of the policy, one update per episode, none), so the cost of the
+    update does not grow with the steps learnt; a loaded model reads them the same way."""
+    m, _ = model(histogram=True)
+    solved: list[int] = []
+    real = agent_module.mixture_shares
+    monkeypatch.setattr(
+        agent_module, "mixture_shares", lambda rows, q: solved.append(len(rows)) or real(rows, q)
+    )
+    for seed in (7, 8, 9):
+        m.learn_episode(episode(seed, n=20)[0])
+    assert solved == [19, 19, 19]

@@ -626,3 +626,30 @@ def test_tokenize_expands_counts_sorted_by_document_then_modality() -> None:
     np.testing.assert_array_equal(tokens.doc, [10, 10, 10, 11, 11, 11, 11])
     np.testing.assert_array_equal(tokens.mod, [0, 0, 1, 0, 1, 1, 1])
     np.testing.assert_array_equal(tokens.feat, [0, 0, 4, 1, 2, 2, 2])
+
+
+def test_online_calls_continue_after_a_load_as_without_it(tmp_path) -> None:
+    """Many online calls, each a partial_fit and a replace_modality of its documents, then a
+    save and a load: the loaded model, which sets up its frozen documents at once, and the
+    original, which adds them call by call, continue with the same chain, the same log joint
+    (the frozen documents' terms) and the same tokens."""
+    model = MLDA(3, weights=[40.0, 15.0], n_iter=5, n_init=1, random_state=0)
+    model.fit(planted_corpus(0, n_docs=20).X)
+    for seed in range(1, 6):
+        X = planted_corpus(seed, n_docs=20).X
+        model.partial_fit(X)
+        model.replace_modality(1, X[1] * np.linspace(0.5, 1.5, X[1].shape[1]))
+        model.resample()
+    model.save(tmp_path / "m")
+    loaded = MLDA.load(tmp_path / "m")
+    for m in (model, loaded):
+        X = planted_corpus(9, n_docs=20).X
+        m.partial_fit(X)
+        m.replace_modality(0, X[0] + 1.0)
+        m.resample()
+    tokens, z = model.assignments_()
+    again, z_again = loaded.assignments_()
+    for a, b in zip((*vars(tokens).values(), z), (*vars(again).values(), z_again), strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert loaded.log_likelihood_ == model.log_likelihood_
+    np.testing.assert_array_equal(loaded.theta_, model.theta_)
