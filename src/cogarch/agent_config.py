@@ -147,14 +147,15 @@ class SamplerConfig:
     ``language.refit_episodes`` is for the BHMM: online, the first episodes' assignments are
     made while the concepts are poor and are never revisited (motions sensed as histograms merge
     there); :meth:`cogarch.agent.IntegratedModel.learn_episode`, docs/tuning.md.
-    ``refit_sweeps`` (:class:`RefitSweeps`): with ``"full"`` each such re-learning sweeps every
-    step so far ``n_iter`` times per chain and per round, so the k-th costs k times the first
-    and several times an online episode; ``"scaled"`` gives each chain and round
-    ``ceil(n_iter × s / S)`` sweeps, ``s`` the new episode's steps and ``S`` all steps so far,
-    so that every re-learning samples as many tokens as learning the first episode did.
-    Documents of hundreds of tokens settle in a few sweeps once their categories exist, and
-    the kept chain's log joint and the tuning seeds' results bear that out (docs/tuning.md,
-    "Cost of the batch start").
+    ``refit_sweeps`` (:class:`RefitSweeps`): with ``"full"`` (the default) each such
+    re-learning sweeps every step so far ``n_iter`` times per chain and per round, so the k-th
+    costs k times the first and several times an online episode; ``"scaled"`` gives each
+    chain and round ``ceil(n_iter × s / S)`` sweeps, ``s`` the new episode's steps and ``S``
+    all steps so far, so that every re-learning samples as many tokens as learning the first
+    episode did. ``"full"`` stays the default because on the tuning seeds ``"scaled"`` cut the
+    dearest re-learning from 4.6 to 1.6 times the online episodes after it but left Table 2's
+    model 1 short on two seeds of four (reward 4 of 24, motion 16 of 24, where ``"full"`` has
+    24 of 24 on every seed; docs/tuning.md, "Cost of the batch start").
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
@@ -168,7 +169,7 @@ class SamplerConfig:
     seat_sweeps: int = bounded(10, low=1)
     split_merge: bool = True
     refit_episodes: int = bounded(5, low=0)
-    refit_sweeps: RefitSweeps = RefitSweeps.SCALED
+    refit_sweeps: RefitSweeps = RefitSweeps.FULL
 
     def __post_init__(self) -> None:
         check(self)
