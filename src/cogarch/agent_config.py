@@ -152,10 +152,11 @@ class SamplerConfig:
     costs k times the first and several times an online episode; ``"scaled"`` gives each
     chain and round ``ceil(n_iter × s / S)`` sweeps, ``s`` the new episode's steps and ``S``
     all steps so far, so that every re-learning samples as many tokens as learning the first
-    episode did. ``"full"`` stays the default because on the tuning seeds ``"scaled"`` cut the
-    dearest re-learning from 4.6 to 1.6 times the online episodes after it but left Table 2's
-    model 1 short on two seeds of four (reward 4 of 24, motion 16 of 24, where ``"full"`` has
-    24 of 24 on every seed; docs/tuning.md, "Cost of the batch start").
+    episode did. ``"full"`` stays the default because on the tuning seeds 0–4 ``"scaled"`` cut
+    the dearest re-learning from 4.5 to 1.5 times the online episodes after it but left Table
+    2's model 1 short on two seeds (reward 4 of 24, motion 16 of 24, where ``"full"`` has 24 of
+    24 on every seed) and the train object accuracy lower by about its sd (docs/tuning.md,
+    "Cost of the batch start").
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
