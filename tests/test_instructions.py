@@ -20,7 +20,6 @@ from cogarch.errors import InputError
 from cogarch.results_schema import validate_results
 from cogarch.schema.codec import to_json
 from cogarch.tabletop.experiment.instructions import (
-    IMPERATIVES,
     evaluate_instructions,
     follow,
     hand_over,
@@ -71,7 +70,6 @@ def test_the_instructions_are_every_object_and_motion():
     assert len(sentences) == len(CATEGORIES) * len(MOTIONS) == 16
     assert {(c, m) for _, c, m in sentences} == {(c, m) for c in CATEGORIES for m in MOTIONS}
     assert "boru wo hure" in [s for s, *_ in sentences]
-    assert set(IMPERATIVES) == set(MOTIONS)
 
 
 def done(step: dict, target: tuple[str, str]) -> bool:

@@ -18,7 +18,8 @@ from cogarch.agent import IntegratedModel
 from cogarch.errors import InputError
 from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.experiment.evaluate import concept_names
-from cogarch.tabletop.language.inflection import dictionary_forms, known_form
+from cogarch.tabletop.language.forms import known_form
+from cogarch.tabletop.language.inflection import dictionary_forms
 from cogarch.tabletop.names import CATEGORIES, MOTIONS
 from cogarch.tabletop.planning.instruct import read_instruction
 from cogarch.tabletop.planning.plan import (

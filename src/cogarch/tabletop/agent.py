@@ -3,7 +3,8 @@
 Three lower concepts (object, motion, reward), each its sensor plus the words, under a top
 concept of 24 categories (the :class:`~cogarch.agent_config.TopConfig` default); the motion and
 the reward's sign are labelled modalities; the robot takes a toy by picking it up (Fig. 5B) and
-reads its partner's Japanese with the ``"japanese"`` tokenizer.
+reads its partner's Japanese with the ``"japanese"`` tokenizer; a partner of another language
+is read with that language's tokenizer (:func:`reading`).
 """
 
 from __future__ import annotations
@@ -19,8 +20,9 @@ from cogarch.agent_config import (
     merge_agent,
 )
 from cogarch.tabletop.names import MOTIONS, REWARD_SIGNS
+from cogarch.tabletop.world.lexicon import LANGUAGES, lexicon
 
-__all__ = ["AGENT", "PAPER_CONCEPTS", "onto_agent"]
+__all__ = ["AGENT", "PAPER_CONCEPTS", "onto_agent", "reading"]
 
 #: Fig. 4's lower concepts: ω = 100 for sensors, 50 for words (the paper does not give them).
 #: The motion concept's words weigh 10: with the motion sensed as a joint histogram, words at
@@ -52,6 +54,17 @@ AGENT: Final = AgentConfig(
     ),
     labels={"motion": MOTIONS, "reward": REWARD_SIGNS},
 )
+
+
+def reading(agent: AgentConfig, language: str) -> AgentConfig:
+    """``agent`` reading a partner who speaks ``language``: a tokenizer of one of the partner's
+    languages (:data:`~cogarch.tabletop.world.lexicon.LANGUAGES`) becomes the tokenizer of
+    ``language``; a tokenizer of another package is the user's choice and is kept."""
+    tokenizer = lexicon(language).tokenizer
+    tokenizers = {lexicon(other).tokenizer for other in LANGUAGES}
+    if agent.language.tokenizer in tokenizers and agent.language.tokenizer != tokenizer:
+        return agent.with_changes({"language": {"tokenizer": tokenizer}})
+    return agent
 
 
 def onto_agent(data: Mapping[str, Any]) -> dict[str, Any]:

@@ -13,17 +13,17 @@ carried out is judged by the world's ground truth, not by the robot: some step d
 motion on an object of the asked category (and a pick-up must take the toy from the desk; the
 pick-up while holding does not move).
 
-:func:`evaluate_instructions` gives every object category × motion instruction (16, with the
-imperative verb forms of :data:`IMPERATIVES`, which the partner never says) on the test toys,
-for several desk layouts, from two starts: the hand empty, and the hand holding a toy of another
-category (picked up for the robot before the instruction), which the robot must first put away.
+:func:`evaluate_instructions` gives every object category × motion instruction (16, those of
+the partner's lexicon, :func:`~cogarch.tabletop.world.lexicon.instruction_sentences`; the
+Japanese ones use verb forms the partner never says) on the test toys, for several desk layouts,
+from two starts: the hand empty, and the hand holding a toy of another category (picked up for
+the robot before the instruction), which the robot must first put away.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Any, Final
 
 import numpy as np
@@ -37,7 +37,7 @@ from cogarch.tabletop.experiment.results import (
     StartScores,
     UnderstoodInstruction,
 )
-from cogarch.tabletop.names import CATEGORIES, MOTIONS
+from cogarch.tabletop.names import MOTIONS
 from cogarch.tabletop.planning.instruct import Instruction, read_instruction
 from cogarch.tabletop.planning.plan import (
     Recognised,
@@ -47,11 +47,10 @@ from cogarch.tabletop.planning.plan import (
     recognise,
 )
 from cogarch.tabletop.world import TabletopEnv
-from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.lexicon import instruction_sentences
 from cogarch.tabletop.world.objects import toy
 
 __all__ = [
-    "IMPERATIVES",
     "Outcome",
     "StepRecord",
     "evaluate_instructions",
@@ -60,22 +59,8 @@ __all__ = [
     "instruction_sentences",
 ]
 
-IMPERATIVES: Final = MappingProxyType(
-    {"pick_up": "tsukame", "grasp": "nigire", "shake": "hure", "clean_up": "katazukete"}
-)
-"""Motion → the verb form an instruction uses: imperatives, and the request form "katazukete"
-(clean it up, please); all but "tsukame" are forms the partner never says."""
-
 #: The two starts of the evaluation: the hand empty, or holding a toy of another category.
 STARTS: Final = ("empty", "holding")
-
-
-def instruction_sentences() -> list[tuple[str, str, str]]:
-    """Every object category × motion instruction: ``(sentence, category, motion)``, each with
-    the category's first noun (the paper's Table 2 word)."""
-    return [
-        (f"{LEXICON.objects[c][0]} wo {IMPERATIVES[m]}", c, m) for c in CATEGORIES for m in MOTIONS
-    ]
 
 
 @dataclass(frozen=True)

@@ -17,6 +17,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -28,7 +29,7 @@ from cogarch.errors import ConfigError, InputError, ModelFileError
 from cogarch.experience import Episode
 from cogarch.persistence import load_directory, save_directory
 from cogarch.results_schema import write_results
-from cogarch.tabletop.agent import AGENT, onto_agent
+from cogarch.tabletop.agent import AGENT, onto_agent, reading
 from cogarch.tabletop.experiment import evaluate
 from cogarch.tabletop.experiment.instructions import evaluate_instructions
 from cogarch.tabletop.experiment.report import write_report
@@ -40,9 +41,9 @@ from cogarch.tabletop.experiment.results import (
     UnderstandingByModel,
 )
 from cogarch.tabletop.world import TabletopEnv
-from cogarch.tabletop.world.partner import parse, table2_sentences
+from cogarch.tabletop.world.lexicon import instruction_sentences, lexicon, parse, table2_sentences
 from cogarch.tabletop.world.partner_config import PartnerConfig
-from cogarch.tabletop.world.recognizer import VOCABULARY
+from cogarch.tabletop.world.recognizer import vocabulary
 
 _CHECKPOINT = "Checkpoint"
 _EPISODE_LOG = "EpisodeLog"
@@ -58,7 +59,9 @@ def _silent(event: str, **details: Any) -> None:
 @dataclass(frozen=True)
 class ExperimentConfig:
     """The protocol's settings (§4.1: 10 episodes of 50 steps); ``agent`` holds the model's,
-    ``partner`` the simulated partner's (how it speaks, how the robot hears it).
+    ``partner`` the simulated partner's (how it speaks, how the robot hears it). The robot reads
+    the partner's language: the agent's tokenizer follows it
+    (:func:`~cogarch.tabletop.agent.reading`).
 
     ``instruction_layouts`` desk layouts of the test toys, each trial at most
     ``instruction_steps`` steps, evaluate instruction following after the test episode
@@ -75,6 +78,7 @@ class ExperimentConfig:
 
     def __post_init__(self) -> None:
         check(self)
+        object.__setattr__(self, "agent", reading(self.agent, self.partner.language))
 
     def to_dict(self) -> dict[str, Any]:
         return to_mapping(self)
@@ -234,6 +238,10 @@ class Experiment:
     def __init__(self, out_dir: str | Path, config: ExperimentConfig | None = None) -> None:
         self.out = Path(out_dir)
         self.config = ExperimentConfig() if config is None else config
+        self.lexicon = lexicon(self.config.partner.language)
+        """The partner's language: Table 2, the judge of generation, the instructions."""
+        self.vocabulary = vocabulary(self.lexicon)
+        """The robot's words: what its recogniser can hear of the partner."""
 
     @property
     def checkpoint_dir(self) -> Path:
@@ -287,7 +295,7 @@ class Experiment:
         agent = sensed_config(cfg.agent, env)
         obs, _ = env.reset(seed=cfg.seed)
         if state is None:
-            model = IntegratedModel(VOCABULARY, agent, random_state=cfg.seed)
+            model = IntegratedModel(self.vocabulary, agent, random_state=cfg.seed)
             logs: list[EpisodeLog] = []
             learn_s: list[float] = []
         else:
@@ -311,7 +319,10 @@ class Experiment:
         if cfg.instruction_layouts:  # after _evaluate, which names the object categories
             progress("phase", name="instructions")
             layouts = range(cfg.instruction_layouts)
-            instructions = evaluate_instructions(env, model, layouts, cfg.instruction_steps)
+            sentences = instruction_sentences(self.lexicon)
+            instructions = evaluate_instructions(
+                env, model, layouts, cfg.instruction_steps, sentences
+            )
         instructions_s = time.perf_counter() - instructions_start
         env.close()
         timing = ExperimentTiming(
@@ -361,13 +372,13 @@ class Experiment:
                 ),
             }
             object_accuracy = evaluate.object_accuracy(model, splits, names["object"])
-        sentences = table2_sentences()
+        sentences = table2_sentences(self.lexicon)
         heard = {u for log in logs for step in log.episode.utterances for u in step}
         offline = {}
         for key, language in (("model1", True), ("model2", False)):
             progress("phase", name=f"offline {key}")
             offline_agent = agent.with_changes({"language": {"enabled": language}})
-            m = IntegratedModel(VOCABULARY, offline_agent, random_state=cfg.seed + 1)
+            m = IntegratedModel(self.vocabulary, offline_agent, random_state=cfg.seed + 1)
             m.fit([log.episode for log in logs])
             posts = m.learnt_posteriors()
             evaluate.name_unlabelled(m, evaluate.concept_names(m, posts, train_truth))
@@ -388,7 +399,9 @@ class Experiment:
                     for k, m in {**offline, "online": model}.items()
                 }
             ),
-            "generation": evaluate.generation(model1, test_log.episode, test_log.truth, parse),
+            "generation": evaluate.generation(
+                model1, test_log.episode, test_log.truth, partial(parse, lexicon=self.lexicon)
+            ),
             "log_likelihood": LogLikelihoodByModel(
                 **{k: m.log_likelihood_ for k, m in offline.items()}
             ),

@@ -3,19 +3,16 @@
 The robot's vocabulary holds the verb forms its partner used ("huru", "hutta", "tsukame"), but an
 instruction asks with other forms: the imperative "hure" (shake!), the request "katazukete"
 (clean it up, please), "nigitte", "tsukande". In the paper the words come from MeCab, which
-segments the inflection off; romanized input has no such analysis, so :func:`known_form` does
-a small part of it by rule: it undoes the common endings of the two regular conjugations
+segments the inflection off; romanized input has no such analysis, so these rules do a small
+part of it: :func:`dictionary_forms` undoes the common endings of the two regular conjugations
 (godan, by the stem's last consonant, and ichidan, after a stem in -e / -i) to candidate
-dictionary forms, conjugates each candidate again, and keeps the forms the vocabulary knows.
-A form of the same verb is what the robot can understand; which form it heard matters little,
-and of several the one sharing the longest beginning with the word is taken.
+dictionary forms and :func:`inflections` conjugates each candidate again;
+:func:`cogarch.tabletop.language.forms.known_form` keeps the forms the vocabulary knows.
 """
 
 from __future__ import annotations
 
-from collections.abc import Container, Iterable
-
-__all__ = ["dictionary_forms", "inflections", "known_form"]
+__all__ = ["dictionary_forms", "inflections"]
 
 # Godan verbs, by the dictionary form's last mora: (imperative / e-row, te-form, past).
 _GODAN: dict[str, tuple[str, str, str]] = {
@@ -76,23 +73,3 @@ def dictionary_forms(word: str) -> set[str]:
         if word.endswith(inflected) and stem.endswith(("e", "i")) and len(stem) > 1:
             lemmas.add(stem + "ru")
     return {lemma for lemma in lemmas if word in inflections(lemma)}
-
-
-def _shared_start(a: str, b: str) -> int:
-    n = 0
-    for x, y in zip(a, b, strict=False):
-        if x != y:
-            break
-        n += 1
-    return n
-
-
-def known_form(word: str, vocabulary: Container[str] & Iterable[str]) -> str | None:
-    """``word`` if the vocabulary knows it, else a known form of the same verb, else None."""
-    if word in vocabulary:
-        return word
-    forms = {f for lemma in dictionary_forms(word) for f in inflections(lemma)}
-    known = [w for w in vocabulary if w in forms]
-    if not known:
-        return None
-    return max(known, key=lambda w: _shared_start(w, word))

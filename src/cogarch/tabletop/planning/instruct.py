@@ -1,10 +1,11 @@
 """From an instruction to a goal concept: what the sentence asks the robot to do (paper §6).
 
-An instruction ("boru wo hure", shake the ball) is understood like any sentence (Fig. 5C,
+An instruction ("boru wo hure", "shake the ball") is understood like any sentence (Fig. 5C,
 :func:`~cogarch.inference.understand`): from its words alone the mMLDA predicts the object
-category and the motion. Its verb may be a form the robot never heard ("hure", "katazukete");
-each unknown word is replaced by a heard form of the same verb where there is one
-(:func:`~cogarch.tabletop.language.inflection.known_form`).
+category and the motion. Its verb may be a form the robot never heard ("hure", "katazukete",
+"shakes"); each unknown word is replaced by a heard form of the same verb where there is one,
+by the verb forms of the language the robot's tokenizer reads
+(:func:`~cogarch.tabletop.language.forms.known_form`).
 
 An instruction must name an object and a motion. A word *names* a concept when it tells much
 about that concept's category: its information ``1 − H(K | v) / H(K)``
@@ -33,7 +34,7 @@ import numpy as np
 from cogarch.errors import InputError
 from cogarch.language.coupling import word_information
 from cogarch.names import TOP
-from cogarch.tabletop.language.inflection import known_form
+from cogarch.tabletop.language.forms import known_form
 from cogarch.tabletop.planning.plan import Goal
 
 if TYPE_CHECKING:
@@ -84,7 +85,8 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
     if not words:
         raise InputError("the instruction is empty")
     vocabulary = model.vocabulary
-    forms = [known_form(w, vocabulary.words) for w in words]
+    tokenizer = model.config.language.tokenizer
+    forms = [known_form(w, vocabulary.words, tokenizer) for w in words]
     known = tuple(f for f in forms if f is not None)
     unknown = tuple(w for w, f in zip(words, forms, strict=True) if f is None)
     read_as = {w: f for w, f in zip(words, forms, strict=True) if f is not None and f != w}

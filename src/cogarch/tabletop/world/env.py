@@ -315,7 +315,11 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         assert self._partner is not None
         held = toy(object_id)
         return self._partner.react(
-            held.category, motion, was_holding, tuple(self._motions_done), toy_attributes(held)
+            held.category,
+            motion,
+            was_holding,
+            tuple(self._motions_done),
+            toy_attributes(held, self._partner.lexicon),
         )
 
     def _lay_out(self, group: str) -> None:

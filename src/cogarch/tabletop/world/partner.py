@@ -39,12 +39,11 @@ import numpy as np
 from cogarch.errors import InputError
 from cogarch.tabletop.names import CATEGORIES, MOTIONS, reward_sign
 from cogarch.tabletop.world.lexicon import (
-    FORMS,
     LEXICON,
-    SLOTS,
-    TEMPLATES,
+    Lexicon,
     Parse,
     category_attributes,
+    lexicon,
     parse,
     table2_sentences,
     template_slots,
@@ -96,14 +95,16 @@ class _Step:
     attributes: tuple[str, ...]
 
 
-def _check_attributes(category: str, attributes: Sequence[str] | None) -> tuple[str, ...]:
+def _check_attributes(
+    category: str, attributes: Sequence[str] | None, words: Lexicon
+) -> tuple[str, ...]:
     """The toy's attributes (its category's by default), each checked to fit the category."""
     if attributes is None:
-        return LEXICON.attributes[category]
+        return words.attributes[category]
     if not attributes:
         raise InputError("attributes: a toy has at least its category's attributes")
     for attribute in attributes:
-        if attribute not in category_attributes(category):
+        if attribute not in category_attributes(category, words):
             raise InputError(f"attribute {attribute!r} is not true of any {category}")
     return tuple(attributes)
 
@@ -179,8 +180,9 @@ class Partner:
     sentences, each from a different template of the step's kind (weights ``config.speech``),
     every slot filled with words true of the step: a noun of the category, a form of a verb of
     the motion, an evaluation of the reward's sign, attributes of the toy. Synonyms replace the
-    word of Table 2 with probability ``config.synonym_probability``. The robot hears the
-    sentences through a :class:`~cogarch.tabletop.world.recognizer.SpeechRecognizer`.
+    word of Table 2 with probability ``config.synonym_probability``. The partner speaks
+    ``config.language`` (:attr:`lexicon`). The robot hears the sentences through a
+    :class:`~cogarch.tabletop.world.recognizer.SpeechRecognizer`.
 
     Args:
         random_state: seed or ``numpy.random.Generator`` (a Generator is used, not copied, so
@@ -195,6 +197,7 @@ class Partner:
     ) -> None:
         self.random_state = random_state
         self.config = PartnerConfig() if config is None else config
+        self.lexicon = lexicon(self.config.language)
         self._rng = np.random.default_rng(random_state)
         self._recognizer = SpeechRecognizer(self.config, self._rng)
 
@@ -209,10 +212,11 @@ class Partner:
         """Reward and utterances for one step; arguments as in :func:`reward_for`.
 
         ``attributes`` are the attribute phrases true of the toy
-        (:func:`~cogarch.tabletop.world.lexicon.toy_attributes`); by default those of its category.
+        (:func:`~cogarch.tabletop.world.lexicon.toy_attributes` in the partner's language); by
+        default those of its category.
         """
         kind = _step_kind(category, motion, was_holding, motions_done)
-        attributes = _check_attributes(category, attributes)
+        attributes = _check_attributes(category, attributes, self.lexicon)
         reward = _REWARD[kind]
         weights = {t: w for t, w in self.config.speech.get(kind, {}).items() if w > 0}
         if not weights or self._rng.random() < self.config.silence_probability:
@@ -236,8 +240,9 @@ class Partner:
 
     def _fill(self, slot: str, step: _Step) -> str:
         """A phrase for ``slot`` that is true of ``step``."""
+        words = self.lexicon
         if slot == "NOUN":
-            return self._synonym(LEXICON.objects[step.category])
+            return self._synonym(words.objects[step.category])
         if slot == "OBJ":
             noun = self._fill("NOUN", step)
             if self._rng.random() < self.config.attribute_probability:
@@ -245,15 +250,18 @@ class Partner:
             return noun
         if slot == "ATTR":
             return self._pick(step.attributes)
-        if slot in FORMS:
-            return self._synonym(LEXICON.verbs[step.motion])[FORMS[slot]]
+        if slot in words.forms:
+            return self._synonym(words.verbs[step.motion])[words.forms[slot]]
         if slot == "EVAL":
-            heads = LEXICON.evaluations[step.reward]
+            heads = words.evaluations[step.reward]
             head = self._synonym(tuple(heads))
-            return f"{head} {self._pick(heads[head])}"
-        return self._pick(SLOTS[slot])
+            return self._pick(heads[head]).format(HEAD=head)
+        if slot == "INTERJ":
+            return self._pick(words.interjections[step.reward])
+        return self._pick(words.slots[slot])
 
     def _say(self, template: str, step: _Step) -> str:
         """One sentence of ``template`` about ``step``."""
-        words = {slot: self._fill(slot, step) for slot in template_slots(template)}
-        return TEMPLATES[template].format(**words)
+        slots = template_slots(template, self.lexicon)
+        fills = {slot: self._fill(slot, step) for slot in slots}
+        return self.lexicon.render(self.lexicon.templates[template], fills)

@@ -3,10 +3,13 @@
 The defaults are a realistic partner (paper §4.1, Fig. 7B: a person speaks after every step and
 a speech recogniser turns the speech into words): the person mixes synonyms, sometimes names an
 attribute of the toy, sometimes says nothing, and the recogniser gets 15 % of the words wrong
-(:mod:`cogarch.tabletop.world.recognizer`). ``word_error_rate = 0`` hears every word as said. A
+(:mod:`cogarch.tabletop.world.recognizer`). ``word_error_rate = 0`` hears every word as said.
+``language`` is the partner's language, a lexicon of :mod:`cogarch.tabletop.world.lexicon`
+(``"ja"``, the paper's romanized Japanese, or ``"en"``, English). A
 configuration loads from TOML or JSON (:meth:`PartnerConfig.load`, the ``--partner`` file of
 ``cogarch experiment``, or the ``[partner]`` table of an experiment configuration)::
 
+    language = "en"
     word_error_rate = 0.3
     silence_probability = 0.0
 
@@ -14,10 +17,11 @@ configuration loads from TOML or JSON (:meth:`PartnerConfig.load`, the ``--partn
     evaluation = 1.0
     sore_evaluation = 0.0
 
-``speech`` gives, for each kind of step, the relative weight of each sentence template
-(:data:`cogarch.tabletop.world.lexicon.TEMPLATES`); :data:`SPEECH_ACTS` says which templates can be
-true of a kind of step (an evaluation needs a non-zero reward, "mata" a repeated motion). A
-kind with no template of positive weight is silent; pick-up while holding always is (paper §6).
+``speech`` gives, for each kind of step, the relative weight of each sentence template (every
+language's lexicon has the same templates, :mod:`cogarch.tabletop.world.lexicon`);
+:data:`SPEECH_ACTS` says which templates can be true of a kind of step (an evaluation needs a
+non-zero reward, "mata" a repeated motion). A kind with no template of positive weight is
+silent; pick-up while holding always is (paper §6).
 """
 
 from __future__ import annotations
@@ -94,6 +98,7 @@ paper's frequent patterns, §4.1)."""
 class PartnerConfig:
     """How the simulated partner speaks and how the robot hears it (module docstring).
 
+    - ``language``: the language the partner speaks (a lexicon's name: ``"ja"``, ``"en"``);
     - ``max_utterances``: at most this many sentences per step, their number drawn uniformly
       from 1 … max_utterances, each from a different template;
     - ``silence_probability``: the chance that the partner says nothing after a step (the
@@ -109,6 +114,7 @@ class PartnerConfig:
     - ``speech``: kind of step → template → relative weight (:data:`SPEECH_ACTS`).
     """
 
+    language: str = "ja"
     max_utterances: int = bounded(2, low=1)
     silence_probability: float = bounded(0.1, low=0.0, high=1.0)
     synonym_probability: float = bounded(0.4, low=0.0, high=1.0)
@@ -122,6 +128,10 @@ class PartnerConfig:
 
     def __post_init__(self) -> None:
         check(self)
+        # Imported here: the lexicons read the template names of SPEECH_ACTS from this module.
+        from cogarch.tabletop.world.lexicon import check_language
+
+        check_language(self.language)
         if self.substitution_share + self.deletion_share + self.insertion_share <= 0:
             raise ConfigError("substitution_share, deletion_share, insertion_share: all 0")
         for kind, weights in self.speech.items():

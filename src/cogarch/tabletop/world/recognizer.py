@@ -21,10 +21,10 @@ expected number of errors per spoken word is therefore ``word_error_rate``; the 
 (:func:`word_error_rate`, the edit distance between the word sequences) is that within sampling
 noise, slightly less when two errors happen to align as one.
 
-:data:`VOCABULARY` is what the recogniser can output: the partner's lexicon
-(:mod:`cogarch.tabletop.world.lexicon`), words that sound like its words but that the partner never
-says (:data:`NEAR_MISSES`) and fillers (:data:`FILLERS`). It is the robot's vocabulary (the word
-modality's dimension).
+:func:`vocabulary` is what the recogniser can output: the partner's lexicon
+(:mod:`cogarch.tabletop.world.lexicon`, in the partner's language), words that sound like its
+words but that the partner never says (the lexicon's ``near_misses``) and fillers. It is the
+robot's vocabulary (the word modality's dimension); :data:`VOCABULARY` is the Japanese one.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ from typing import Final
 import numpy as np
 
 from cogarch.errors import InputError
-from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.lexicon import LEXICON, Lexicon, lexicon
 from cogarch.tabletop.world.partner_config import PartnerConfig
 
 __all__ = [
@@ -45,60 +45,32 @@ __all__ = [
     "NEAR_MISSES",
     "VOCABULARY",
     "SpeechRecognizer",
+    "confusions",
+    "vocabulary",
     "edit_distance",
     "word_error_rate",
 ]
 
-NEAR_MISSES: Final = (
-    "nigeru",  # nigiru
-    "kuru",  # huru
-    "haru",  # huru
-    "horu",  # boru, huru
-    "doru",  # boru
-    "boro",  # boru
-    "kame",  # dame, tsukame
-    "tsukare",  # tsukame
-    "tsukau",  # tsukame
-    "tsukande",  # tsukanda
-    "kumo",  # kuma
-    "tame",  # tama, dame
-    "momo",  # momu
-    "yuzuru",  # yusuru
-    "shimai",  # shimau
-    "karai",  # karui, katai
-    "kowai",  # kawaii
-    "mada",  # mata
-    "iie",  # ii
-    "kigurumi",  # nuigurumi
-    "karakasa",  # marakasu
-    "sukunai",  # yokunai
-    "supu",  # supure
-    "dake",  # dame
-    "kara",  # karui
-    "hako",  # ha
-    "tsumetaku",  # tsumetai
-    "yawaraka",  # yawarakai
-    "hidari",  # midori
-    "pinchi",  # pinku
-    "hairu",  # haiiro
-    "chiisana",  # chiisai
-    "kiiro",  # kiiroi
-    "ooi",  # ookii
-    "shika",  # sheka
-    "mondai",  # monda
-)
-"""Real words close to the partner's (the word each is near in the comment) that the partner
-never says: what a recogniser outputs when it mishears."""
+NEAR_MISSES: Final = LEXICON.near_misses
+"""Real words close to the partner's that the partner never says: what a recogniser outputs
+when it mishears (the Japanese lexicon's; each lexicon file lists its own)."""
 
-FILLERS: Final = ("e", "ano", "eto", "un", "to")
-"""Hesitations and a particle the recogniser may insert."""
+FILLERS: Final = LEXICON.fillers
+"""Hesitations the recogniser may insert (Japanese)."""
 
-INSERTIONS: Final = (*FILLERS, "wo", "no", "ha", "ga", "da", "yo", "ne")
+INSERTIONS: Final = (*FILLERS, *LEXICON.insertions)
 """The words an insertion error adds: fillers and particles, the short words a recogniser
-inserts."""
+inserts (Japanese)."""
 
-VOCABULARY: Final = tuple(dict.fromkeys((*LEXICON.words, *NEAR_MISSES, *FILLERS)))
-"""Every word the recogniser can output, in a fixed order (the robot's vocabulary)."""
+
+def vocabulary(lexicon: Lexicon = LEXICON) -> tuple[str, ...]:
+    """Every word the recogniser of a partner speaking ``lexicon`` can output, in a fixed
+    order (the robot's vocabulary): the lexicon's words, its near misses and fillers."""
+    return tuple(dict.fromkeys((*lexicon.words, *lexicon.near_misses, *lexicon.fillers)))
+
+
+VOCABULARY: Final = vocabulary(LEXICON)
+"""Every word the recogniser of the Japanese partner can output (the robot's vocabulary)."""
 
 
 def edit_distance(a: Sequence[object], b: Sequence[object]) -> int:
@@ -123,11 +95,14 @@ def word_error_rate(pairs: Sequence[tuple[str, str]]) -> float:
 
 
 @cache
-def confusions(word: str, size: int) -> tuple[tuple[str, ...], np.ndarray]:
-    """The ``size`` words of :data:`VOCABULARY` nearest to ``word`` (ties in vocabulary order)
-    and the probability of hearing each instead of it (proportional to similarity)."""
+def confusions(
+    word: str, size: int, lexicon: Lexicon = LEXICON
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """The ``size`` words of the :func:`vocabulary` of ``lexicon`` nearest to ``word`` (ties in
+    vocabulary order) and the probability of hearing each instead of it (proportional to
+    similarity)."""
     scored = []
-    for other in VOCABULARY:
+    for other in vocabulary(lexicon):
         if other != word:
             distance = edit_distance(word, other) / max(len(word), len(other))
             scored.append((distance, other))
@@ -151,6 +126,7 @@ class SpeechRecognizer:
         self, config: PartnerConfig, random_state: int | np.random.Generator | None = None
     ) -> None:
         self.config = config
+        self._lexicon = lexicon(config.language)
         self._rng = np.random.default_rng(random_state)
 
     def recognize(self, sentence: str) -> str:
@@ -162,10 +138,11 @@ class SpeechRecognizer:
         for word in sentence.split():
             draw = self._rng.random()
             if draw < substitute:
-                words, p = confusions(word, self.config.confusion_size)
+                words, p = confusions(word, self.config.confusion_size, self._lexicon)
                 heard.append(words[self._rng.choice(len(words), p=p)])
             elif draw >= substitute + delete:
                 heard.append(word)
             if self._rng.random() < insert:
-                heard.append(INSERTIONS[self._rng.integers(len(INSERTIONS))])
+                insertions = (*self._lexicon.fillers, *self._lexicon.insertions)
+                heard.append(insertions[self._rng.integers(len(insertions))])
         return " ".join(heard)

@@ -1,0 +1,55 @@
+"""An unknown verb form → a heard form of the same verb, in the partner's language (paper §6).
+
+An instruction may ask with a verb form the robot never heard: the Japanese imperative "hure"
+(shake!) or request "katazukete" (clean it up, please), the English "shakes" or "grasping".
+:func:`known_form` undoes the language's regular endings to candidate dictionary forms,
+conjugates each candidate again, and keeps the forms the vocabulary knows
+(:mod:`cogarch.tabletop.language.inflection` for Japanese,
+:mod:`cogarch.tabletop.language.english` for English, chosen by the robot's tokenizer). A form
+of the same verb is what the robot can understand; which form it heard matters little, and of
+several the one sharing the longest beginning with the word is taken.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Container, Iterable, Mapping
+from types import MappingProxyType, ModuleType
+from typing import Final
+
+from cogarch.tabletop.language import english, inflection
+
+__all__ = ["CONJUGATIONS", "known_form"]
+
+CONJUGATIONS: Final[Mapping[str, ModuleType]] = MappingProxyType(
+    {"japanese": inflection, "english": english}
+)
+"""Tokenizer → the module of its language's verb forms (``dictionary_forms``, ``inflections``);
+a tokenizer without one reads only the forms it heard."""
+
+
+def _shared_start(a: str, b: str) -> int:
+    n = 0
+    for x, y in zip(a, b, strict=False):
+        if x != y:
+            break
+        n += 1
+    return n
+
+
+def known_form(
+    word: str, vocabulary: Container[str] & Iterable[str], tokenizer: str = "japanese"
+) -> str | None:
+    """``word`` if the vocabulary knows it, else a known form of the same verb in the language
+    of ``tokenizer``, else None."""
+    if word in vocabulary:
+        return word
+    conjugation = CONJUGATIONS.get(tokenizer)
+    if conjugation is None:
+        return None
+    forms = {
+        f for lemma in conjugation.dictionary_forms(word) for f in conjugation.inflections(lemma)
+    }
+    known = [w for w in vocabulary if w in forms]
+    if not known:
+        return None
+    return max(known, key=lambda w: _shared_start(w, word))
