@@ -17,9 +17,12 @@ from cogarch.sweep.plan import SweepPlan, load_grid
 from cogarch.tabletop.experiment.protocol import ExperimentConfig
 from cogarch.tabletop.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS, reward_sign
 from cogarch.tabletop.world.lexicon import (
+    LANGUAGES,
     LEXICON,
     SLOTS,
     language,
+    lexicon,
+    template_sentences,
     toy_attributes,
 )
 from cogarch.tabletop.world.objects import CATALOGUE, PALETTE
@@ -77,7 +80,8 @@ def random_robot(seed: int, n_steps: int) -> Iterator[Step]:
 def spoken(
     seed: int, n_steps: int, config: PartnerConfig | None = None
 ) -> Iterator[tuple[Step, Feedback]]:
-    """The partner's feedback to a random robot, for a toy of the step's category."""
+    """The partner's feedback to a random robot, for a toy of the step's category (its
+    attributes in the partner's language)."""
     partner = Partner(random_state=seed, config=config)
     toys = {c: [t for t in CATALOGUE if t.category == c] for c in CATEGORIES}
     rng = np.random.default_rng(seed + 1)
@@ -86,7 +90,7 @@ def spoken(
         category, _, holding, _ = step
         if not holding:
             held = toys[category][int(rng.integers(len(toys[category])))]
-        yield step, partner.react(*step, toy_attributes(held))
+        yield step, partner.react(*step, toy_attributes(held, partner.lexicon))
 
 
 CLEAN = PartnerConfig(word_error_rate=0.0)
@@ -160,9 +164,13 @@ ALLOWED = {
 """Reward sign → the (object, motion) pairs an evaluation of that sign may be about."""
 
 
+@pytest.mark.parametrize("language", LANGUAGES)
 @pytest.mark.parametrize("seed", range(3))
-def test_spoken_sentences_are_grammatical_and_true(seed: int) -> None:
-    for (category, motion, holding, done), feedback in spoken(seed, 500):
+def test_spoken_sentences_are_grammatical_and_true(seed: int, language: str) -> None:
+    words = lexicon(language)
+    for (category, motion, holding, done), feedback in spoken(
+        seed, 500, PartnerConfig(language=language)
+    ):
         assert feedback.reward == reward_for(category, motion, holding, done)
         if holding and motion == "pick_up":
             assert feedback.spoken == feedback.heard == ()
@@ -170,8 +178,8 @@ def test_spoken_sentences_are_grammatical_and_true(seed: int) -> None:
         assert len(feedback.spoken) <= 2 and len(feedback.heard) == len(feedback.spoken)
         truth = {"object": category, "motion": motion, "reward": reward_sign(feedback.reward)}
         for sentence in feedback.spoken:
-            p = parse(sentence)
-            assert p.grammatical and not p.disagreeing, sentence
+            p = parse(sentence, words)
+            assert p.rule in words.templates and not p.disagreeing, sentence
             for concept in CONCEPTS:
                 assert p.said[concept] <= {truth[concept]}, sentence
 
@@ -235,10 +243,12 @@ def test_never_a_ruled_out_combination() -> None:
         assert said == feasible if everything else len(said) >= 4
 
 
-def test_every_table2_word_is_heard_in_training() -> None:
+@pytest.mark.parametrize("language", LANGUAGES)
+def test_every_table2_word_is_heard_in_training(language: str) -> None:
     """500 steps, a training run's length: every word of Table 2 reaches the robot."""
-    heard = {w for _, f in spoken(0, 500) for s in f.utterances for w in s.split()}
-    table2_words = {w for s, *_ in table2_sentences() for w in s.split()}
+    config = PartnerConfig(language=language)
+    heard = {w for _, f in spoken(0, 500, config) for s in f.utterances for w in s.split()}
+    table2_words = {w for s, *_ in table2_sentences(lexicon(language)) for w in s.split()}
     assert len(table2_words) == 16
     assert table2_words <= heard
 
@@ -345,20 +355,34 @@ def test_experiment_config_holds_the_partner() -> None:
 # --- grammar and judge ------------------------------------------------------------------
 
 
-def test_language_uses_exactly_the_lexicon() -> None:
-    used = {w for s in language() for w in s.split()}
-    assert used == set(LEXICON.words)
+@pytest.mark.parametrize("name", LANGUAGES)
+def test_language_uses_exactly_the_lexicon(name: str) -> None:
+    words = lexicon(name)
+    used = {w for s in language(words) for w in s.split()}
+    assert used == set(words.words)
+    spoken = {w for t in words.templates for s in template_sentences(t, words) for w in s.split()}
+    assert spoken == used  # the judge's patterns add no word the partner never says
 
 
-def test_two_words_for_every_category_motion_and_reward() -> None:
-    assert all(len(nouns) >= 2 for nouns in LEXICON.objects.values())
-    for verbs in LEXICON.verbs.values():
+@pytest.mark.parametrize("name", LANGUAGES)
+def test_two_words_for_every_category_motion_and_reward(name: str) -> None:
+    words = lexicon(name)
+    assert all(len(nouns) >= 2 for nouns in words.objects.values())
+    for verbs in words.verbs.values():
         assert len(verbs) >= 2 and len({tuple(v) for v in verbs}) == 1  # the same forms
-    assert all(len(heads) >= 2 for heads in LEXICON.evaluations.values())
+    assert all(len(heads) >= 2 for heads in words.evaluations.values())
 
 
-def test_table2_sentences_parse_to_their_truth() -> None:
-    rows = table2_sentences()
+@pytest.mark.parametrize(
+    ("name", "first", "last"),
+    [
+        ("ja", "nuigurumi wo tsukame", "supure kan wo huru no ha dame desu"),
+        ("en", "pick up the stuffed toy", "it's bad to shake the spray can"),
+    ],
+)
+def test_table2_sentences_parse_to_their_truth(name: str, first: str, last: str) -> None:
+    words = lexicon(name)
+    rows = table2_sentences(words)
     assert len(rows) == 24
     assert [c for _, c, _, _ in rows] == [c for c in CATEGORIES for _ in range(6)]
     assert [(m, r) for _, _, m, r in rows[:6]] == [
@@ -369,10 +393,10 @@ def test_table2_sentences_parse_to_their_truth() -> None:
         ("shake", "positive"),
         ("shake", "negative"),
     ]
-    assert rows[0][0] == "nuigurumi wo tsukame"
-    assert rows[-1][0] == "supure kan wo huru no ha dame desu"
+    assert rows[0][0] == first
+    assert rows[-1][0] == last
     for sentence, category, motion, sign in rows:
-        p = parse(sentence)
+        p = parse(sentence, words)
         assert (p.grammatical, p.object, p.motion, p.reward) == (True, category, motion, sign)
 
 
@@ -437,12 +461,14 @@ def test_parse_is_total_and_canonical(words: list[str]) -> None:
     assert p.grammatical == (" ".join(words) in language())
 
 
-def test_lexicon_uses_canonical_names() -> None:
-    assert tuple(LEXICON.objects) == CATEGORIES
-    assert tuple(LEXICON.verbs) == MOTIONS
-    assert set(LEXICON.evaluations) | set(LEXICON.implied_rewards.values()) == set(REWARD_SIGNS)
-    assert set(LEXICON.attributes) == set(CATEGORIES)
-    assert set(LEXICON.colours) == set(PALETTE)
+@pytest.mark.parametrize("name", LANGUAGES)
+def test_lexicon_uses_canonical_names(name: str) -> None:
+    words = lexicon(name)
+    assert tuple(words.objects) == CATEGORIES
+    assert tuple(words.verbs) == MOTIONS
+    assert set(words.evaluations) | set(words.implied_rewards.values()) == set(REWARD_SIGNS)
+    assert set(words.attributes) == set(CATEGORIES)
+    assert set(words.colours) == set(PALETTE)
 
 
 def test_judge_accepts_an_attribute_before_an_object_but_not_after() -> None:

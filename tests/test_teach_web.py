@@ -25,7 +25,7 @@ from browser import chromium_page
 from cogarch.tabletop.teach.client import Reply, TeachClient, TeachServer
 from cogarch.tabletop.teach.store import DATABASE
 from cogarch.tabletop.teach.web import MAX_BODY, TOKEN_HEADER
-from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.lexicon import LEXICON, lexicon
 from cogarch.tabletop.world.objects import toy
 
 STEPS = 4
@@ -206,3 +206,31 @@ def test_a_whole_episode_is_taught_in_the_browser(served: Served, tmp_path: Path
     taught = [json.loads(u) for e, _, u in rows(served.out) if e == episode - 1]
     assert len(taught) == STEPS
     assert all(u[-1]["text"] == "ii ne robot" and u[-1]["unknown"] == ["robot"] for u in taught)
+
+
+def test_an_english_episode_is_taught_in_the_browser(tmp_path: Path) -> None:
+    """``--language en``: the page asks and hints in English, the robot hears English words."""
+    english = lexicon("en")
+    server = TeachServer.start(
+        tmp_path / "run", "--language", "en", "--steps-per-episode", "2", "--ask-entropy", "0"
+    )
+    try:
+        with chromium_page(tmp_path / "profile") as page:
+            page.goto(server.url)
+            page.wait_for_selector("#where:has-text('episode 1 · step 1 / 2')")
+            assert "(English;" in page.text_content("label[for='utterance']")
+            assert page.get_attribute("#utterance", "placeholder") == english.example
+            for step in (1, 2):
+                state = server.client().state()
+                if step == 1:  # a pick-up from the desk, with every toy uncertain
+                    assert page.text_content("#question") == "The robot asks: what is this?"
+                noun = english.objects[toy(state["object_id"]).category][0]
+                page.fill("#utterance", f"No, that's a {noun}!")
+                page.press("#utterance", "Enter")
+                page.click("button[data-reward='1']")
+                page.wait_for_selector(f"#message:has-text('step {step} of episode 1 ')")
+            page.wait_for_selector("#where:has-text('episode 2 · step 1 / 2')")
+    finally:
+        assert server.stop() == 130, server.errors()
+    heard = [json.loads(u)[0]["words"] for _, _, u in rows(tmp_path / "run")]
+    assert all(w[:3] == ["no", "that's", "a"] and set(w) <= set(english.words) for w in heard)

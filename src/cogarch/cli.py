@@ -237,7 +237,7 @@ def describe(
     from cogarch.tabletop.world.sensors import StepFacts
 
     config = _run_config(run_dir)
-    env = make_world(config.seed, model.config)
+    env = make_world(config.seed, model.config, config.partner)
     # The partner's reward for this motion: pick-up from the desk, the other motions on the held
     # toy; clean-up as the end of the rewarded cycle (after the right motion).
     done = (RIGHT_MOTION[category],) if motion == "clean_up" else ()
@@ -258,7 +258,9 @@ def describe(
 @app.command()
 def instruct(
     run_dir: Annotated[Path, typer.Argument(help="a run directory made by experiment")],
-    sentence: Annotated[str, typer.Argument(help='an instruction, e.g. "boru wo hure"')],
+    sentence: Annotated[
+        str, typer.Argument(help='an instruction, e.g. "boru wo hure" or "shake the ball"')
+    ],
     seed: Annotated[int, typer.Option(help="desk layout of the test toys")] = 0,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     max_steps: Annotated[int, typer.Option(min=1, help="steps before giving up")] = 6,
@@ -278,7 +280,7 @@ def instruct(
     from cogarch.tabletop.experiment.protocol import make_world
     from cogarch.tabletop.planning.plan import concept_meanings
 
-    env = make_world(config.seed, model.config)
+    env = make_world(config.seed, model.config, config.partner)
     goal = instruction.goal
     try:
         obs, info = env.reset(seed=seed, options={"group": "test"})
@@ -498,6 +500,9 @@ def teach(
     resume: Annotated[
         bool, typer.Option(help="continue the session in --out from its last answered step")
     ] = False,
+    language: Annotated[
+        str | None, typer.Option(help="the language you speak to the robot: ja or en [ja]")
+    ] = None,
     voice: Annotated[
         bool, typer.Option(help="speak the robot's sentences with espeak-ng (a WAV without sound)")
     ] = False,
@@ -547,6 +552,7 @@ def teach(
         "seed": seed,
         "steps_per_episode": steps_per_episode,
         "ask_entropy": ask_entropy,
+        "language": language,
         "agent": None if agent is None else _agent_config(agent),
     }
     session = Session.start(

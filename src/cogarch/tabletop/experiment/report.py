@@ -36,6 +36,7 @@ from cogarch.tabletop.experiment.paper_numbers import (
     Reference,
 )
 from cogarch.tabletop.names import CONCEPTS
+from cogarch.tabletop.world.lexicon import lexicon, parse
 from cogarch.templates import template
 
 REPORT_NAME: Final = "report.html"
@@ -306,9 +307,11 @@ def _generation_counts(generation: Mapping[str, Any]) -> Table:
     return Table(header, rows, f"{n} sentences generated from the test episode's observations")
 
 
-def _generation_examples(examples: Sequence[Mapping[str, Any]]) -> Table:
-    """Fig. 10A: example sentences with the observation and the judgements."""
+def _generation_examples(examples: Sequence[Mapping[str, Any]], language: str) -> Table:
+    """Fig. 10A: every sentence with the observation, the judgements and the rule of the
+    partner's grammar (in ``language``, docs/grammar.md) that accepts it."""
     rows = []
+    words = lexicon(language)
     for index, example in enumerate(examples, start=1):
         observation = example["observation"]
         grammatical = example["grammatical"]
@@ -316,14 +319,19 @@ def _generation_examples(examples: Sequence[Mapping[str, Any]]) -> Table:
         row += [Cell(str(observation[c])) for c in CONCEPTS]
         row.append(Cell(example["sentence"]))
         row.append(Cell("○" if grammatical else "×", "ok" if grammatical else "bad"))
+        row.append(Cell(parse(example["sentence"], words).rule or "—"))
         for concept in CONCEPTS:
             judgement = example.get(concept, "missing")
             css = {"correct": "ok", "wrong": "bad"}.get(judgement, "none")
             row.append(Cell(JUDGEMENT_MARKS.get(judgement, str(judgement)), css))
         rows.append(row)
-    header = ["#", "object", "motion", "reward", "generated sentence", "grammar"]
+    header = ["#", "object", "motion", "reward", "generated sentence", "grammar", "rule"]
     header += [f"{c} judged" for c in CONCEPTS]
-    return Table(header, rows, "Examples (○ correct, × wrong, Δ not mentioned)")
+    caption = (
+        f"Every sentence, judged by the {words.name} grammar of docs/grammar.md (rule: the "
+        "template or pattern that accepts it; ○ correct, × wrong, Δ not mentioned)"
+    )
+    return Table(header, rows, caption)
 
 
 # --- Fig. 11 ------------------------------------------------------------------------------------
@@ -431,7 +439,12 @@ def render_html(results: Results, figures: Mapping[str, Path]) -> str:
         table2=_table2(results),
         generation_counts=None if generation is None else _generation_counts(generation),
         generation_examples=(
-            None if generation is None else _generation_examples(generation.get("examples", []))
+            None
+            if generation is None
+            else _generation_examples(
+                generation.get("examples", []),
+                results.get("config", {}).get("partner", {}).get("language", "ja"),
+            )
         ),
         log_likelihood=_log_likelihood(results),
         fig12=_fig12(results),

@@ -10,7 +10,9 @@ from (Eq. 6), and the robot infers ``ẑ_t`` and predicts ``z̄_{t+1}``
 (:func:`~cogarch.tabletop.experiment.protocol.predict_next`). After ``steps_per_episode`` steps it
 learns the episode online (Algorithm 1) and says what it now knows
 (:mod:`cogarch.tabletop.teach.knowledge`). When it picks up a toy whose object concept is uncertain
-it asks :data:`QUESTION`; the answer is an utterance like any other.
+it asks its question (:attr:`Session.question`, "kore ha nani?" in Japanese, "what is this?" in
+English); the answer is an utterance like any other. The person speaks the session's
+``language``; the robot's vocabulary is that language's lexicon.
 
 Resume. The world is deterministic given the seed and the actions, and so is the robot given its
 saved state and what it heard, so a session is rebuilt from the database: the world replays
@@ -41,13 +43,12 @@ from cogarch.tabletop.teach.results import EpisodeReport, TeachResults
 from cogarch.tabletop.teach.speech import Voice
 from cogarch.tabletop.teach.store import DATABASE, StepRecord, Store
 from cogarch.tabletop.world import TabletopEnv
-from cogarch.tabletop.world.lexicon import LEXICON
+from cogarch.tabletop.world.lexicon import lexicon
+from cogarch.tabletop.world.partner_config import PartnerConfig
 from cogarch.tabletop.world.sensors import StepFacts
 
-__all__ = ["MODEL_DIR", "QUESTION", "Answered", "EpisodeReport", "Pending", "Session"]
+__all__ = ["MODEL_DIR", "Answered", "EpisodeReport", "Pending", "Session"]
 
-#: What the robot asks about a toy it cannot place ("what is this?"), in the lexicon's spelling.
-QUESTION = "kore ha nani?"
 #: The sensor modality that holds the reward's sign (``cogarch.tabletop.world.sensors``).
 REWARD_MODALITY = "reward"
 MODEL_DIR = "model"
@@ -126,6 +127,8 @@ class Session:
         self.out = out_dir
         self.store = store
         self.config = store.config
+        self.lexicon = lexicon(self.config.language)
+        """The person's language: the robot's words, its question, the page's hints."""
         self.env = env
         self.model = model
         self.voice = voice
@@ -137,6 +140,11 @@ class Session:
         self._held: tuple[np.ndarray | None, Box | None] = (None, None)
         self._replaying = False
         self.pending: Pending
+
+    @property
+    def question(self) -> str:
+        """What the robot asks about a toy it cannot place, in the person's language."""
+        return self.lexicon.question
 
     # ------------------------------------------------------------------ building
     @classmethod
@@ -167,16 +175,18 @@ class Session:
                     )
         else:
             store = Store.create(out, TeachConfig.from_dict(settings))
-        speaker = Voice(out) if voice else None
         config = store.config
+        speaker = Voice(out, lexicon(config.language).voice) if voice else None
         progress("building the world")
-        env = make_world(config.seed, config.agent, render_mode="rgb_array")
+        partner = PartnerConfig(language=config.language)
+        env = make_world(config.seed, config.agent, partner, render_mode="rgb_array")
         model_dir = out / MODEL_DIR
         if resume and model_dir.is_dir():
             model = IntegratedModel.load(model_dir)
         else:
             agent = sensed_config(config.agent, env)  # with the arm's motor repertoire
-            model = IntegratedModel(LEXICON.words, agent, random_state=config.seed)
+            words = lexicon(config.language).words
+            model = IntegratedModel(words, agent, random_state=config.seed)
         session = cls(out, store, env, model, speaker)
         records = store.steps()
         if records:
@@ -300,7 +310,7 @@ class Session:
         """Speak the pending step's question, if the robot asks one (with a voice)."""
         p = self.pending
         if p.asked and self.voice is not None:
-            self.voice.say(QUESTION, f"e{p.episode + 1:03d}_s{p.step + 1:03d}_question")
+            self.voice.say(self.question, f"e{p.episode + 1:03d}_s{p.step + 1:03d}_question")
 
     def _take(self, record: StepRecord, feedback: Feedback) -> Answered:
         """Everything after the record: the robot hears, infers, learns at the episode's end."""

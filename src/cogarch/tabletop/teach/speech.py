@@ -1,10 +1,12 @@
 """The robot's voice: espeak-ng speaks its sentences and questions (``cogarch teach --voice``).
 
-The romanized words are written in katakana for espeak-ng's Japanese voice
+The voice is the language's (the lexicon's ``voice``). For Japanese the romanized words are
+written in katakana for espeak-ng's Japanese voice
 (:func:`~cogarch.tabletop.language.japanese.romaji_to_kana`; the particles は / へ as pronounced, ワ
-/ エ). With a sound device (an ALSA playback device or a PulseAudio / PipeWire socket) the sentence
-is played; without one it is written as a WAV file into ``RUN/speech/``. Speaking runs on one
-background thread, so that the person's next step does not wait for it.
+/ エ); other languages are spoken as written. With a sound device (an ALSA playback device or a
+PulseAudio / PipeWire socket) the sentence is played; without one it is written as a WAV file
+into ``RUN/speech/``. Speaking runs on one background thread, so that the person's next step does
+not wait for it.
 """
 
 from __future__ import annotations
@@ -33,8 +35,11 @@ def has_sound_device() -> bool:
     )
 
 
-def speakable(sentence: str) -> str:
-    """A romanized sentence in katakana, word by word, for the Japanese voice."""
+def speakable(sentence: str, voice: str = "ja") -> str:
+    """What espeak-ng's ``voice`` is given to say ``sentence``: for the Japanese voice the
+    romanized sentence in katakana, word by word; for another voice the sentence itself."""
+    if voice != "ja":
+        return sentence
     kana = [_SPOKEN_PARTICLES.get(w) or romaji_to_kana(w) or w for w in tokenize(sentence)]
     return " ".join(kana) + ("?" if sentence.rstrip().endswith("?") else "")
 
@@ -42,23 +47,26 @@ def speakable(sentence: str) -> str:
 class Voice:
     """espeak-ng behind a one-thread queue; :meth:`close` waits for what is still being said."""
 
-    def __init__(self, run_dir: str | Path, executable: str = "espeak-ng") -> None:
+    def __init__(
+        self, run_dir: str | Path, voice: str = "ja", executable: str = "espeak-ng"
+    ) -> None:
         found = shutil.which(executable)
         if found is None:
             raise InputError(
                 f"--voice needs {executable} (Debian: apt-get install espeak-ng); not found"
             )
         self.executable = found
+        self.voice = voice
         self.folder = Path(run_dir) / "speech"
         self.plays = has_sound_device()
         self._queue = ThreadPoolExecutor(max_workers=1, thread_name_prefix="voice")
 
     def say(self, sentence: str, name: str) -> Future[Path | None]:
         """Speak ``sentence``; the future gives the WAV written (None when played)."""
-        return self._queue.submit(self._speak, speakable(sentence), name)
+        return self._queue.submit(self._speak, speakable(sentence, self.voice), name)
 
     def _speak(self, text: str, name: str) -> Path | None:
-        command = [self.executable, "-v", "ja"]
+        command = [self.executable, "-v", self.voice]
         if self.plays:
             subprocess.run([*command, text], check=True, capture_output=True, timeout=30)
             return None

@@ -40,7 +40,7 @@ def _step_panel(session: Session, p: Pending) -> Panel:
     else:
         lines.append("It knows no words yet.")
     if p.asked:
-        lines.append("[bold yellow]The robot asks: kore ha nani?[/bold yellow]")
+        lines.append(f"[bold yellow]The robot asks: {session.question}[/bold yellow]")
     n = session.config.steps_per_episode
     title = f"episode {p.episode + 1} · step {p.step + 1}/{n} · reward so far "
     return Panel("\n".join(lines), title=title + f"{session.episode_reward:g}", expand=False)

@@ -41,7 +41,7 @@ from starlette.staticfiles import StaticFiles
 from cogarch.errors import InputError
 from cogarch.tabletop.teach.feedback import MAX_CHARACTERS, MAX_UTTERANCES, FeedbackError
 from cogarch.tabletop.teach.picture import jpeg_data_url, outlined
-from cogarch.tabletop.teach.session import QUESTION, Answered, Session
+from cogarch.tabletop.teach.session import Answered, Session
 from cogarch.templates import template
 
 __all__ = ["MAX_BODY", "TOKEN_HEADER", "create_app", "listen", "serve"]
@@ -98,7 +98,7 @@ class _Page:
             "holding": p.was_holding,
             "sentence": p.reading.sentence,
             "confidence": p.reading.confidence,
-            "question": QUESTION if p.asked else None,
+            "question": s.question if p.asked else None,
             "episode_reward": s.episode_reward,
             "episode_rewards": [r.reward for r in s.reports],
             "questions": [r.questions for r in s.reports],
@@ -125,6 +125,9 @@ def create_app(session: Session, hosts: tuple[str, ...] = ("127.0.0.1", "localho
             token=page.token,
             max_characters=MAX_CHARACTERS,
             max_utterances=MAX_UTTERANCES,
+            typing=session.lexicon.typing,
+            example=session.lexicon.example,
+            language=session.lexicon.language,
         )
         return HTMLResponse(html, headers=_SECURITY_HEADERS)
 
