@@ -25,6 +25,7 @@ from collections.abc import Collection
 from typing import Final
 
 from cogarch.language.tokenize import UnicodeWords
+from cogarch.tabletop.language.spelling import known_spelling
 
 __all__ = ["EnglishWords", "dictionary_forms", "inflections"]
 
@@ -46,17 +47,7 @@ class EnglishWords:
         self._words = UnicodeWords()
 
     def __call__(self, text: str, known: Collection[str] | None = None) -> list[str]:
-        words = self._words(text)
-        if not known or all(word in known for word in words):
-            return words
-        by_key: dict[str, list[str]] = {}
-        for word in known:
-            by_key.setdefault(_key(word), []).append(word)
-        out = []
-        for word in words:
-            matches = by_key.get(_key(word), [])
-            out.append(matches[0] if word not in known and len(matches) == 1 else word)
-        return out
+        return known_spelling(self._words(text), known, _key)
 
 
 def _doubles(stem: str) -> bool:

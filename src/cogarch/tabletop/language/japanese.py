@@ -35,6 +35,7 @@ from functools import cache
 from typing import Any
 
 from cogarch.errors import CogarchError
+from cogarch.tabletop.language.spelling import known_spelling
 
 __all__ = ["JapaneseWords", "MissingExtraError", "romaji_to_kana", "romanize", "tokenize"]
 
@@ -235,20 +236,6 @@ def _length_key(word: str) -> str:
     return "".join(out)
 
 
-def _known_spelling(words: list[str], known: Collection[str] | None) -> list[str]:
-    """Each word, or the one known word it equals up to vowel length (if exactly one)."""
-    if not known or all(word in known for word in words):
-        return words
-    by_key: dict[str, list[str]] = {}
-    for word in known:
-        by_key.setdefault(_length_key(word), []).append(word)
-    out = []
-    for word in words:
-        matches = by_key.get(_length_key(word), [])
-        out.append(matches[0] if word not in known and len(matches) == 1 else word)
-    return out
-
-
 def _romanized_words(text: str, known: Collection[str] | None = None) -> list[str]:
     """Romanized text: split at whitespace and punctuation, each word in the lexicon's spelling
     (a word of ``known`` as it is: the filler "e" stays "e", not the particle "he")."""
@@ -299,7 +286,7 @@ def tokenize(text: str, known: Collection[str] | None = None) -> list[str]:
         raise TypeError(f"an utterance must be a str, got {type(text).__name__}")
     text = unicodedata.normalize("NFKC", text)
     words = _japanese_words(text) if _is_japanese(text) else _romanized_words(text, known)
-    return _known_spelling(words, known)
+    return known_spelling(words, known, _length_key)
 
 
 class JapaneseWords:
