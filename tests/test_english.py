@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import tomllib
+from importlib import resources
 from pathlib import Path
 
 import pytest
@@ -20,6 +22,7 @@ from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.experiment.protocol import Experiment, ExperimentConfig
 from cogarch.tabletop.language.forms import known_form
 from cogarch.tabletop.teach.config import TeachConfig
+from cogarch.tabletop.world.lexicon import _read as read_lexicon
 from cogarch.tabletop.world.lexicon import (
     instruction_sentences,
     lexicon,
@@ -123,6 +126,24 @@ def test_the_robot_reads_its_partners_language() -> None:
     assert TeachConfig(language="en").agent.language.tokenizer == "english"
     own = dataclasses.replace(AGENT, language=dataclasses.replace(AGENT.language, tokenizer="x"))
     assert ExperimentConfig(agent=own, partner=english.partner).agent == own  # yours is kept
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        (lambda d: d["templates"].pop("naming"), r"\[templates\]: expected the templates"),
+        (lambda d: d["forms"].update(V_PAST="preterite"), "nothing fills the slots V_PAST"),
+        (lambda d: d["templates"].update(naming="this is a {THING}"), r"unknown slot \{THING\}"),
+        (lambda d: d["templates"].update(naming="this be a {OBJ}"), "words of no table: be"),
+        (lambda d: d["objects"].pop("ball"), r"\[objects\]: expected the keys"),
+    ],
+)
+def test_a_malformed_lexicon_file_is_a_config_error_naming_the_problem(change, match) -> None:
+    text = resources.files("cogarch.tabletop.world").joinpath("lexicons", "en.toml").read_text()
+    data = tomllib.loads(text)
+    change(data)
+    with pytest.raises(ConfigError, match=match):
+        read_lexicon("en", data)
 
 
 def test_an_unknown_language_is_a_config_error() -> None:

@@ -84,6 +84,8 @@ __all__ = [
 ]
 
 _DATA: Final = "lexicons"
+_VOWELS: Final = "aeiou"
+"""The vowel letters, before which the ``article`` rule writes its other form."""
 _SLOT: Final = re.compile(r"\{(\w+)\}")
 _TEMPLATE_NAMES: Final = frozenset(t for templates in SPEECH_ACTS.values() for t in templates)
 
@@ -213,7 +215,7 @@ class Lexicon:
         if self.article is not None:
             word, before_vowel = self.article
             tokens = [
-                before_vowel if t == word and following[:1] in "aeiou" and following else t
+                before_vowel if t == word and following[:1] and following[0] in _VOWELS else t
                 for t, following in zip(tokens, [*tokens[1:], ""], strict=True)
             ]
         return " ".join(tokens)
@@ -329,6 +331,8 @@ def _read(language: str, data: dict[str, Any]) -> Lexicon:
 def _check(lexicon: Lexicon, where: str) -> None:
     """The grammar's cross-references: known slots, known words, names of the task."""
     slots = lexicon.slots
+    if empty := [slot for slot, phrases in slots.items() if not phrases]:
+        raise ConfigError(f"{where}: nothing fills the slots {', '.join(empty)} (see [forms])")
     words = set(lexicon.words)
     for name, pattern in {**lexicon.templates, **lexicon.patterns}.items():
         for slot in _SLOT.findall(pattern):
