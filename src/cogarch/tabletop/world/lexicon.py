@@ -280,8 +280,10 @@ def _read(language: str, data: dict[str, Any]) -> Lexicon:
     templates = _table(data, "templates", where)
     if set(templates) != _TEMPLATE_NAMES:
         raise ConfigError(f"{where} [templates]: expected the templates {sorted(_TEMPLATE_NAMES)}")
+    sizes = _table(data, "sizes", where)
+    _same_keys(sizes, ("large", "small"), f"{where} [sizes]")
     recognizer = _table(data, "recognizer", where)
-    lexicon = Lexicon(
+    out = Lexicon(
         language=language,
         name=_string(data.get("name"), f"{where} name"),
         tokenizer=_string(data.get("tokenizer"), f"{where} tokenizer"),
@@ -307,12 +309,19 @@ def _read(language: str, data: dict[str, Any]) -> Lexicon:
         implied_rewards=_frozen(_table(data, "implied_rewards", where)),
         attributes=_frozen({c: _strings(v, f"{where} attributes") for c, v in attributes.items()}),
         colours=_frozen(colours),
-        sizes=_frozen(_table(data, "sizes", where)),
+        sizes=_frozen(sizes),
         function_words=_strings(_table(data, "words", where).get("function"), f"{where} words"),
         literal_slots=_frozen(
             {s: _strings(v, f"{where} slots.{s}") for s, v in _table(data, "slots", where).items()}
         ),
-        article=(article["word"], article["before_vowel"]) if article else None,
+        article=(
+            (
+                _string(article.get("word"), f"{where} article.word"),
+                _string(article.get("before_vowel"), f"{where} article.before_vowel"),
+            )
+            if article
+            else None
+        ),
         templates=_frozen(templates),
         patterns=_frozen(_table(data, "patterns", where)),
         table2=tuple(
@@ -324,8 +333,8 @@ def _read(language: str, data: dict[str, Any]) -> Lexicon:
         fillers=_strings(recognizer.get("fillers"), f"{where} recognizer.fillers"),
         insertions=_strings(recognizer.get("insertions"), f"{where} recognizer.insertions"),
     )
-    _check(lexicon, where)
-    return lexicon
+    _check(out, where)
+    return out
 
 
 def _check(lexicon: Lexicon, where: str) -> None:
