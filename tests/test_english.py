@@ -32,7 +32,7 @@ from cogarch.tabletop.world.lexicon import (
 from cogarch.tabletop.world.partner_config import PartnerConfig
 from cogarch.tabletop.world.recognizer import confusions, vocabulary
 from experiment_fixtures import SMALL
-from test_cli import cogarch
+from test_cli import assert_one_line_error, cogarch
 
 ENGLISH = lexicon("en")
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "english_partner.toml"
@@ -194,3 +194,10 @@ def test_english_sentences_are_understood_and_described_from_the_cli(english_run
     described = cogarch("describe", out, "--object", "ball_1", "--motion", "grasp")
     assert described.returncode == 0, described.stderr
     assert set(described.stdout.split()) <= set(vocabulary(ENGLISH))
+    instructed = cogarch("instruct", out, "Please shake the ball!", "--json", "--max-steps", "1")
+    if instructed.returncode == 0:  # the small run's robot may not read it; then it says why
+        understood = json.loads(instructed.stdout)["understood"]
+        assert understood["unknown_words"] == ["please"], understood
+        assert understood["words"] == ["shake", "the", "ball"]
+    else:
+        assert "(unknown words: please)" in assert_one_line_error(instructed)
