@@ -104,6 +104,7 @@ def _root(
 
 def _load_model(run_dir: Path) -> IntegratedModel:
     from cogarch.agent import IntegratedModel
+    from cogarch.tabletop import language  # noqa: F401  (registers the task's tokenizers)
 
     model_dir = run_dir / "model"
     if not run_dir.is_dir():
