@@ -66,7 +66,7 @@ def test_without_a_vocabulary_words_are_kept_as_typed() -> None:
         ("squeezes", "squeeze"),
         ("cleans", "clean"),
         ("waving", "waving"),
-        ("tidies", "tidied"),
+        ("puts", "put"),
         ("please", None),
         ("grabbing", None),
     ],
