@@ -113,6 +113,7 @@ def _root(
 
 def _load_model(run_dir: Path) -> IntegratedModel:
     from cogarch.agent import IntegratedModel
+    from cogarch.tabletop import language  # noqa: F401  (registers the task's tokenizers)
 
     model_dir = run_dir / "model"
     if not run_dir.is_dir():
@@ -271,7 +272,7 @@ def describe(
     from cogarch.tabletop.world.sensors import StepFacts
 
     config = _run_config(run_dir)
-    env = make_world(config.seed, model.config)
+    env = make_world(config.seed, model.config, config.partner)
     # The partner's reward for this motion: pick-up from the desk, the other motions on the held
     # toy; clean-up as the end of the rewarded cycle (after the right motion).
     done = (RIGHT_MOTION[category],) if motion == "clean_up" else ()
@@ -292,7 +293,9 @@ def describe(
 @app.command()
 def instruct(
     run_dir: Annotated[Path, typer.Argument(help="a run directory made by experiment")],
-    sentence: Annotated[str, typer.Argument(help='an instruction, e.g. "boru wo hure"')],
+    sentence: Annotated[
+        str, typer.Argument(help='an instruction, e.g. "boru wo hure" or "shake the ball"')
+    ],
     seed: Annotated[int, typer.Option(help="desk layout of the test toys")] = 0,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON object")] = False,
     max_steps: Annotated[int, typer.Option(min=1, help="steps before giving up")] = 6,
@@ -314,7 +317,7 @@ def instruct(
     from cogarch.tabletop.experiment.protocol import make_world
     from cogarch.tabletop.planning.plan import concept_meanings
 
-    env = make_world(config.seed, model.config)
+    env = make_world(config.seed, model.config, config.partner)
     goal = instruction.goal
     try:
         obs, info = env.reset(seed=seed, options={"group": "test"})
@@ -559,6 +562,9 @@ def teach(
     resume: Annotated[
         bool, typer.Option(help="continue the session in --out from its last answered step")
     ] = False,
+    language: Annotated[
+        str | None, typer.Option(help="the language you speak to the robot: ja or en [ja]")
+    ] = None,
     voice: Annotated[
         bool, typer.Option(help="speak the robot's sentences with espeak-ng (a WAV without sound)")
     ] = False,
@@ -611,6 +617,7 @@ def teach(
         "seed": seed,
         "steps_per_episode": steps_per_episode,
         "ask_entropy": ask_entropy,
+        "language": language,
         "agent": None if agent is None else _agent_config(agent),
     }
     session = Session.start(
