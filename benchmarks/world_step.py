@@ -1,28 +1,50 @@
 """Cost of one world step (docs/world.md): perception + partner, and the arm's motions.
 
-``step_ms`` is what the robot pays per step besides moving: render the head camera (jittered),
-segment the desk from depth, compute the features of every candidate and let the partner react,
-measured on a full desk (8 candidates, the worst case). ``motion_ms`` is the mean cost of
-executing one motion (pick-up, grasp, shake, clean-up) kinematically, and of sensing it: timing
-the commanded path with execution noise and its joint histogram. Medians over ``--repeats``
-runs.
+``step_ms`` is what the robot pays per step besides moving, on a full desk (8 candidates, the
+worst case) that did not change since its last look: the environment's look at the desk
+(``TabletopEnv._observe``, what ``env.step`` does after every motion: in the release 94f26eb
+a jittered render, segmentation and features; now the last render seen from a new jittered
+view, its segmentation and features kept) and the partner's reaction. ``fresh_ms`` is the
+look after the desk changed (render, segmentation, features), with its ``parts``.
+``motion_ms`` is the mean cost of executing one motion (pick-up, grasp, shake, clean-up)
+kinematically, and of sensing it: timing the commanded path with execution noise and its
+joint histogram. ``env_step_ms`` is the median ``env.step`` of 16 pick-up -> grasp ->
+clean-up cycles (data1, then data2), the motions and every look included. Medians over
+``--repeats`` runs.
 
-    python benchmarks/world_step.py [--repeats 30] [--json]
+``--baseline REF`` also runs this script on the code of commit ``REF`` (a temporary
+``git worktree`` with its own PYTHONPATH; the release before the cached camera is 94f26eb)
+in the same invocation, and prints both and their ratio.
+
+    python benchmarks/world_step.py [--repeats 30] [--json] [--baseline REF]
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
-from cogarch.tabletop.names import MOTIONS
-from cogarch.tabletop.world import Partner, TabletopEnv, toy
-from cogarch.tabletop.world.arm import execute
+try:
+    from cogarch.tabletop.names import MOTIONS
+    from cogarch.tabletop.world import Partner, TabletopEnv, toy
+    from cogarch.tabletop.world.arm import execute
+except ModuleNotFoundError:  # a --baseline commit from before the task moved to cogarch.tabletop
+    from cogarch.world import Partner, TabletopEnv, toy  # type: ignore[no-redef]
+    from cogarch.world.arm import execute  # type: ignore[no-redef]
+
+    from cogarch.names import MOTIONS  # type: ignore[no-redef]
+
+_REPO = Path(__file__).resolve().parent.parent
 
 
 def median_ms(fn: Callable[[], object], repeats: int) -> float:
@@ -35,39 +57,34 @@ def median_ms(fn: Callable[[], object], repeats: int) -> float:
     return 1000.0 * statistics.median(times)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeats", type=int, default=30)
-    parser.add_argument("--json", action="store_true", help="print {step_ms, motion_ms} only")
-    args = parser.parse_args()
-
+def measure(repeats: int) -> dict[str, object]:
+    """Every figure of the module docstring, in milliseconds, on this process's cogarch."""
     env = TabletopEnv(random_state=0)
     env.reset(seed=0)
     scene, segmenter, extractor = env.scene, env.segmenter, env.extractor
     partner = Partner(random_state=0)
     category = toy(scene.on_desk()[0]).category
 
-    jitter = np.random.default_rng(1)
-
-    def perceive_and_react() -> None:
-        found = segmenter.segment(scene.render(rng=jitter))
-        extractor.transform([c.crop for c in found])
+    def look_and_react() -> None:
+        env._observe()  # what env.step does to look at the desk, in either version
         partner.react(category, "grasp", True, ())
 
+    jitter = np.random.default_rng(1)
     parts = {
-        "render": median_ms(lambda: scene.render(rng=jitter), args.repeats),
-        "segment": median_ms(lambda: segmenter.segment(scene.render(rng=jitter)), args.repeats),
+        "render": median_ms(lambda: scene.render(rng=jitter), repeats),
+        "segment": median_ms(lambda: segmenter.segment(scene.render(rng=jitter)), repeats),
     }
     parts["segment"] -= parts["render"]
     crops = [c.crop for c in segmenter.segment(scene.render(rng=jitter))]
-    parts["features"] = median_ms(lambda: extractor.transform(crops), args.repeats)
-    parts["partner"] = median_ms(lambda: partner.react(category, "grasp", True, ()), args.repeats)
-    step_ms = median_ms(perceive_and_react, args.repeats)
+    parts["features"] = median_ms(lambda: extractor.transform(crops), repeats)
+    parts["partner"] = median_ms(lambda: partner.react(category, "grasp", True, ()), repeats)
+    env._observe()
+    step_ms = median_ms(look_and_react, repeats)
 
     motion_times: dict[str, list[float]] = {m: [] for m in MOTIONS}
     sensor = env.sensors["motion"]
     rng = np.random.default_rng(0)
-    while len(motion_times["pick_up"]) < args.repeats:
+    while len(motion_times["pick_up"]) < repeats:
         if not scene.on_desk():
             scene.lay_out("data1", rng)
         for motion in MOTIONS:
@@ -80,7 +97,6 @@ def main() -> None:
             sensor.histogram(execute(path, env.execution, rng))
             motion_times[motion].append(1000.0 * (time.perf_counter() - start))
     per_motion = {m: statistics.median(t) for m, t in motion_times.items()}
-    motion_ms = statistics.mean(per_motion.values())
 
     env.reset(seed=1)
     full = []
@@ -91,15 +107,69 @@ def main() -> None:
         env.step(action)
         full.append(1000.0 * (time.perf_counter() - start))
     env.close()
+    return {
+        "step_ms": round(step_ms, 2),
+        "fresh_ms": round(parts["render"] + parts["segment"] + parts["features"], 2),
+        "motion_ms": round(statistics.mean(per_motion.values()), 2),
+        "env_step_ms": round(statistics.median(full), 2),
+        "parts": {k: round(v, 2) for k, v in parts.items()},
+        "per_motion": {k: round(v, 2) for k, v in per_motion.items()},
+    }
 
+
+def baseline(ref: str, repeats: int) -> dict[str, object]:
+    """:func:`measure` on the code of commit ``ref``: this script, run in a temporary
+    ``git worktree`` of ``ref`` with that worktree's ``src`` on PYTHONPATH."""
+    with tempfile.TemporaryDirectory(prefix="cogarch-baseline-") as tmp:
+        tree = Path(tmp) / "tree"
+        git = ["git", "-C", str(_REPO)]
+        subprocess.run(
+            [*git, "worktree", "add", "--detach", str(tree), ref], check=True, capture_output=True
+        )
+        try:
+            env = {**os.environ, "PYTHONPATH": str(tree / "src")}
+            out = subprocess.run(
+                [sys.executable, __file__, "--json", "--repeats", str(repeats)],
+                check=True,
+                capture_output=True,
+                text=True,
+                env=env,
+                cwd=tree,
+            ).stdout
+        finally:
+            subprocess.run([*git, "worktree", "remove", "--force", str(tree)], check=True)
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=30)
+    parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
+    parser.add_argument("--baseline", metavar="REF", help="also measure commit REF, and ratios")
+    args = parser.parse_args()
+
+    before = baseline(args.baseline, args.repeats) if args.baseline else None
+    now = measure(args.repeats)
+    keys = ("step_ms", "fresh_ms", "motion_ms", "env_step_ms")
     if args.json:
-        print(json.dumps({"step_ms": round(step_ms, 2), "motion_ms": round(motion_ms, 2)}))
+        result = {**now}
+        if before is not None:
+            result["baseline"] = {"ref": args.baseline, **before}
+            result["ratio"] = {k: round(now[k] / before[k], 3) for k in keys}  # type: ignore[operator]
+        print(json.dumps(result))
         return
-    print(f"world step without motion (full desk, 8 candidates): {step_ms:.1f} ms (target <= 50)")
-    print("  " + ", ".join(f"{k} {v:.1f} ms" for k, v in parts.items()))
-    print(f"motion execution and sensing: {motion_ms:.1f} ms mean")
-    print("  " + ", ".join(f"{k} {v:.1f} ms" for k, v in per_motion.items()))
-    print(f"env.step with motion, median over {len(full)} steps: {statistics.median(full):.1f} ms")
+    if before is not None:
+        print(f"{'figure':<12} {args.baseline:>10} {'now':>10} {'ratio':>7}")
+        for k in keys:
+            b, n = float(before[k]), float(now[k])  # type: ignore[arg-type]
+            print(f"{k:<12} {b:>8.1f} ms {n:>7.1f} ms {n / b:>7.3f}")
+        return
+    print(f"world step without motion (full desk, unchanged): {now['step_ms']:.1f} ms")
+    print(f"look after the desk changed: {now['fresh_ms']:.1f} ms")
+    print("  " + ", ".join(f"{k} {v:.1f} ms" for k, v in now["parts"].items()))  # type: ignore[union-attr]
+    print(f"motion execution and sensing: {now['motion_ms']:.1f} ms mean")
+    print("  " + ", ".join(f"{k} {v:.1f} ms" for k, v in now["per_motion"].items()))  # type: ignore[union-attr]
+    print(f"env.step with motion, median over 48 steps: {now['env_step_ms']:.1f} ms")
 
 
 if __name__ == "__main__":

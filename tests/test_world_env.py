@@ -175,3 +175,29 @@ def test_observe_object_renders_it_alone(env: TabletopEnv) -> None:
     env.step(act(0, PICK))
     with pytest.raises(ValueError, match="in the hand"):
         env.observe_object(env.holding or "")
+
+
+def test_an_unchanged_desk_is_seen_anew_without_a_render(env: TabletopEnv, monkeypatch) -> None:
+    """Only a changed desk is rendered; grasp and clean-up show the last render from a new
+    jittered view, with that render's candidates and features (docs/world.md)."""
+    renders = []
+    render_view = env.scene.camera.render_view
+
+    def counted(view, segmentation=False):
+        renders.append(view)
+        return render_view(view, segmentation)
+
+    monkeypatch.setattr(env.scene.camera, "render_view", counted)
+    env.reset(seed=3)
+    assert len(renders) == 1
+    after_pick, *_ = env.step(act(0, PICK))
+    picked = env.render()
+    assert len(renders) == 2
+    for motion in (GRASP, CLEAN):
+        obs, *_ = env.step(act(0, motion))
+        assert len(renders) == 2
+        np.testing.assert_array_equal(obs["candidates"], after_pick["candidates"])
+        frame = env.render()
+        assert frame is not None and not np.array_equal(frame, picked)
+    env.step(act(0, PICK))
+    assert len(renders) == 3

@@ -207,3 +207,37 @@ def test_pick_up_turns_the_wrist_the_short_way(scene: Scene) -> None:
         wrist = np.asarray(path)[:, 6]
         assert np.abs(wrist - wrist[0]).max() < np.pi / 2 + 0.5, object_id
         scene.clean_up()
+
+
+def test_the_view_key_follows_the_desk_not_the_hand(scene: Scene) -> None:
+    """A pick-up changes what the camera sees; grasp, shake and clean-up do not: the hand and
+    the toy in it are out of view at home, so a render after them equals the one before."""
+    scene.lay_out("data1", np.random.default_rng(6))
+    laid_out = scene.view_key()
+    taken = scene.on_desk()[0]
+    scene.pick_up(taken)
+    after_pick = scene.view_key()
+    assert after_pick != laid_out
+    seen = scene.render(segmentation=True)
+    assert scene.body_id(taken) not in np.unique(seen.segmentation)
+    for motion in ("grasp", "shake", "clean_up"):
+        getattr(scene, motion)()
+        assert scene.view_key() == after_pick, motion
+        assert np.array_equal(scene.render().rgb, seen.rgb), motion
+
+
+def test_rejitter_comes_close_to_a_fresh_render(scene: Scene, segmenter) -> None:
+    """The last render seen from a new view: far closer to that view's render than the old
+    frame is, with depth within a millimetre (median) and the same candidates."""
+    scene.lay_out("data2", np.random.default_rng(7))
+    rng = np.random.default_rng(8)
+    camera = scene.camera
+    old, new = camera.config.draw(rng), camera.config.draw(rng)
+    before, fresh = camera.render_view(old), camera.render_view(new)
+    moved = camera.rejitter(before, new)
+    assert moved.view == new and moved.rgb.dtype == np.uint8
+    error = np.abs(moved.rgb.astype(int) - fresh.rgb).mean()
+    assert error < 0.5 * np.abs(before.rgb.astype(int) - fresh.rgb).mean()
+    assert np.median(np.abs(moved.depth - fresh.depth)) < 0.001
+    found = [scene.nearest_on_desk(c.centroid) for c in segmenter.segment(moved)]
+    assert found == [scene.nearest_on_desk(c.centroid) for c in segmenter.segment(fresh)]

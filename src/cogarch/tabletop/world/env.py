@@ -39,6 +39,7 @@ wrap it in ``gymnasium.wrappers.TimeLimit`` for the paper's 50-step episodes.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, SupportsFloat
 
 import gymnasium as gym
@@ -48,7 +49,7 @@ from gymnasium import spaces
 from cogarch.errors import InputError
 from cogarch.tabletop.names import GROUPS, MOTIONS, reward_sign
 from cogarch.tabletop.world.arm import Execution, execute
-from cogarch.tabletop.world.camera import CameraConfig, Frame
+from cogarch.tabletop.world.camera import CameraConfig, Frame, View
 from cogarch.tabletop.world.dataset import render_crops
 from cogarch.tabletop.world.features import BovwColourExtractor, FeatureExtractor
 from cogarch.tabletop.world.lexicon import toy_attributes
@@ -79,6 +80,16 @@ def fit_default_extractor(
     rng = np.random.default_rng(random_state)
     crops = render_crops(scene, segmenter, ("data1", "data2"), n_layouts, rng)
     return BovwColourExtractor(random_state=rng).fit(crops.crops)
+
+
+@dataclass(frozen=True)
+class _Look:
+    """What the robot made of one render of the desk ``key`` (:meth:`Scene.view_key`)."""
+
+    key: tuple[object, ...]
+    frame: Frame
+    candidates: tuple[Candidate, ...]
+    features: np.ndarray
 
 
 class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
@@ -145,8 +156,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self._partner: Partner | None = None
         self._group = "data1"
         self._frame: Frame | None = None
-        self._candidates: list[Candidate] = []
-        self._features = np.zeros((0, d), dtype=np.int64)
+        self._look: _Look | None = None
         self._held_features = np.zeros(d, dtype=np.int64)
         self._motions_done: list[str] = []
         self.execution = Execution() if execution is None else execution
@@ -323,26 +333,51 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self._group = group
         self._observe()
 
+    @property
+    def _candidates(self) -> tuple[Candidate, ...]:
+        return () if self._look is None else self._look.candidates
+
+    @property
+    def _features(self) -> np.ndarray:
+        if self._look is None:
+            return np.zeros((0, self.feature_dim), dtype=np.int64)
+        return self._look.features
+
     def _observe(self) -> None:
-        """Look at the desk: render, segment, compute every candidate's features.
+        """Look at the desk (docs/world.md, "Head camera"): the head's pose and the light are
+        drawn anew at every look; only when the desk changed since the last look (a toy taken,
+        a new layout, :meth:`Scene.view_key`) is it rendered, segmented and its candidates'
+        features computed. On an unchanged desk the frame is the last render seen from the new
+        view (:meth:`Camera.rejitter`) and the candidates and features are those of that render.
+        """
+        view = self.scene.camera.config.draw(self.np_random)
+        key = self.scene.view_key()
+        if self._look is not None and self._look.key == key:
+            self._frame = self.scene.camera.rejitter(self._look.frame, view)
+            return
+        self._look = self._perceive(key, view)
+        self._frame = self._look.frame
+
+    def _perceive(self, key: tuple[object, ...], view: View) -> _Look:
+        """Render the desk from ``view``, segment it, compute every candidate's features.
 
         A toy partly hidden behind another can fall apart into two regions; when that makes
         more regions than ``max_candidates`` (a full desk's toys), the smallest are fragments
         and are left out (the others keep their left-to-right order).
         """
-        self._frame = self.scene.render(rng=self.np_random)
-        candidates = self.segmenter.segment(self._frame)
+        frame = self.scene.camera.render_view(view)
+        candidates = self.segmenter.segment(frame)
         if len(candidates) > self.max_candidates:
             areas = np.array([c.mask.sum() for c in candidates])
             keep = np.sort(np.argsort(-areas, kind="stable")[: self.max_candidates])
             candidates = [candidates[i] for i in keep]
-        self._candidates = candidates
-        crops = [c.crop for c in self._candidates]
-        self._features = (
+        crops = [c.crop for c in candidates]
+        features = (
             self.extractor.transform(crops)
             if crops
             else np.zeros((0, self.feature_dim), dtype=np.int64)
         )
+        return _Look(key, frame, tuple(candidates), features)
 
     def _candidate_ids(self) -> tuple[str, ...]:
         return tuple(self.scene.nearest_on_desk(c.centroid) for c in self._candidates)

@@ -197,6 +197,21 @@ class Scene:
         )
         return np.asarray(pos), tuple(orn)
 
+    def view_key(self) -> tuple[object, ...]:
+        """What the head camera can see, to tell whether a render would change: every toy on
+        the desk (id, body, position, orientation) and the arm's joints. The table, the
+        pedestal and the box never move; the hand and what it holds are out of view at home,
+        where every motion ends (``tests/test_world_scene.py``)."""
+        desk = tuple(
+            (
+                i,
+                self._bodies[i].body,
+                *p.getBasePositionAndOrientation(self.body_id(i), physicsClientId=self.client),
+            )
+            for i in self.on_desk()
+        )
+        return desk, tuple(np.round(self.arm.joints, 9).tolist())
+
     def nearest_on_desk(self, point: np.ndarray) -> str:
         """The toy on the desk whose footprint centre is nearest to ``point`` (x, y)."""
         desk = self.on_desk()
