@@ -64,6 +64,7 @@ __all__ = ["TabletopEnv", "fit_default_extractor"]
 
 _NEXT_GROUP = {"data1": "data2", "data2": "data1", "test": "test"}
 _MAX_COUNT = np.iinfo(np.int32).max
+_LOOKS_KEPT = 48  # renders of changed desks kept (about 1.4 MB each)
 
 
 def fit_default_extractor(
@@ -157,6 +158,10 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self._group = "data1"
         self._frame: Frame | None = None
         self._look: _Look | None = None
+        #: The looks of changed desks, by desk and view, the oldest forgotten first: the same
+        #: desk seen from the same view (a reset with the same seed, the same step from the same
+        #: state) is not rendered again.
+        self._looks: dict[tuple[tuple[object, ...], View], _Look] = {}
         self._held_features = np.zeros(d, dtype=np.int64)
         self._motions_done: list[str] = []
         self.execution = Execution() if execution is None else execution
@@ -181,6 +186,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             self.scene.clean_up()
         self._held_features = np.zeros(self.feature_dim, dtype=np.int64)
         self._motions_done = []
+        self._look = None  # a new episode looks afresh, whatever the desk was before
         self._lay_out(group)
         return self._observation(), {"group": self._group, "candidate_ids": self._candidate_ids()}
 
@@ -355,8 +361,13 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         if self._look is not None and self._look.key == key:
             self._frame = self.scene.camera.rejitter(self._look.frame, view)
             return
-        self._look = self._perceive(key, view)
-        self._frame = self._look.frame
+        look = self._looks.pop((key, view), None)
+        if look is None:
+            look = self._perceive(key, view)
+            if len(self._looks) >= _LOOKS_KEPT:
+                del self._looks[next(iter(self._looks))]
+        self._looks[key, view] = look
+        self._look, self._frame = look, look.frame
 
     def _perceive(self, key: tuple[object, ...], view: View) -> _Look:
         """Render the desk from ``view``, segment it, compute every candidate's features.

@@ -1,9 +1,11 @@
 """The tabletop scene: desk, robot arm, clean-up box, the 24 toys and the head camera.
 
 pybullet runs in DIRECT mode (no GUI, no physics stepping): every pose is set kinematically, so
-the world is deterministic and cheap. A toy is a pybullet body only while it is on the desk or
-in the hand; toys in storage or dropped into the box (beside the robot, out of the camera's
-view) are taken out of the simulation, because the CPU renderer pays for every body it holds.
+the world is deterministic and cheap. A toy is a pybullet body only while it is on the desk, in
+the hand or in the box; toys in storage are taken out of the simulation, because the CPU
+renderer pays for every body it holds. A toy dropped into the box (beside the robot, out of the
+camera's view) stays a body where the hand let go of it, since the next layout of its group
+moves it back to the desk: moving a body is free, creating one costs a few renders.
 
 Layout (:meth:`Scene.lay_out`): the toys of one group are put on the desk at random positions,
 yaw angles and small tilts from the given generator, resting on the table, apart from each other
@@ -20,6 +22,7 @@ import math
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
+from typing import Any
 
 import cv2
 import numpy as np
@@ -53,6 +56,8 @@ _MAX_TILT = math.radians(5.0)
 _MAX_OVERLAP = 0.25  # largest share of a toy's image silhouette that a neighbour may cover
 _IMAGE_MARGIN = 8  # minimum pixels between a toy's silhouette and the image border
 _MM = 1000.0  # footprints are compared in millimetres
+_LAYOUTS_KEPT = 256  # layouts remembered by lay_out, the oldest forgotten first
+_Pose = tuple[tuple[float, ...], tuple[float, ...]]  # position, orientation quaternion
 
 
 @dataclass
@@ -94,6 +99,8 @@ class Scene:
         }
         self.held: str | None = None
         self._in_box = 0
+        #: Layouts drawn (:meth:`lay_out`): (group, tries, generator state) -> (poses, state after).
+        self._layouts: dict[tuple[str, int, str], tuple[list[_Pose], dict[str, Any]]] = {}
 
     # -- construction ------------------------------------------------------------------------
 
@@ -127,9 +134,13 @@ class Scene:
     def _spawn(
         self, object_id: str, position: Sequence[float], orientation: Sequence[float]
     ) -> None:
-        """Create the toy's body at a pose: the first part is the base, the rest fixed links."""
+        """Put the toy at a pose, creating its body (the first part is the base, the rest fixed
+        links) unless it has one."""
         c = self.client
         b = self._bodies[object_id]
+        if b.body is not None:
+            p.resetBasePositionAndOrientation(b.body, position, orientation, physicsClientId=c)
+            return
         n = len(b.shapes) - 1
         identity = (0.0, 0.0, 0.0, 1.0)
         b.body = p.createMultiBody(
@@ -199,9 +210,10 @@ class Scene:
 
     def view_key(self) -> tuple[object, ...]:
         """What the head camera can see, to tell whether a render would change: every toy on
-        the desk (id, body, position, orientation) and the arm's joints. The table, the
-        pedestal and the box never move; the hand and what it holds are out of view at home,
-        where every motion ends (``tests/test_world_scene.py``)."""
+        the desk (id, position, orientation) and the arm's joints. The table, the pedestal and
+        the box never move; the hand and what it holds are out of view at home, where every
+        motion ends, and so are the toys in the box (``tests/test_world_scene.py``). Which
+        pybullet body shows a toy does not matter: the renders are the same."""
         desk = tuple(
             (
                 i,
@@ -228,18 +240,29 @@ class Scene:
 
         Every other toy goes back to storage (the partner empties the box); the hand must be
         empty. Positions, yaws and tilts come from ``rng`` only: the same generator state gives
-        the same layout.
+        the same layout. A layout drawn before from the same generator state is not drawn again
+        (the generator is left in the state the drawing left it in).
         """
         if self.held is not None:
             raise ValueError(f"cannot lay out the desk while holding {self.held!r}")
         toys = group_toys(group)
-        for poses in (self._sample_layout(toys, rng) for _ in range(max_tries)):
-            if poses is not None:
-                break
+        key = (group, max_tries, repr(rng.bit_generator.state))
+        if key in self._layouts:
+            poses, after = self._layouts[key]
+            rng.bit_generator.state = after
         else:
-            raise RuntimeError(f"could not lay out group {group!r} in {max_tries} tries")
+            for poses in (self._sample_layout(toys, rng) for _ in range(max_tries)):
+                if poses is not None:
+                    break
+            else:
+                raise RuntimeError(f"could not lay out group {group!r} in {max_tries} tries")
+            if len(self._layouts) >= _LAYOUTS_KEPT:
+                del self._layouts[next(iter(self._layouts))]
+            self._layouts[key] = (poses, rng.bit_generator.state)
+        in_group = {t.id for t in toys}
         for object_id in self._bodies:
-            self._despawn(object_id, "storage")
+            if object_id not in in_group:
+                self._despawn(object_id, "storage")
         self._in_box = 0
         for t, (position, orientation) in zip(toys, poses, strict=True):
             self._spawn(t.id, position, orientation)
@@ -247,12 +270,12 @@ class Scene:
 
     def _sample_layout(
         self, toys: tuple[Toy, ...], rng: np.random.Generator, tries_per_toy: int = 60
-    ) -> list[tuple[tuple[float, ...], tuple[float, ...]]] | None:
+    ) -> list[_Pose] | None:
         """Poses (position, quaternion) for ``toys``, or None if stuck: footprints at least
         :data:`_GAP` apart, silhouettes inside the image, and neighbours either apart in the
         image or, with footprints at least :data:`_DEPTH_GAP` apart, overlapping by at most
         :data:`_MAX_OVERLAP` of the smaller silhouette. The largest toys are placed first."""
-        poses: dict[int, tuple[tuple[float, ...], tuple[float, ...]]] = {}
+        poses: dict[int, _Pose] = {}
         placed: list[_Placement] = []
         for i in sorted(range(len(toys)), key=lambda i: -toys[i].radius):
             t = toys[i]
@@ -368,7 +391,7 @@ class Scene:
         """Carry the held toy to the box, let go of it there and return home; returns its id."""
         object_id = self._require_held("clean_up")
         self._drop(self._in_box % 4, self._bodies[object_id].toy.height)
-        self._despawn(object_id, "box")
+        self._bodies[object_id].place = "box"  # the body stays where the hand let go of it
         self.held = None
         self._in_box += 1
         return object_id
