@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
+from cogarch.errors import ConfigError
 from cogarch.tabletop import world
 from cogarch.tabletop.names import MOTIONS, REWARD_SIGNS
 from cogarch.tabletop.world.env import TabletopEnv
@@ -201,3 +202,12 @@ def test_an_unchanged_desk_is_seen_anew_without_a_render(env: TabletopEnv, monke
         assert frame is not None and not np.array_equal(frame, picked)
     env.step(act(0, PICK))
     assert len(renders) == 3
+
+
+def test_an_unknown_sensor_fails_before_the_world_is_built(monkeypatch) -> None:
+    def no_scene(*args, **kwargs):
+        raise AssertionError("the world was built")
+
+    monkeypatch.setattr("cogarch.tabletop.world.env.Scene", no_scene)
+    with pytest.raises(ConfigError, match="no sensor for modality 'sonar'"):
+        TabletopEnv(random_state=0, sensors=("vision", "sonar"))

@@ -114,3 +114,28 @@ def test_extractor_errors_are_clear(crops: dict[str, LabelledCrops]) -> None:
         BovwColourExtractor().fit([])
     with pytest.raises(ValueError, match="n_words"):
         BovwColourExtractor(n_words=0)
+
+
+def test_default_codebooks_are_kept_on_disk(
+    scene: Scene, segmenter: TabletopSegmenter, tmp_path, monkeypatch
+) -> None:
+    """Learnt once per seed, read back without a render; a corrupt entry is learnt again."""
+    monkeypatch.setenv("COGARCH_CACHE", str(tmp_path))
+    first = fit_default_extractor(scene, segmenter, 3, n_layouts=1)
+    (entry,) = (tmp_path / "codebooks").iterdir()
+
+    def no_render(*args, **kwargs):
+        raise AssertionError("rendered although the codebooks are cached")
+
+    with monkeypatch.context() as m:
+        m.setattr("cogarch.tabletop.world.env.render_crops", no_render)
+        again = fit_default_extractor(scene, segmenter, 3, n_layouts=1)
+        with pytest.raises(AssertionError, match="rendered"):
+            fit_default_extractor(scene, segmenter, 4, n_layouts=1)  # another seed: not cached
+    np.testing.assert_array_equal(again.codebook_, first.codebook_)
+    np.testing.assert_array_equal(again.relief_codebook_, first.relief_codebook_)
+    entry.write_bytes(b"not a codebook")
+    rebuilt = fit_default_extractor(scene, segmenter, 3, n_layouts=1)
+    np.testing.assert_array_equal(rebuilt.relief_codebook_, first.relief_codebook_)
+    with np.load(entry) as stored:  # rewritten whole
+        np.testing.assert_array_equal(stored["codebook_"], first.codebook_)

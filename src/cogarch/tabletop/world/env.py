@@ -49,6 +49,7 @@ from gymnasium import spaces
 from cogarch.errors import InputError
 from cogarch.tabletop.names import GROUPS, MOTIONS, reward_sign
 from cogarch.tabletop.world.arm import Execution, execute
+from cogarch.tabletop.world.cache import cached_codebooks, codebook_key
 from cogarch.tabletop.world.camera import CameraConfig, Frame, View
 from cogarch.tabletop.world.dataset import render_crops
 from cogarch.tabletop.world.features import BovwColourExtractor, FeatureExtractor
@@ -58,7 +59,13 @@ from cogarch.tabletop.world.partner import Feedback, Partner
 from cogarch.tabletop.world.partner_config import PartnerConfig
 from cogarch.tabletop.world.perception import Candidate, SegmenterConfig, TabletopSegmenter
 from cogarch.tabletop.world.scene import Scene
-from cogarch.tabletop.world.sensors import DEFAULT_SENSORS, LabelledSensor, StepFacts, make_sensor
+from cogarch.tabletop.world.sensors import (
+    DEFAULT_SENSORS,
+    LabelledSensor,
+    StepFacts,
+    check_sensors,
+    make_sensor,
+)
 
 __all__ = ["TabletopEnv", "fit_default_extractor"]
 
@@ -77,10 +84,22 @@ def fit_default_extractor(
 
     Each learning group is laid out ``n_layouts`` times with the generator made from
     ``random_state`` (which also seeds k-means), so the same seed gives the same codebooks.
+    With an int seed the codebooks are learnt once and kept on disk
+    (:mod:`cogarch.tabletop.world.cache`); the desk is then left as it was.
     """
-    rng = np.random.default_rng(random_state)
-    crops = render_crops(scene, segmenter, ("data1", "data2"), n_layouts, rng)
-    return BovwColourExtractor(random_state=rng).fit(crops.crops)
+
+    def fit() -> BovwColourExtractor:
+        rng = np.random.default_rng(random_state)
+        crops = render_crops(scene, segmenter, ("data1", "data2"), n_layouts, rng)
+        return BovwColourExtractor(random_state=rng).fit(crops.crops)
+
+    if not isinstance(random_state, int | np.integer):
+        return fit()
+    extractor = BovwColourExtractor(random_state=int(random_state))
+    key = codebook_key(
+        int(random_state), scene.camera.config, segmenter.config, extractor, n_layouts
+    )
+    return cached_codebooks(key, extractor, fit)
 
 
 @dataclass(frozen=True)
@@ -133,6 +152,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InputError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        check_sensors(sensors)  # before seconds of rendering
         self.render_mode = render_mode
         self.max_candidates = max_candidates
         self.partner_config = PartnerConfig() if partner is None else partner

@@ -13,7 +13,7 @@ edit in the agent, the protocol or the evaluations.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
@@ -33,6 +33,7 @@ __all__ = [
     "LabelledSensor",
     "Sensor",
     "StepFacts",
+    "check_sensors",
     "make_sensor",
     "register_sensor",
     "registered_sensors",
@@ -194,11 +195,18 @@ def registered_sensors() -> tuple[str, ...]:
     return tuple(sorted(_REGISTRY))
 
 
+def check_sensors(names: Sequence[str]) -> None:
+    """A ConfigError naming the first of ``names`` the robot has no sensor for, and the known
+    ones (checked before a world is built)."""
+    for name in names:
+        if name not in _REGISTRY:
+            raise ConfigError(
+                f"the simulated robot has no sensor for modality {name!r}; "
+                f"known: {', '.join(registered_sensors())}"
+            )
+
+
 def make_sensor(name: str, env: TabletopEnv) -> Sensor:
     """The sensor of modality ``name`` (ConfigError naming the known ones)."""
-    if name not in _REGISTRY:
-        raise ConfigError(
-            f"the simulated robot has no sensor for modality {name!r}; "
-            f"known: {', '.join(registered_sensors())}"
-        )
+    check_sensors([name])
     return _REGISTRY[name](env)
