@@ -16,7 +16,7 @@ clean-up cycles (data1, then data2), the motions and every look included. Median
 ``git worktree`` with its own PYTHONPATH; the release before the cached camera is 94f26eb)
 in the same invocation, and prints both and their ratio.
 
-    python benchmarks/world_step.py [--repeats 30] [--json] [--baseline REF]
+    python benchmarks/world_step.py [--repeats 30] [--json] [--baseline REF] [--spread DESKS]
 """
 
 from __future__ import annotations
@@ -117,7 +117,36 @@ def measure(repeats: int) -> dict[str, object]:
     }
 
 
-def baseline(ref: str, repeats: int) -> dict[str, object]:
+def spread(desks: int) -> dict[str, float]:
+    """How much the features of one toy vary between the robot's choices on one desk: on
+    ``desks`` data1 layouts, five pick-up -> grasp -> clean-up cycles each (the last candidate
+    picked), the L1 distance between the row-normalised features of every toy still on the
+    desk at two successive choices (mean and standard deviation over the pairs)."""
+    env = TabletopEnv(random_state=0)
+    pick, grasp, clean = (MOTIONS.index(m) for m in ("pick_up", "grasp", "clean_up"))
+    distances: list[float] = []
+    for seed in range(desks):
+        obs, info = env.reset(seed=seed)
+        before: dict[str, np.ndarray] = {}
+        for _ in range(5):
+            rows = obs["candidates"][: len(info["candidate_ids"])]
+            now = dict(
+                zip(info["candidate_ids"], rows / rows.sum(axis=1, keepdims=True), strict=True)
+            )
+            distances += [float(np.abs(now[i] - before[i]).sum()) for i in now if i in before]
+            before = now
+            env.step(np.array([len(now) - 1, pick]))
+            env.step(np.array([0, grasp]))
+            obs, _, _, _, info = env.step(np.array([0, clean]))
+    env.close()
+    return {
+        "pairs": len(distances),
+        "mean_l1": float(np.mean(distances)),
+        "sd_l1": float(np.std(distances)),
+    }
+
+
+def baseline(ref: str, repeats: int, extra: tuple[str, ...] = ()) -> dict[str, object]:
     """:func:`measure` on the code of commit ``ref``: this script, run in a temporary
     ``git worktree`` of ``ref`` with that worktree's ``src`` on PYTHONPATH."""
     with tempfile.TemporaryDirectory(prefix="cogarch-baseline-") as tmp:
@@ -129,7 +158,7 @@ def baseline(ref: str, repeats: int) -> dict[str, object]:
         try:
             env = {**os.environ, "PYTHONPATH": str(tree / "src")}
             out = subprocess.run(
-                [sys.executable, __file__, "--json", "--repeats", str(repeats)],
+                [sys.executable, __file__, "--json", "--repeats", str(repeats), *extra],
                 check=True,
                 capture_output=True,
                 text=True,
@@ -146,7 +175,16 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=30)
     parser.add_argument("--json", action="store_true", help="print the figures as JSON only")
     parser.add_argument("--baseline", metavar="REF", help="also measure commit REF, and ratios")
+    parser.add_argument(
+        "--spread", type=int, metavar="DESKS", help="only the features' spread (spread())"
+    )
     args = parser.parse_args()
+
+    if args.spread:
+        extra = ("--spread", str(args.spread))
+        before_spread = baseline(args.baseline, args.repeats, extra) if args.baseline else None
+        print(json.dumps({"now": spread(args.spread), "baseline": before_spread}))
+        return
 
     before = baseline(args.baseline, args.repeats) if args.baseline else None
     now = measure(args.repeats)
