@@ -31,7 +31,7 @@ from cogarch.tabletop.names import CATEGORIES, MOTIONS
 from cogarch.tabletop.planning.instruct import naming_words, read_instruction
 from cogarch.tabletop.planning.plan import plan_from
 from cogarch.tabletop.world.objects import group_toys
-from test_cli import assert_one_line_error, cogarch
+from test_cli import assert_one_line_error, cogarch, invoke
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
 
@@ -128,6 +128,63 @@ def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
     other = model.vocabulary.word(int(other_words[0]))
     assert_one_line_error(cogarch("instruct", small_run.out, other), "names no object")
     assert_one_line_error(cogarch("instruct", small_run.out, "   "), "empty")
+
+
+def test_an_unread_instruction_names_its_most_telling_word(small_run, model):
+    objects = naming_words(model, "object")
+    (other_words,) = np.nonzero(~objects & (model.language_.bags_.sum(axis=0) > 0))
+    other = model.vocabulary.word(int(other_words[0]))
+    line = assert_one_line_error(invoke("instruct", small_run.out, other), "names no object")
+    (link,) = model.word_links([other])
+    assert f"{other!r}, tells {link.information['object']:.2f} of the object category" in line
+
+
+def entropy(p: np.ndarray) -> np.ndarray:
+    logs = np.log(np.where(p > 0, p, 1.0))
+    return -(p * logs).sum(axis=-1)
+
+
+def test_word_links_tell_each_words_ties(small_run, model):
+    result = invoke("words", small_run.out, "--json")
+    assert result.returncode == 0, result.stderr
+    links = json.loads(result.stdout)
+    bags = model.language_.bags_
+    heard = bags.sum(axis=0)
+    assert [link["word"] for link in links] == [
+        model.vocabulary.word(int(i)) for i in np.argsort(-heard, kind="stable") if heard[i] > 0
+    ]
+    posteriors = model.learnt_posteriors()
+    threshold = model.config.language.link_threshold
+    bhmm = model.language_.bhmm
+    for link in links:
+        i = model.vocabulary.word_id(link["word"])
+        assert link["heard"] == heard[i]
+        for concept in model.config.concepts:
+            # the information recomputed here: the word's hearings over the categories
+            counts = bags[:, i] @ posteriors[concept]
+            marginal = (bags.sum(axis=1) @ posteriors[concept]) / bags.sum()
+            expected = max(0.0, 1.0 - entropy(counts / counts.sum()) / entropy(marginal))
+            assert link["information"][concept] == pytest.approx(expected, abs=1e-9)
+            assert (concept in link["names"]) == (expected >= threshold)
+            shares = list(link["categories"][concept].values())
+            assert sum(shares) == pytest.approx(1.0)
+            # categories that share a name are summed, so no name holds less than its best
+            assert max(shares) >= (counts / counts.sum()).max() - 1e-12
+        assert ("object" in link["names"]) == bool(naming_words(model, "object")[i])
+        emitted = bhmm.emission_counts_[:, i]
+        assert link["state"] == int(emitted.argmax())
+        linked = int(bhmm.state_concepts_[link["state"]])
+        assert link["state_concept"] == (None if linked < 0 else bhmm.concepts[linked])
+    text = invoke("words", small_run.out, links[0]["word"])
+    assert text.returncode == 0, text.stderr
+    lines = text.stdout.splitlines()
+    assert len(lines) == 2 and lines[1].startswith(f"{links[0]['word']}: heard ")
+
+
+def test_words_the_robot_does_not_know_are_a_one_line_error(small_run):
+    assert_one_line_error(
+        invoke("words", small_run.out, "xyzzy"), "does not know the word(s) xyzzy"
+    )
 
 
 def test_instruct_without_a_run_is_a_one_line_error(tmp_path):

@@ -33,6 +33,7 @@ from cogarch.inference import (
 from cogarch.inference import describe as describe_sentences
 from cogarch.inference import understand as understand_sentences
 from cogarch.inference.understand import sentence_posteriors
+from cogarch.inference.words import WordLink, category_labels, word_links
 from cogarch.language import BHMM, Language, Vocabulary
 from cogarch.names import TOP
 from cogarch.persistence import (
@@ -515,6 +516,24 @@ class IntegratedModel:
             posterior=posterior,
             **section_keywords(describe_sentences, self.config.generation),
         )[0]
+
+    def word_links(self, words: Sequence[str] | None = None) -> list[WordLink]:
+        """Per-word diagnostics (:mod:`cogarch.inference.words`): what each word tells about
+        every lower concept's category, the concepts it names, and its BHMM state's link."""
+        self._check_fitted()
+        if self.config.word_modality is None:
+            raise InputError("this model learnt no words")
+        learnt = self.learnt_posteriors()
+        posteriors = {c: learnt[c] for c in self.config.concepts}
+        names = {
+            c: category_labels(
+                self.concepts_, c, self.category_names_, self.config.labels, self.config.label_rows
+            )
+            for c in posteriors
+        }
+        return word_links(
+            self.language_, posteriors, names, self.config.language.link_threshold, words
+        )
 
     def name_categories(self, concept: str, names: Sequence[str]) -> None:
         """Name a concept's categories (for reports; the robot itself never needs names)."""

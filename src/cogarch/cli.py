@@ -4,6 +4,7 @@
   [--agent FILE] [--partner FILE] [--instructions 3] [--record-bag PATH]``
 - ``cogarch understand DIR "sentence"`` → one JSON object on stdout
 - ``cogarch describe DIR --object ID --motion NAME`` → the robot's sentence
+- ``cogarch words DIR [WORD...] [--json]`` → how each word is tied to the concepts
 - ``cogarch sweep --out DIR --seeds 100-109 [--task tabletop] [--grid FILE] [--agent FILE]
   [--address ADDR] [--workers N] [--resume]`` → ``DIR/runs/<condition>/<seed>/``,
   ``sweep.json``, ``sweep.html``
@@ -249,6 +250,43 @@ def understand(
     out["probabilities"] = {concept: p.by_label() for concept, p in result.concepts.items()}
     out["unknown_words"] = list(result.unknown_words)
     typer.echo(json.dumps(out))
+
+
+@app.command()
+def words(
+    run_dir: Annotated[Path, typer.Argument(help="a run directory")],
+    word: Annotated[
+        list[str] | None, typer.Argument(help="words to show (default: every word heard)")
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="print one JSON list")] = False,
+) -> None:
+    """Show how each word is tied to the concepts: what it tells, and its BHMM state.
+
+    Per word: times heard; its information about each concept's category over the learnt steps
+    (it names a concept at the link threshold, as the instruction reader requires); where its
+    hearings fall among the categories of the concept it tells most about; the BHMM state that
+    emits it and the concept that state is linked to."""
+    model = _load_model(run_dir)
+    links = model.word_links(None if not word else word)
+    if as_json:
+        typer.echo(json.dumps([dataclasses.asdict(link) for link in links]))
+        return
+    threshold = model.config.language.link_threshold
+    typer.echo(f"a word names a concept when it tells at least {threshold:.2f} of its category")
+    for link in links:
+        info = ", ".join(f"{c} {v:.2f}" for c, v in link.information.items())
+        best = max(link.information, key=link.information.__getitem__)
+        shares = sorted(link.categories[best].items(), key=lambda kv: -kv[1])
+        spread = ", ".join(f"{name} {v:.2f}" for name, v in shares if v >= 0.05)
+        state = "no state" if link.state is None else f"state {link.state}"
+        if link.state is not None:
+            tied = link.state_concept or "function words"
+            state += f" ({tied}; {link.state_share:.2f} of the word)"
+        names = ", ".join(link.names) or "nothing"
+        typer.echo(
+            f"{link.word}: heard {link.heard:g}; names {names}; tells {info}; "
+            f"{best} categories {spread}; {state}"
+        )
 
 
 @app.command()

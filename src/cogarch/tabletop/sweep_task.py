@@ -65,6 +65,13 @@ def _late_rewards(results: Results) -> float:
     return sum(rewards) / len(rewards)
 
 
+def _instructions_understood(results: Results) -> float:
+    """§6: the instructions (16 in the default evaluation) read as the object and motion they
+    name."""
+    section = results["instructions"]
+    return float(round(section["understood"] * len(section["sentences"])))
+
+
 METRICS: Final[tuple[Metric, ...]] = (
     *(
         Metric(
@@ -93,6 +100,14 @@ METRICS: Final[tuple[Metric, ...]] = (
         for kind, label in (("per_pickup", "once per pick-up"), ("vision_only", "vision alone"))
         for split in ("train", "test")
     ),
+    *(
+        Metric(
+            f"motion_accuracy.moved.{split}",
+            f"motion accuracy, {split}, steps where the arm moved",
+            at("motion_accuracy", "moved", split),
+        )
+        for split in ("train", "test")
+    ),
     Metric("reward.first_two", "reward, episodes 1–2 (mean)", _mean_rewards(1, 2)),
     Metric("reward.last_three", "reward, last 3 episodes (mean)", _late_rewards),
     Metric("reward.test", "reward, test episode", at("test_episode_reward")),
@@ -104,6 +119,14 @@ METRICS: Final[tuple[Metric, ...]] = (
             TABLE2_MODEL1[concept].value if model == "model1" else None,
         )
         for model in ("model1", "model2")
+        for concept in CONCEPTS
+    ),
+    *(
+        Metric(
+            f"understanding.online.{concept}",
+            f"Table 2 online model (reads the instructions), {concept} (of {TABLE2_N})",
+            _understood("online", concept),
+        )
         for concept in CONCEPTS
     ),
     *(
@@ -124,7 +147,13 @@ METRICS: Final[tuple[Metric, ...]] = (
         )
         for concept in ("object", "motion")
     ),
+    Metric(
+        "generation.reward_correct",
+        "generation, reward correct",
+        at("generation", "reward", "correct"),
+    ),
     Metric("generation.grammatical", "generation, grammatical", at("generation", "grammatical")),
+    Metric("instructions.understood", "instructions understood (of 16)", _instructions_understood),
     *(
         Metric(
             f"instructions.{m}",

@@ -32,7 +32,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from cogarch.errors import InputError
-from cogarch.language.coupling import word_information
+from cogarch.inference.words import word_information_by_concept
 from cogarch.names import TOP
 from cogarch.tabletop.language.forms import known_form
 from cogarch.tabletop.planning.plan import Goal
@@ -63,14 +63,16 @@ class Instruction:
 
 def naming_words(model: IntegratedModel, concept: str) -> np.ndarray:
     """A ``(V,)`` mask of the vocabulary words that name ``concept`` (module docstring)."""
-    language = model.language_
+    return word_information(model, concept) >= model.config.language.link_threshold
+
+
+def word_information(model: IntegratedModel, concept: str) -> np.ndarray:
+    """Every vocabulary word's information about the category of ``concept``, ``(V,)``
+    (:func:`~cogarch.inference.words.word_information_by_concept`)."""
     if concept not in model.config.concepts:
         raise InputError(f"unknown concept {concept!r}")
     posterior = model.learnt_posteriors()[concept]
-    if language.bags_.shape[0] != posterior.shape[0]:
-        raise InputError("the model's words and its learnt steps disagree in number")
-    information = word_information([language.bags_.T @ posterior])[:, 0]
-    return information >= model.config.language.link_threshold
+    return word_information_by_concept(model.language_, {concept: posterior})[concept]
 
 
 def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
@@ -95,9 +97,16 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
         raise InputError(f"the robot knows no word of {sentence!r}{unheard}")
     action = model.config.action
     ids = [vocabulary.word_id(w) for w in known]
+    threshold = model.config.language.link_threshold
     for concept, what in ((action.object_concept, "object"), (action.motion_concept, "motion")):
-        if not naming_words(model, concept)[ids].any():
-            raise InputError(f"{sentence!r} names no {what} the robot knows{unheard}")
+        information = word_information(model, concept)[ids]
+        if not (information >= threshold).any():
+            best = int(np.argmax(information))
+            raise InputError(
+                f"{sentence!r} names no {what} the robot knows{unheard}: its most telling word, "
+                f"{known[best]!r}, tells {information[best]:.2f} of the {what} category, "
+                f"below the link threshold {threshold:.2f} (`cogarch words` shows each word's ties)"
+            )
     text = " ".join(known)
     (understood,) = model.understand(text)
     goal = Goal(understood[action.object_concept].label, understood[action.motion_concept].label)
