@@ -6,8 +6,10 @@ An instruction may ask with a verb form the robot never heard: the Japanese impe
 conjugates each candidate again, and keeps the forms the vocabulary knows
 (:mod:`cogarch.tabletop.language.inflection` for Japanese,
 :mod:`cogarch.tabletop.language.english` for English, chosen by the robot's tokenizer). A form
-of the same verb is what the robot can understand; which form it heard matters little, and of
-several the one sharing the longest beginning with the word is taken.
+of the same verb is what the robot can understand. :func:`heard_forms` gives every heard form of
+the word's verb, so that a reader can take the form the robot learnt best (the instruction
+reader takes the one that tells most about the motion, :mod:`cogarch.tabletop.planning.instruct`);
+:func:`known_form` takes the one sharing the longest beginning with the word.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from typing import Final
 
 from cogarch.tabletop.language import english, inflection
 
-__all__ = ["CONJUGATIONS", "known_form"]
+__all__ = ["CONJUGATIONS", "heard_forms", "known_form"]
 
 CONJUGATIONS: Final[Mapping[str, ModuleType]] = MappingProxyType(
     {"japanese": inflection, "english": english}
@@ -36,20 +38,28 @@ def _shared_start(a: str, b: str) -> int:
     return n
 
 
-def known_form(
+def heard_forms(
     word: str, vocabulary: Container[str] & Iterable[str], tokenizer: str = "japanese"
-) -> str | None:
-    """``word`` if the vocabulary knows it, else a known form of the same verb in the language
-    of ``tokenizer``, else None."""
-    if word in vocabulary:
-        return word
+) -> tuple[str, ...]:
+    """The forms of ``word`` the vocabulary knows: ``word`` itself first if known, then every
+    known form of the same verb in the language of ``tokenizer``, those sharing the longest
+    beginning with ``word`` first (a word that is no verb form has only itself)."""
+    known = [word] if word in vocabulary else []
     conjugation = CONJUGATIONS.get(tokenizer)
     if conjugation is None:
-        return None
+        return tuple(known)
     forms = {
         f for lemma in conjugation.dictionary_forms(word) for f in conjugation.inflections(lemma)
     }
-    known = [w for w in vocabulary if w in forms]
-    if not known:
-        return None
-    return max(known, key=lambda w: _shared_start(w, word))
+    others = [w for w in vocabulary if w in forms and w != word]
+    others.sort(key=lambda w: -_shared_start(w, word))  # stable: the vocabulary's order on ties
+    return (*known, *others)
+
+
+def known_form(
+    word: str, vocabulary: Container[str] & Iterable[str], tokenizer: str = "japanese"
+) -> str | None:
+    """``word`` if the vocabulary knows it, else the known form of the same verb in the language
+    of ``tokenizer`` that shares the longest beginning with it, else None."""
+    forms = heard_forms(word, vocabulary, tokenizer)
+    return forms[0] if forms else None

@@ -3,9 +3,13 @@
 An instruction ("boru wo hure", "shake the ball") is understood like any sentence (Fig. 5C,
 :func:`~cogarch.inference.understand`): from its words alone the mMLDA predicts the object
 category and the motion. Its verb may be a form the robot never heard ("hure", "katazukete",
-"shakes"); each unknown word is replaced by a heard form of the same verb where there is one,
-by the verb forms of the language the robot's tokenizer reads
-(:func:`~cogarch.tabletop.language.forms.known_form`).
+"shakes"); every word is read as the heard form of the same verb that tells most about the
+object or the motion (the word itself when it is no verb form or tells most itself), by the verb
+forms of the language the robot's tokenizer reads
+(:func:`~cogarch.tabletop.language.forms.heard_forms`). Which form was heard matters: the forms
+of one verb are heard on different steps, and one may tell much less about the motion than
+another (on the README's seed 103, 80 % of the hearings of "nigiru" fell on steps of the grasp
+category, 93 % of those of "nigitta": they tell 0.48 and 0.79 of it; ``cogarch words``).
 
 An instruction must name an object and a motion. A word *names* a concept when it tells much
 about that concept's category: its information ``1 − H(K | v) / H(K)``
@@ -34,7 +38,7 @@ import numpy as np
 from cogarch.errors import InputError
 from cogarch.inference.words import word_information_by_concept
 from cogarch.names import TOP
-from cogarch.tabletop.language.forms import known_form
+from cogarch.tabletop.language.forms import heard_forms
 from cogarch.tabletop.planning.plan import Goal
 
 if TYPE_CHECKING:
@@ -88,23 +92,33 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
         raise InputError("the instruction is empty")
     vocabulary = model.vocabulary
     tokenizer = model.config.language.tokenizer
-    forms = [known_form(w, vocabulary.words, tokenizer) for w in words]
+    action = model.config.action
+    needed = ((action.object_concept, "object"), (action.motion_concept, "motion"))
+    information = {concept: word_information(model, concept) for concept, _ in needed}
+    telling = np.maximum(*information.values())  # what a word tells about either concept
+
+    def read(word: str) -> str | None:
+        forms = heard_forms(word, vocabulary.words, tokenizer)
+        if not forms:
+            return None
+        return max(forms, key=lambda f: telling[vocabulary.word_id(f)])  # ties: word first
+
+    forms = [read(w) for w in words]
     known = tuple(f for f in forms if f is not None)
     unknown = tuple(w for w, f in zip(words, forms, strict=True) if f is None)
     read_as = {w: f for w, f in zip(words, forms, strict=True) if f is not None and f != w}
     unheard = f" (unknown words: {', '.join(unknown)})" if unknown else ""
     if not known:
         raise InputError(f"the robot knows no word of {sentence!r}{unheard}")
-    action = model.config.action
     ids = [vocabulary.word_id(w) for w in known]
     threshold = model.config.language.link_threshold
-    for concept, what in ((action.object_concept, "object"), (action.motion_concept, "motion")):
-        information = word_information(model, concept)[ids]
-        if not (information >= threshold).any():
-            best = int(np.argmax(information))
+    for concept, what in needed:
+        told = information[concept][ids]
+        if not (told >= threshold).any():
+            best = int(np.argmax(told))
             raise InputError(
                 f"{sentence!r} names no {what} the robot knows{unheard}: its most telling word, "
-                f"{known[best]!r}, tells {information[best]:.2f} of the {what} category, "
+                f"{known[best]!r}, tells {told[best]:.2f} of the {what} category, "
                 f"below the link threshold {threshold:.2f} (`cogarch words` shows each word's ties)"
             )
     text = " ".join(known)
