@@ -28,7 +28,8 @@ from cogarch.tabletop.experiment.instructions import (
 from cogarch.tabletop.experiment.protocol import make_world
 from cogarch.tabletop.experiment.report import write_report
 from cogarch.tabletop.names import CATEGORIES, MOTIONS
-from cogarch.tabletop.planning.instruct import naming_words, read_instruction
+from cogarch.tabletop.language.forms import heard_forms
+from cogarch.tabletop.planning.instruct import naming_words, read_instruction, word_information
 from cogarch.tabletop.planning.plan import plan_from
 from cogarch.tabletop.world.objects import group_toys
 from test_cli import assert_one_line_error, cogarch, invoke
@@ -128,6 +129,24 @@ def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
     other = model.vocabulary.word(int(other_words[0]))
     assert_one_line_error(cogarch("instruct", small_run.out, other), "names no object")
     assert_one_line_error(cogarch("instruct", small_run.out, "   "), "empty")
+
+
+def test_each_word_is_read_as_its_most_telling_heard_form(model, readable):
+    telling = np.maximum(word_information(model, "object"), word_information(model, "motion"))
+    words, tokenizer = model.vocabulary.words, model.config.language.tokenizer
+    replaced = 0
+    for sentence, _, _ in readable:
+        instruction = read_instruction(model, sentence)
+        said = [w for w in model.vocabulary.tokenize(sentence) if w not in instruction.unknown]
+        assert len(said) == len(instruction.words)
+        for word, read in zip(said, instruction.words, strict=True):
+            forms = heard_forms(word, words, tokenizer)
+            assert read in forms
+            best = max(telling[model.vocabulary.word_id(f)] for f in forms)
+            assert telling[model.vocabulary.word_id(read)] == best
+            replaced += read != word
+            assert (word in instruction.read_as) == (read != word)
+    assert replaced  # the imperatives, never heard, are read as heard forms
 
 
 def test_an_unread_instruction_names_its_most_telling_word(small_run, model):

@@ -19,7 +19,7 @@ from cogarch.errors import InputError
 from cogarch.experience import Episode
 from cogarch.tabletop.agent import AGENT
 from cogarch.tabletop.experiment.evaluate import concept_names
-from cogarch.tabletop.language.forms import known_form
+from cogarch.tabletop.language.forms import heard_forms, known_form
 from cogarch.tabletop.language.inflection import dictionary_forms
 from cogarch.tabletop.names import CATEGORIES, MOTIONS
 from cogarch.tabletop.planning.instruct import read_instruction
@@ -303,6 +303,14 @@ def test_instructions_without_an_object_or_a_motion_are_input_errors(learnt, sen
 )
 def test_known_form_of_an_inflected_verb(word, form):
     assert known_form(word, LEXICON.words) == form
+
+
+def test_heard_forms_give_every_heard_form_of_the_verb():
+    assert heard_forms("hure", LEXICON.words) == ("huru", "hutta")  # longest shared start first
+    assert heard_forms("huru", LEXICON.words) == ("huru", "hutta")  # the word itself first
+    assert heard_forms("boru", LEXICON.words) == ("boru",)
+    assert heard_forms("nagete", LEXICON.words) == ()
+    assert heard_forms("hure", LEXICON.words, "whitespace") == ()  # no verb forms known
 
 
 def test_dictionary_forms_only_include_verbs_the_word_can_be_a_form_of():
