@@ -27,8 +27,8 @@ from cogarch.tabletop.experiment.instructions import (
 )
 from cogarch.tabletop.experiment.protocol import make_world
 from cogarch.tabletop.experiment.report import write_report
-from cogarch.tabletop.names import CATEGORIES, MOTIONS
 from cogarch.tabletop.language.forms import heard_forms
+from cogarch.tabletop.names import CATEGORIES, MOTIONS
 from cogarch.tabletop.planning.instruct import naming_words, read_instruction, word_information
 from cogarch.tabletop.planning.plan import plan_from
 from cogarch.tabletop.world.objects import group_toys
@@ -131,8 +131,10 @@ def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
     assert_one_line_error(cogarch("instruct", small_run.out, "   "), "empty")
 
 
-def test_each_word_is_read_as_its_most_telling_heard_form(model, readable):
-    telling = np.maximum(word_information(model, "object"), word_information(model, "motion"))
+def test_each_word_is_read_as_its_verbs_form_that_names_the_motion_best(model, readable):
+    motion = word_information(model, "motion")
+    threshold = model.config.language.link_threshold
+    names = (word_information(model, "object") >= threshold) | (motion >= threshold)
     words, tokenizer = model.vocabulary.words, model.config.language.tokenizer
     replaced = 0
     for sentence, _, _ in readable:
@@ -142,8 +144,13 @@ def test_each_word_is_read_as_its_most_telling_heard_form(model, readable):
         for word, read in zip(said, instruction.words, strict=True):
             forms = heard_forms(word, words, tokenizer)
             assert read in forms
-            best = max(telling[model.vocabulary.word_id(f)] for f in forms)
-            assert telling[model.vocabulary.word_id(read)] == best
+            told = [motion[model.vocabulary.word_id(f)] for f in forms]
+            if word in words and names[model.vocabulary.word_id(word)]:
+                assert read == word  # a word that names what it says stays
+            elif max(told) >= threshold:  # the best-named form of the verb
+                assert motion[model.vocabulary.word_id(read)] == max(told)
+            else:  # no form names the motion: the word itself, or the closest heard form
+                assert read == forms[0]
             replaced += read != word
             assert (word in instruction.read_as) == (read != word)
     assert replaced  # the imperatives, never heard, are read as heard forms

@@ -3,10 +3,14 @@
 An instruction ("boru wo hure", "shake the ball") is understood like any sentence (Fig. 5C,
 :func:`~cogarch.inference.understand`): from its words alone the mMLDA predicts the object
 category and the motion. Its verb may be a form the robot never heard ("hure", "katazukete",
-"shakes"); every word is read as the heard form of the same verb that tells most about the
-object or the motion (the word itself when it is no verb form or tells most itself), by the verb
-forms of the language the robot's tokenizer reads
-(:func:`~cogarch.tabletop.language.forms.heard_forms`). Which form was heard matters: the forms
+"shakes"), or one it heard but learnt little from. A word that names neither the object nor
+the motion (below) is read as the heard form of the same verb that tells most about the motion,
+among the forms that name it (the verb forms of the language the robot's tokenizer reads,
+:func:`~cogarch.tabletop.language.forms.heard_forms`); if none names it, an unheard word is read
+as the heard form sharing the longest beginning with it, and a heard one stays as it is. A word
+that names what it says stays too: forms that only look like a verb's, the English "maraca" and
+"maracas" (heard once, by a recognition error, so that it seems to tell everything), must not
+replace a noun. Which form was heard matters: the forms
 of one verb are heard on different steps, and one may tell much less about the motion than
 another (on the README's seed 103, 80 % of the hearings of "nigiru" fell on steps of the grasp
 category, 93 % of those of "nigitta": they tell 0.48 and 0.79 of it; ``cogarch words``).
@@ -95,13 +99,20 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
     action = model.config.action
     needed = ((action.object_concept, "object"), (action.motion_concept, "motion"))
     information = {concept: word_information(model, concept) for concept, _ in needed}
-    telling = np.maximum(*information.values())  # what a word tells about either concept
+    motion = information[action.motion_concept]
+    threshold = model.config.language.link_threshold
+
+    def names(word: str) -> bool:
+        return any(told[vocabulary.word_id(word)] >= threshold for told in information.values())
 
     def read(word: str) -> str | None:
         forms = heard_forms(word, vocabulary.words, tokenizer)
-        if not forms:
-            return None
-        return max(forms, key=lambda f: telling[vocabulary.word_id(f)])  # ties: word first
+        if not forms or (forms[0] == word and names(word)):
+            return forms[0] if forms else None  # unknown, or a word that names what it says
+        naming = [f for f in forms if motion[vocabulary.word_id(f)] >= threshold]
+        if not naming:
+            return forms[0]
+        return max(naming, key=lambda f: motion[vocabulary.word_id(f)])
 
     forms = [read(w) for w in words]
     known = tuple(f for f in forms if f is not None)
@@ -111,7 +122,6 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
     if not known:
         raise InputError(f"the robot knows no word of {sentence!r}{unheard}")
     ids = [vocabulary.word_id(w) for w in known]
-    threshold = model.config.language.link_threshold
     for concept, what in needed:
         told = information[concept][ids]
         if not (told >= threshold).any():
