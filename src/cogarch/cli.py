@@ -260,7 +260,7 @@ def words(
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print one JSON list")] = False,
 ) -> None:
-    """Show how each word is tied to the concepts: what it tells, and its BHMM state.
+    """Show what each word tells about the concepts.
 
     Per word: times heard; its information about each concept's category over the learnt steps
     (it names a concept at the link threshold, as the instruction reader requires); where its

@@ -3,7 +3,9 @@
 :class:`BagRecorder` writes the topics of :data:`TOPICS` while the robot learns: the arm's joint
 states at the encoders' rate while it moves (what :func:`~cogarch.tabletop.world.arm.execute`
 recorded), the head camera's colour (``rgb8``) and depth (``32FC1``, metres) images each time
-the robot looks at the desk, the box of the toy it picks up (``sensor_msgs/RegionOfInterest``
+the robot looks at the desk (the image it sensed the toys in: on an unchanged desk the simulated
+camera keeps the last render's candidates and features, so the bag holds that render, not the
+re-jittered view, docs/world.md), the box of the toy it picks up (``sensor_msgs/RegionOfInterest``
 in the image it chose from), the partner's reward and utterances, an event at every step and
 every episode, the true category, motion, reward sign and toy of every step (for labels only)
 and, once, the robot's agent configuration as JSON. ``examples/bags/sim.toml`` maps these
@@ -143,7 +145,7 @@ class BagRecorder:
         )
 
     def _look(self, env: TabletopEnv, t: int) -> list[Message]:
-        frame = env.frame
+        frame = env.sensed_frame
         if frame is None:
             raise InputError("the recorder needs a world that has been reset")
         return [
@@ -200,8 +202,8 @@ class BagRecorder:
             )
             messages.append(("joints", at, msg))
         end = t + max(len(info["trajectory"]) - 1, 0) * dt
-        assert env.frame is not None
-        self._pending = (messages, end, env.frame)
+        assert env.sensed_frame is not None
+        self._pending = (messages, end, env.sensed_frame)
         return result
 
     def heard(self, reward: float, utterances: Sequence[str]) -> None:

@@ -299,9 +299,15 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
 
     @property
     def frame(self) -> Frame | None:
-        """The head camera's last image (colour and depth) the candidates were found in, or
-        None before the first ``reset``."""
+        """The head camera's last image (colour and depth), or None before the first ``reset``:
+        on an unchanged desk a new jittered view of the last render (:meth:`_observe`)."""
         return self._frame
+
+    @property
+    def sensed_frame(self) -> Frame | None:
+        """The image the candidates and their features were computed from (the last render;
+        :attr:`frame` on a desk that just changed), or None before the first ``reset``."""
+        return None if self._look is None else self._look.frame
 
     @property
     def candidate_boxes(self) -> tuple[tuple[int, int, int, int], ...]:
