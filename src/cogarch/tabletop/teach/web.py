@@ -206,7 +206,12 @@ def listen(host: str, port: int) -> socket.socket:
 
 
 def serve(session: Session, sock: socket.socket, ready: Callable[[str], None]) -> None:
-    """Serve the page on ``sock`` until interrupted; ``ready(url)`` once it accepts requests."""
+    """Serve the page on ``sock`` until interrupted; ``ready(url)`` once it accepts requests.
+
+    Ends with KeyboardInterrupt: uvicorn stops only on a signal (SIGINT, SIGTERM) and raises it
+    again after its shutdown, but asyncio's runner can swallow that when it lands as the
+    serving task ends (the task is cancelled after it finished), so the server's end is
+    reported here, whatever the race."""
     import uvicorn
 
     host, port = sock.getsockname()[:2]
@@ -219,3 +224,4 @@ def serve(session: Session, sock: socket.socket, ready: Callable[[str], None]) -
     shown = f"[{host}]" if ":" in host else host
     ready(f"http://{shown}:{port}/")
     server.run(sockets=[sock])
+    raise KeyboardInterrupt  # uvicorn's run returns only once a signal asked it to stop
