@@ -653,6 +653,25 @@ def test_the_first_refit_episodes_relearn_the_concepts_then_the_online_rule_take
     np.testing.assert_array_equal(again.policy_.weights_, model.policy_.weights_)
 
 
+def test_refit_doubling_relearns_the_concepts_at_each_doubling_of_the_batch_start(episodes):
+    """``sampler.refit_doubling`` with ``refit_episodes = 1``: episodes 1, 2 and 4 re-learn the
+    concepts (the earlier steps' top posteriors change), episode 3 is online (they stay)."""
+    (first, _), (second, _) = episodes
+    more = [make_episode(20, seed)[0] for seed in (3, 4)]
+    model = new_model(changes={"sampler": {"refit_episodes": 1, "refit_doubling": True}})
+    learnt = []
+    for episode in (first, second, *more):
+        n = sum(len(e) for e in model.episodes_)
+        before = model.concepts_.top_.theta_[:n].copy() if n else None
+        model.learn_episode(episode)
+        if before is not None:
+            learnt.append(not np.array_equal(model.concepts_.top_.theta_[:n], before))
+    assert learnt == [True, False, True]  # episodes 2 and 4 re-learnt, 3 online
+    assert not new_model()._refits(10)  # off by default: the batch start alone
+    doubling = new_model(changes={"sampler": {"refit_doubling": True}})
+    assert [n for n in range(1, 81) if doubling._refits(n)] == [1, 2, 3, 4, 5, 10, 20, 40, 80]
+
+
 @pytest.mark.parametrize(("refit_sweeps", "sweeps"), [("full", 20), ("scaled", 10)])
 def test_a_scaled_refit_sweeps_in_proportion_to_the_new_steps(episodes, refit_sweeps, sweeps):
     """``sampler.refit_sweeps``: re-learning two episodes of equal length, "scaled" gives every

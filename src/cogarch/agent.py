@@ -195,14 +195,15 @@ class IntegratedModel:
         episode's data; REINFORCE then takes one step on the transitions of all episodes so far
         (Eqs. 6–7), when the episode records rewards and there is a top concept (without one,
         ``top.enabled = false``, the rewards are learnt by no policy: REINFORCE's state is the
-        top concept). Within the first ``sampler.refit_episodes`` episodes the concepts are
-        re-learnt instead (:meth:`_refit`). The first episode is learnt from scratch with
+        top concept). Within the first ``sampler.refit_episodes`` episodes (and, with
+        ``sampler.refit_doubling``, at each doubling of them) the concepts are re-learnt
+        instead (:meth:`_refit`). The first episode is learnt from scratch with
         streams spawned from the model's own, which continues: unlike :meth:`fit`, online
         learning never starts again from the seed.
         """
         if not self.episodes_:
             return self._learn_from_scratch([episode])
-        if len(self.episodes_) < self.config.sampler.refit_episodes:
+        if self._refits(len(self.episodes_) + 1):
             return self._refit(episode)
         data = self._observations(episode, self._words(episode, learn=True))
         self.concepts_.partial_fit(data, self._couplings([len(episode)]))
@@ -210,6 +211,19 @@ class IntegratedModel:
         self._learn_transitions([episode])
         self._update_policy()
         return self
+
+    def _refits(self, n: int) -> bool:
+        """Whether the ``n``-th episode (from 1) re-learns the concepts: within the batch start,
+        or with ``sampler.refit_doubling`` at ``refit_episodes × 2^j``
+        (:class:`~cogarch.agent_config.SamplerConfig`)."""
+        sampler = self.config.sampler
+        first = sampler.refit_episodes
+        if n <= first:
+            return True
+        if not sampler.refit_doubling or first == 0 or n % first:
+            return False
+        times = n // first
+        return times & (times - 1) == 0  # a power of two
 
     def _refit(self, episode: Episode) -> IntegratedModel:
         """o-LDA's batch initialisation (Canini, Shi & Griffiths 2009) for the concepts

@@ -157,6 +157,13 @@ class SamplerConfig:
     2's model 1 short on two seeds (reward 4 of 24, motion 16 of 24, where ``"full"`` has 24 of
     24 on every seed) and the train object accuracy lower by about its sd (docs/tuning.md,
     "Cost of the batch start").
+    ``refit_doubling``: after the batch start, the mMLDA is also re-learnt from scratch each
+    time the episodes learnt reach ``refit_episodes × 2^j`` (10, 20, 40, … with 5), so that the
+    early seatings the online rule never revisits are revised at a cost that, spread over the
+    episodes, stays constant (each re-learning costs about as many episodes as came since the
+    last, as a growing array's copies do), at the price of one dear round at each doubling. Off by
+    default: on the tuning seeds it reads every instruction where the online rule misses one
+    category's noun (docs/instructions.md), and costs a re-learning of every step at episode 10.
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
@@ -171,6 +178,7 @@ class SamplerConfig:
     split_merge: bool = True
     refit_episodes: int = bounded(5, low=0)
     refit_sweeps: RefitSweeps = RefitSweeps.FULL
+    refit_doubling: bool = False
 
     def __post_init__(self) -> None:
         check(self)
