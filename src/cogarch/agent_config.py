@@ -162,8 +162,9 @@ class SamplerConfig:
     early seatings the online rule never revisits are revised at a cost that, spread over the
     episodes, stays constant (each re-learning costs about as many episodes as came since the
     last, as a growing array's copies do), at the price of one dear round at each doubling. Off by
-    default: on the tuning seeds it reads every instruction where the online rule misses one
-    category's noun (docs/instructions.md), and costs a re-learning of every step at episode 10.
+    default: it reads every instruction on every tuning and reporting seed where the online rule
+    misses one category's noun, but its re-learning merged two reward categories on one
+    reporting seed, and it costs a re-learning of every step at episode 10 (docs/instructions.md).
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
