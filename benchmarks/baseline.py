@@ -26,6 +26,16 @@ from typing import Any
 REPO = Path(__file__).resolve().parent.parent
 
 
+def is_commit(ref: str) -> bool:
+    """Whether ``ref`` names a commit of this repository (to refuse a bad ``--baseline`` before
+    any measurement)."""
+    found = subprocess.run(
+        ["git", "-C", str(REPO), "rev-parse", "--verify", "--quiet", f"{ref}^{{commit}}"],
+        capture_output=True,
+    )
+    return found.returncode == 0
+
+
 @contextmanager
 def checkout(ref: str) -> Iterator[Path]:
     """A temporary worktree of ``ref`` (removed afterwards); its numba caches start cold."""

@@ -34,13 +34,13 @@ import os
 import platform
 import subprocess
 import sys
-import tempfile
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from baseline import checkout, is_commit
 from cogarch.concepts import MLDA
 
 N_DOCS, DIMS, TOKENS = 500, (4096, 50), 1000
@@ -109,35 +109,6 @@ def cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-REPO = Path(__file__).resolve().parent.parent
-
-
-def is_commit(ref: str) -> bool:
-    """Whether ``ref`` names a commit of the repository this script is in."""
-    found = subprocess.run(
-        ["git", "-C", str(REPO), "rev-parse", "--verify", "--quiet", f"{ref}^{{commit}}"],
-        capture_output=True,
-    )
-    return found.returncode == 0
-
-
-@contextlib.contextmanager
-def baseline_worktree(ref: str) -> Iterator[Path]:
-    """The commit ``ref`` checked out in a temporary ``git worktree``, removed afterwards."""
-    with tempfile.TemporaryDirectory(prefix="mlda-baseline-") as tmp:
-        tree = Path(tmp) / "tree"
-        subprocess.run(
-            ["git", "-C", str(REPO), "worktree", "add", "--detach", "-q", str(tree), ref],
-            check=True,
-        )
-        try:
-            yield tree
-        finally:
-            subprocess.run(
-                ["git", "-C", str(REPO), "worktree", "remove", "--force", str(tree)], check=True
-            )
-
-
 def baseline_rate(tree: Path, k: int) -> tuple[Callable[[int], float], subprocess.Popen]:
     """A timer of the baseline's learning calls: this script in ``--serve`` mode, importing the
     package from ``tree``; it times each call itself and answers on its stdout."""
@@ -201,7 +172,7 @@ def main() -> None:
     if args.baseline:
         results["baseline_ref"] = args.baseline
     with contextlib.ExitStack() as stack:
-        tree = stack.enter_context(baseline_worktree(args.baseline)) if args.baseline else None
+        tree = stack.enter_context(checkout(args.baseline)) if args.baseline else None
         for case in args.case or CASES:
             if case == "auto":
                 fixed, _ = ours(X, 4)

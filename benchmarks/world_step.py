@@ -23,16 +23,13 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import statistics
-import subprocess
-import sys
-import tempfile
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
+
+from baseline import checkout, ratio, run_json
 
 try:
     from cogarch.tabletop.names import MOTIONS
@@ -43,8 +40,6 @@ except ModuleNotFoundError:  # a --baseline commit from before the task moved to
     from cogarch.world.arm import execute  # type: ignore[no-redef]
 
     from cogarch.names import MOTIONS  # type: ignore[no-redef]
-
-_REPO = Path(__file__).resolve().parent.parent
 
 
 def median_ms(fn: Callable[[], object], repeats: int) -> float:
@@ -148,26 +143,9 @@ def spread(desks: int) -> dict[str, float]:
 
 def baseline(ref: str, repeats: int, extra: tuple[str, ...] = ()) -> dict[str, object]:
     """:func:`measure` on the code of commit ``ref``: this script, run in a temporary
-    ``git worktree`` of ``ref`` with that worktree's ``src`` on PYTHONPATH."""
-    with tempfile.TemporaryDirectory(prefix="cogarch-baseline-") as tmp:
-        tree = Path(tmp) / "tree"
-        git = ["git", "-C", str(_REPO)]
-        subprocess.run(
-            [*git, "worktree", "add", "--detach", str(tree), ref], check=True, capture_output=True
-        )
-        try:
-            env = {**os.environ, "PYTHONPATH": str(tree / "src")}
-            out = subprocess.run(
-                [sys.executable, __file__, "--json", "--repeats", str(repeats), *extra],
-                check=True,
-                capture_output=True,
-                text=True,
-                env=env,
-                cwd=tree,
-            ).stdout
-        finally:
-            subprocess.run([*git, "worktree", "remove", "--force", str(tree)], check=True)
-    return json.loads(out.strip().splitlines()[-1])
+    ``git worktree`` of ``ref`` with that worktree's ``src`` on PYTHONPATH (``baseline.py``)."""
+    with checkout(ref) as tree:
+        return run_json(tree, [__file__, "--json", "--repeats", str(repeats), *extra])
 
 
 def main() -> None:
@@ -193,7 +171,7 @@ def main() -> None:
         result = {**now}
         if before is not None:
             result["baseline"] = {"ref": args.baseline, **before}
-            result["ratio"] = {k: round(now[k] / before[k], 3) for k in keys}  # type: ignore[operator]
+            result["ratio"] = {k: ratio(now[k], before[k]) for k in keys}  # type: ignore[arg-type]
         print(json.dumps(result))
         return
     if before is not None:
