@@ -30,7 +30,13 @@ from cogarch.inference.understand import labelled_modality
 from cogarch.language.bhmm import FUNCTION_STATE
 from cogarch.language.coupling import Language, word_information
 
-__all__ = ["WordLink", "category_labels", "word_information_by_concept", "word_links"]
+__all__ = [
+    "WordLink",
+    "category_labels",
+    "word_category_counts",
+    "word_information_by_concept",
+    "word_links",
+]
 
 
 @dataclass(frozen=True)
@@ -55,12 +61,12 @@ class WordLink:
     """The concept that state is linked to (None: a function-word state)."""
 
 
-def word_information_by_concept(
+def word_category_counts(
     language: Language, posteriors: Mapping[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
-    """Per concept, every vocabulary word's information about its category, ``(V,)``, from the
+    """Per concept, the word–category counts ``N_vk = Σ_t n_tv P(z_t = k)``, ``(V, K)``: the
     words heard at the learnt steps (``language.bags_``) weighted by the steps' category
-    posteriors ``posteriors[concept]`` (module docstring)."""
+    posteriors ``posteriors[concept]``."""
     out = {}
     for concept, posterior in posteriors.items():
         posterior = np.asarray(posterior, dtype=np.float64)
@@ -69,8 +75,17 @@ def word_information_by_concept(
                 f"the model's words ({language.bags_.shape[0]} steps) and its learnt steps of "
                 f"{concept!r} ({posterior.shape[0]}) disagree in number"
             )
-        out[concept] = word_information([language.bags_.T @ posterior])[:, 0]
+        out[concept] = language.bags_.T @ posterior
     return out
+
+
+def word_information_by_concept(
+    language: Language, posteriors: Mapping[str, np.ndarray]
+) -> dict[str, np.ndarray]:
+    """Per concept, every vocabulary word's information about its category, ``(V,)``, from
+    :func:`word_category_counts` (module docstring)."""
+    counts = word_category_counts(language, posteriors)
+    return {concept: word_information([n])[:, 0] for concept, n in counts.items()}
 
 
 def category_labels(
@@ -114,8 +129,8 @@ def word_links(
         if unknown:
             raise InputError(f"the robot does not know the word(s) {', '.join(unknown)}")
         ids = [vocabulary.word_id(w) for w in words]
-    information = word_information_by_concept(language, posteriors)
-    counts = {c: language.bags_.T @ np.asarray(p, dtype=np.float64) for c, p in posteriors.items()}
+    counts = word_category_counts(language, posteriors)
+    information = {concept: word_information([n])[:, 0] for concept, n in counts.items()}
     bhmm = language.bhmm
     emission = None
     if bhmm is not None and bhmm.is_fitted:

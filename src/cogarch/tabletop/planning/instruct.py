@@ -57,9 +57,10 @@ class Instruction:
 
     sentence: str
     words: tuple[str, ...]
-    """The words understood: known words, and unknown verb forms replaced by heard ones."""
+    """The words understood: known words, and verb forms read as other heard forms of the
+    same verb (module docstring)."""
     read_as: dict[str, str]
-    """Each unknown word that was read as a heard form of the same verb, and that form."""
+    """Each word that was read as another heard form of the same verb, and that form."""
     unknown: tuple[str, ...]
     """Words of the sentence the robot does not know (left out)."""
     goal: Goal
@@ -98,7 +99,10 @@ def read_instruction(model: IntegratedModel, sentence: str) -> Instruction:
     tokenizer = model.config.language.tokenizer
     action = model.config.action
     needed = ((action.object_concept, "object"), (action.motion_concept, "motion"))
-    information = {concept: word_information(model, concept) for concept, _ in needed}
+    learnt = model.learnt_posteriors()
+    information = word_information_by_concept(
+        model.language_, {concept: learnt[concept] for concept, _ in needed}
+    )
     motion = information[action.motion_concept]
     threshold = model.config.language.link_threshold
 
