@@ -163,8 +163,9 @@ class SamplerConfig:
     episodes, stays constant (each re-learning costs about as many episodes as came since the
     last, as a growing array's copies do), at the price of one dear round at each doubling. Off by
     default: it reads every instruction on every tuning and reporting seed where the online rule
-    misses one category's noun, but its re-learning merged two reward categories on one
-    reporting seed, and it costs a re-learning of every step at episode 10 (docs/instructions.md).
+    misses one category's noun, but on one reporting seed its re-learning seated the positive
+    and negative steps in one reward category (a mode more probable than the online chain's),
+    and it costs a re-learning of every step at episode 10 (docs/instructions.md).
     """
 
     alpha: float = bounded(1.0, low=0.0, strict=True)
