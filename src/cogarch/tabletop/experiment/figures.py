@@ -50,9 +50,10 @@ BAR_WORDS: Final = 10
 MAX_BAR_PANELS: Final = 6
 
 
-def _new_figure(width: float, height: float) -> Figure:
-    """A figure on its own Agg canvas (no pyplot, no display)."""
-    figure = Figure(figsize=(width, height), layout="constrained")
+def _new_figure(width: float, height: float, layout: str | None = "constrained") -> Figure:
+    """A figure on its own Agg canvas (no pyplot, no display); ``layout`` is matplotlib's
+    layout engine (``None``: the figure places its axes itself)."""
+    figure = Figure(figsize=(width, height), layout=layout)
     FigureCanvasAgg(figure)
     return figure
 
@@ -391,7 +392,10 @@ def plot_concept_space(results: Results, path: Path) -> Path:
     """
     space = results["concept_space"]
     models = _models(space)
-    figure = _new_figure(12.0, 4.0 * max(1, len(models)))
+    # A fixed grid instead of the constrained layout, which measures every 3-D axes' ticks
+    # and labels in a drawing pass of its own (a third of the report's drawing time).
+    figure = _new_figure(12.0, 4.0 * max(1, len(models)), layout=None)
+    figure.subplots_adjust(left=0.0, right=0.97, bottom=0.02, top=0.9, wspace=0.05, hspace=0.12)
     for row, model in enumerate(models):
         for column, concept in enumerate(CONCEPTS):
             ax = figure.add_subplot(
