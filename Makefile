@@ -18,7 +18,7 @@ $(STAMP): pyproject.toml
 test: system $(STAMP)
 	$(BIN)/ruff check src tests benchmarks examples
 	$(BIN)/ruff format --check src tests benchmarks examples
-	$(BIN)/pytest -n 2 --dist loadfile
+	$(BIN)/pytest -n 2 --dist loadfile --no-loadscope-reorder
 
 experiment: $(STAMP)
 	$(BIN)/cogarch experiment --out $(OUT)

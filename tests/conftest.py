@@ -11,24 +11,30 @@ from cogarch.tabletop.world.perception import TabletopSegmenter
 from cogarch.tabletop.world.scene import Scene
 
 SLOWEST_FIRST = (
-    "test_install.py",
     "test_sweep.py",
+    "test_install.py",
     "test_data_shapes.py",
-    "test_instructions.py",
-    "test_teach_session.py",
     "test_cli.py",
     "test_benchmarks.py",
+    "test_teach_web.py",
+    "test_bags.py",
     "test_report.py",
-    "test_new_modality.py",
-    "test_world_features.py",
-    "test_sweep_task.py",
+    "test_english.py",
     "test_data_learn.py",
+    "test_errors.py",
+    "test_experiment.py",
+    "test_agent.py",
     "test_world_env.py",
+    "test_sweep_task.py",
+    "test_small_data.py",
+    "test_partner.py",
+    "test_world_registration.py",
 )
-"""The slowest test files, slowest first (``pytest -n 2 --dist loadfile --durations=40``).
+"""The slowest test files, slowest first (each file's time in a run of ``make test``).
 
 ``make test`` hands whole files to its two workers (``--dist loadfile``: a module's fixtures
-are built once) in collection order, a file to whichever worker is free. Collected in name
+are built once) in collection order (``--no-loadscope-reorder``: pytest-xdist would otherwise
+order them by their number of tests), a file to whichever worker is free. Collected in name
 order, a long file could come last and keep one worker busy while the other idles; started
 first, the long files run side by side and the short ones fill the gaps (longest first)."""
 

@@ -27,10 +27,10 @@ from cogarch.tabletop.teach.export import export_session
 from cogarch.tabletop.teach.session import Session
 from cogarch.tabletop.world.features import FeatureExtractor
 from cogarch.tabletop.world.recognizer import VOCABULARY
+from test_cli import invoke
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "bags"
 MAPPING = EXAMPLES / "sim.toml"
-COGARCH = Path(sys.executable).parent / "cogarch"
 STEPS = 3
 
 
@@ -105,10 +105,6 @@ def test_recording_starts_with_the_session(tmp_path: Path, recorded: Recorded) -
         Session.start(recorded.run, resume=True, record_bag=tmp_path / "again.bag")
 
 
-def cogarch(*args: object) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([COGARCH, *map(str, args)], capture_output=True, text=True, timeout=600)
-
-
 def test_the_example_bags_import_alike_and_learn(tmp_path: Path) -> None:
     sizes = sum(f.stat().st_size for f in EXAMPLES.rglob("*") if f.is_file())
     assert sizes < 5 * 2**20
@@ -116,7 +112,7 @@ def test_the_example_bags_import_alike_and_learn(tmp_path: Path) -> None:
     made = {}
     for bag in ("sim.bag", "sim_ros2"):
         out = tmp_path / bag
-        done = cogarch("import-bag", EXAMPLES / bag, "--map", MAPPING, "--out", out)
+        done = invoke("import-bag", EXAMPLES / bag, "--map", MAPPING, "--out", out)
         assert done.returncode == 0, done.stderr
         assert f"dataset {out}: 8 rows in 2 episodes" in done.stdout
         shown = done.stdout.strip().replace(str(out), "data")
@@ -127,7 +123,7 @@ def test_the_example_bags_import_alike_and_learn(tmp_path: Path) -> None:
         assert np.array_equal(rows, ros2.observations[modality])
     assert ros1.utterances == ros2.utterances and ros1.labels == ros2.labels
     data = tmp_path / "sim.bag"
-    done = cogarch("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
+    done = invoke("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("accuracy object ")
     assert f"\n    {done.stdout.splitlines()[0]}\n" in readme  # what `cogarch learn` prints

@@ -4,8 +4,6 @@ error naming the bag, the topic and the time, with no dataset left behind."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
@@ -23,8 +21,8 @@ from cogarch.tabletop.bags.read import read_bags
 from cogarch.tabletop.bags.ros import typestore
 from cogarch.tabletop.world.camera import Camera, CameraConfig
 from cogarch.tabletop.world.sensors import joint_histogram
+from test_cli import invoke
 
-COGARCH = Path(sys.executable).parent / "cogarch"
 S = 10**9  # ns per second
 T0 = 100 * S
 JOINTS = ("a", "b")
@@ -295,11 +293,7 @@ def test_image_encodings_give_the_same_features(tmp_path) -> None:
 def fails(tmp_path: Path, mapping: Path, bags: list[Path]) -> str:
     """The command's one line for a bad recording (exit 2, no dataset)."""
     out = tmp_path / "data"
-    done = subprocess.run(
-        [COGARCH, "import-bag", *bags, "--map", mapping, "--out", out],
-        capture_output=True,
-        text=True,
-    )
+    done = invoke("import-bag", *bags, "--map", mapping, "--out", out)
     assert done.returncode == 2, done.stderr
     lines = [line for line in done.stderr.splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].startswith("error: "), done.stderr

@@ -141,7 +141,7 @@ def test_unknown_words_warn_in_one_plain_line(small_run):
 
 
 def test_describe_prints_a_sentence(small_run):
-    result = cogarch("describe", small_run.out, "--object", "ball_1", "--motion", "grasp")
+    result = invoke("describe", small_run.out, "--object", "ball_1", "--motion", "grasp")
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
     assert len(lines) == 1 and lines[0].strip()
@@ -250,7 +250,7 @@ def test_experiment_writes_a_run(tmp_path):
     partner = tmp_path / "partner.toml"
     partner.write_text("word_error_rate = 0.3\n[speech.desk_pick_up]\nnaming = 0\n")
     # --resume with nothing to resume: one note, then a fresh run
-    result = cogarch("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
+    result = invoke("experiment", "--out", out, "--episodes", "1", "--steps", "2", "--seed", "3",
                      "--agent", overrides, "--partner", partner, "--resume",
                      "--instructions", "0")  # fmt: skip
     assert result.returncode == 0, result.stderr

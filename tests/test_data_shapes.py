@@ -8,9 +8,6 @@ from __future__ import annotations
 import csv
 import io
 import json
-import os
-import subprocess
-import sys
 import warnings
 from pathlib import Path
 
@@ -32,6 +29,7 @@ from cogarch.data.predict import predict, to_csv
 from cogarch.errors import DataError
 from cogarch.language import UnknownWordsWarning
 from dataset_shapes import SHAPES
+from test_cli import invoke
 
 #: Each shape at a test's size (rows_large at 1,000 rows; the benchmark learns 20,000).
 SIZES = {"rows_large": 1000}
@@ -123,24 +121,16 @@ def test_a_labelled_modality_must_be_a_onehot_of_its_labels(tmp_path: Path) -> N
 # ---------------------------------------------------------------------------- command line
 
 
-def cogarch(*args: str | Path) -> subprocess.CompletedProcess[str]:
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    return subprocess.run(
-        [sys.executable, "-m", "cogarch", *map(str, args)],
-        capture_output=True, text=True, timeout=300, env=env,
-    )  # fmt: skip
-
-
 def test_the_commands_on_a_dataset_without_words(tmp_path: Path) -> None:
     planted = plant(SHAPES["no_language"].spec(60), 0)
     data = planted.write(tmp_path / "data")
-    done = cogarch("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
+    done = invoke("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith("accuracy colour ")
-    done = cogarch("understand", tmp_path / "r", "a sentence")
+    done = invoke("understand", tmp_path / "r", "a sentence")
     assert done.returncode == 2 and done.stderr.startswith("error: ")
     assert "learnt no words" in done.stderr and len(done.stderr.splitlines()) == 1
-    done = cogarch("predict", tmp_path / "r", "--data", data, "--format", "json")
+    done = invoke("predict", tmp_path / "r", "--data", data, "--format", "json")
     assert done.returncode == 0, done.stderr
     rows = json.loads(done.stdout)
     assert len(rows) == 60 and "sentence" not in rows[0]
@@ -152,17 +142,17 @@ def test_the_commands_on_the_task_names_as_plain_sensors(tmp_path: Path) -> None
     without labels (understood by its category names), the reward named in [labels]."""
     planted = plant(SHAPES["task_names"].spec(120), 0)
     data = planted.write(tmp_path / "data")
-    done = cogarch("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
+    done = invoke("learn", "--data", data, "--config", data / AGENT_FILE, "--out", tmp_path / "r")
     assert done.returncode == 0, done.stderr
     results = json.loads((tmp_path / "r" / "results.json").read_text())
     shake = planted.names["motion"][0]  # "shake" is the first motion's word
-    done = cogarch("understand", tmp_path / "r", "shake the ball, good")
+    done = invoke("understand", tmp_path / "r", "shake the ball, good")
     assert done.returncode == 0, done.stderr
     meaning = json.loads(done.stdout)
     assert meaning["motion"] == shake and meaning["reward"] == "positive"
     assert meaning["object"] == planted.names["object"][0]
     assert set(meaning["probabilities"]["motion"]) == set(results["category_names"]["motion"])
-    done = cogarch("predict", tmp_path / "r", "--data", data)
+    done = invoke("predict", tmp_path / "r", "--data", data)
     assert done.returncode == 0, done.stderr
     table = list(csv.DictReader(io.StringIO(done.stdout)))
     assert len(table) == 120 and table[0]["sentence"]

@@ -32,7 +32,7 @@ from cogarch.tabletop.world.lexicon import (
 from cogarch.tabletop.world.partner_config import PartnerConfig
 from cogarch.tabletop.world.recognizer import confusions, vocabulary
 from experiment_fixtures import SMALL
-from test_cli import assert_one_line_error, cogarch
+from test_cli import assert_one_line_error, invoke
 
 ENGLISH = lexicon("en")
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "english_partner.toml"
@@ -187,14 +187,14 @@ def test_an_english_run_is_english_throughout(english_run: tuple[Path, dict]) ->
 
 def test_english_sentences_are_understood_and_described_from_the_cli(english_run) -> None:
     out, _ = english_run
-    result = cogarch("understand", out, "It's GOOD to shake the maraca!")
+    result = invoke("understand", out, "It's GOOD to shake the maraca!")
     assert result.returncode == 0, result.stderr
     understood = json.loads(result.stdout)
     assert understood["unknown_words"] == []
-    described = cogarch("describe", out, "--object", "ball_1", "--motion", "grasp")
+    described = invoke("describe", out, "--object", "ball_1", "--motion", "grasp")
     assert described.returncode == 0, described.stderr
     assert set(described.stdout.split()) <= set(vocabulary(ENGLISH))
-    instructed = cogarch("instruct", out, "Please shake the ball!", "--json", "--max-steps", "1")
+    instructed = invoke("instruct", out, "Please shake the ball!", "--json", "--max-steps", "1")
     if instructed.returncode == 0:  # the small run's robot may not read it; then it says why
         understood = json.loads(instructed.stdout)["understood"]
         assert understood["unknown_words"] == ["please"], understood

@@ -2,9 +2,12 @@
 
 Outside the Makefile's editable install: the source tree (what a release ships: pyproject.toml,
 README.md, LICENSE and src/) is copied and installed with pip's usual isolated build into a new
-virtual environment, which then runs a tiny experiment (1 episode × 4 steps). Slow (about a
-minute: pip uses its cache, the package registry is the only network needed); marked ``slow``,
-so ``pytest -m "not slow"`` leaves it out, while ``make test`` runs it.
+virtual environment, which then runs a tiny experiment (1 episode × 4 steps, no instruction
+evaluation: tests/test_instructions.py has it). pip writes no bytecode (``--no-compile``: it
+would compile every module of every dependency, half of the install's time, where the run
+imports a few of them). Slow (about half a minute: pip uses its cache, the package registry is
+the only network needed; numba compiles the kernels of the new copy); marked ``slow``, so
+``pytest -m "not slow"`` leaves it out, while ``make test`` runs it.
 """
 
 from __future__ import annotations
@@ -45,7 +48,7 @@ def test_pip_install_into_a_fresh_venv_gives_a_working_command(tmp_path: Path):
     prefix = tmp_path / "venv"
     venv.create(prefix, with_pip=True)
     python, cogarch = prefix / "bin" / "python", prefix / "bin" / "cogarch"
-    run(python, "-m", "pip", "install", "--quiet", source, timeout=900)
+    run(python, "-m", "pip", "install", "--quiet", "--no-compile", source, timeout=900)
 
     installed = run(python, "-c", "import cogarch; print(cogarch.__file__)", timeout=60).stdout
     assert Path(installed.strip()).is_relative_to(prefix)
@@ -55,7 +58,7 @@ def test_pip_install_into_a_fresh_venv_gives_a_working_command(tmp_path: Path):
     )
     out = tmp_path / "run"
     result = run(cogarch, "experiment", "--out", out, "--episodes", "1", "--steps", "4",
-                 timeout=600)  # fmt: skip
+                 "--instructions", "0", timeout=600)  # fmt: skip
     assert result.stdout.splitlines()[-1] == f"report: {out / 'report.html'}"
     results = json.loads((out / "results.json").read_text())
     assert (results["config"]["episodes"], results["config"]["steps"]) == (1, 4)

@@ -32,7 +32,7 @@ from cogarch.tabletop.names import CATEGORIES, MOTIONS
 from cogarch.tabletop.planning.instruct import naming_words, read_instruction, word_information
 from cogarch.tabletop.planning.plan import plan_from
 from cogarch.tabletop.world.objects import group_toys
-from test_cli import assert_one_line_error, cogarch, invoke
+from test_cli import assert_one_line_error, invoke
 
 pytest_plugins = ["experiment_fixtures"]  # the shared small run (fixture small_run)
 
@@ -82,7 +82,7 @@ def done(step: dict, target: tuple[str, str]) -> bool:
 
 def test_instruct_plans_acts_and_is_judged_by_the_world(small_run, readable):
     sentence = readable[0][0]
-    result = cogarch("instruct", small_run.out, sentence, "--json", "--max-steps", "4")
+    result = invoke("instruct", small_run.out, sentence, "--json", "--max-steps", "4")
     assert result.returncode == 0, result.stderr
     lines = result.stdout.splitlines()
     assert len(lines) == 1, result.stdout
@@ -103,7 +103,7 @@ def test_instruct_plans_acts_and_is_judged_by_the_world(small_run, readable):
     # in words, a toy of another category in the hand: the plan and the deed of every step,
     # then the verdict
     other = next(t.id for t in group_toys("test") if t.category != understood["object"])
-    text = cogarch("instruct", small_run.out, sentence, "--max-steps", "1", "--holding", other)
+    text = invoke("instruct", small_run.out, sentence, "--max-steps", "1", "--holding", other)
     assert text.returncode == 0, text.stderr
     lines = text.stdout.splitlines()
     asked = f"{understood['motion']} the {understood['object']}".replace("_", " ")
@@ -124,11 +124,11 @@ def test_instructions_it_cannot_read_are_one_line_errors(small_run, model):
     (other_words,) = np.nonzero(~objects)
     assert object_words.size and other_words.size
     thing = model.vocabulary.word(int(object_words[0]))
-    unknown_verb = cogarch("instruct", small_run.out, f"{thing} wo nagete")
+    unknown_verb = invoke("instruct", small_run.out, f"{thing} wo nagete")
     assert_one_line_error(unknown_verb, "names no motion the robot knows (unknown words: nagete)")
     other = model.vocabulary.word(int(other_words[0]))
-    assert_one_line_error(cogarch("instruct", small_run.out, other), "names no object")
-    assert_one_line_error(cogarch("instruct", small_run.out, "   "), "empty")
+    assert_one_line_error(invoke("instruct", small_run.out, other), "names no object")
+    assert_one_line_error(invoke("instruct", small_run.out, "   "), "empty")
 
 
 def test_each_word_is_read_as_its_verbs_form_that_names_the_motion_best(model, readable):
@@ -214,7 +214,7 @@ def test_words_the_robot_does_not_know_are_a_one_line_error(small_run):
 
 
 def test_instruct_without_a_run_is_a_one_line_error(tmp_path):
-    assert_one_line_error(cogarch("instruct", tmp_path / "none", "boru wo hure"), "not a dir")
+    assert_one_line_error(invoke("instruct", tmp_path / "none", "boru wo hure"), "not a dir")
 
 
 def test_a_toy_handed_over_must_be_on_the_desk(model, world):

@@ -184,7 +184,7 @@ def test_sweep_report_rebuilds_the_summary_from_the_run_directories(sweep):
     before = (out / "sweep.json").read_text()
     (out / "sweep.json").unlink()
     (out / "sweep.html").unlink()
-    result = cogarch("sweep-report", out, "--markdown")
+    result = invoke("sweep-report", out, "--markdown")
     assert result.returncode == 0, result.stderr
     assert (out / "sweep.json").read_text() == before and (out / "sweep.html").is_file()
     summary = json.loads(before)

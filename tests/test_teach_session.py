@@ -12,8 +12,6 @@ import json
 import math
 import shutil
 import sqlite3
-import subprocess
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,9 +25,9 @@ from cogarch.tabletop.names import reward_sign
 from cogarch.tabletop.teach.export import AGENT_FILE, export_session
 from cogarch.tabletop.teach.session import Pending, Session
 from cogarch.tabletop.teach.store import DATABASE
+from test_cli import Ran, invoke
 
 STEPS = 4
-COGARCH = Path(sys.executable).parent / "cogarch"
 
 
 def utterances_for(step: int, asked: bool) -> list[str]:
@@ -162,36 +160,31 @@ def test_export_writes_a_dataset_that_learn_reads(taught: Taught, tmp_path: Path
     with pytest.raises(DataError, match="already exists"):
         export_session(taught.out, data)
     run = tmp_path / "learnt"
-    result = subprocess.run(
-        [str(COGARCH), "learn", "--data", data, "--config", data / AGENT_FILE, "--out", run],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    result = invoke("learn", "--data", data, "--config", data / AGENT_FILE, "--out", run)
     assert result.returncode == 0, result.stderr
     results = load_results(run)
     assert results["kind"] == "learn" and results["data"]["n_episodes"] == 2
     assert set(results["concept_accuracy"]) == {"object", "motion", "reward"}
 
 
-def cogarch(*args: str | Path) -> subprocess.CompletedProcess[str]:
-    command = [str(COGARCH), "teach", *map(str, args)]
-    return subprocess.run(command, capture_output=True, text=True, timeout=300)
+def teach_cli(*args: str | Path) -> Ran:
+    """``cogarch teach ARGS`` in this process (tests/test_cli.py's :func:`invoke`)."""
+    return invoke("teach", *args)
 
 
 def test_the_command_line(taught: Taught, tmp_path: Path) -> None:
-    result = cogarch("--terminal")
+    result = teach_cli("--terminal")
     assert result.returncode == 2 and result.stderr.splitlines() == [
         "error: give --out RUN (the session's run directory) or --export RUN DIR"
     ]
-    result = cogarch("--out", taught.out, "--terminal", "--resume", "--steps-per-episode", "5")
+    result = teach_cli("--out", taught.out, "--terminal", "--resume", "--steps-per-episode", "5")
     assert result.returncode == 2, result.stderr
     (line,) = result.stderr.splitlines()  # the one-line error, nothing else
     assert line.startswith(f"error: {taught.out} was taught with steps_per_episode = 4, not 5")
-    result = cogarch("--out", taught.out, "--terminal")  # no --resume: not a new session
+    result = teach_cli("--out", taught.out, "--terminal")  # no --resume: not a new session
     assert result.returncode == 2 and "use --resume" in result.stderr
     data = tmp_path / "data"
-    result = cogarch("--export", taught.out, data)
+    result = teach_cli("--export", taught.out, data)
     assert result.returncode == 0, result.stderr
     assert result.stdout == (
         f"dataset {data}: {STEPS + 2} steps; learn it with: cogarch learn --data {data} "
