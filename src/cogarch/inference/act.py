@@ -14,6 +14,8 @@ motor programs the robot knows (their noise-free rows, ``AgentConfig.label_rows`
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -61,8 +63,30 @@ def label_distribution(
             f"the {modality} modality has {phi.shape[1]} values per row, but its nominal rows "
             f"have shape {nominal.shape}"
         )
-    p = np.asarray(posterior, dtype=np.float64) @ mixture_shares(phi, nominal)
+    p = np.asarray(posterior, dtype=np.float64) @ _category_shares(phi, nominal)
     return p / p.sum(axis=-1, keepdims=True)
+
+
+def _category_shares(phi: np.ndarray, nominal: np.ndarray) -> np.ndarray:
+    """:func:`mixture_shares` of a concept's categories, remembered for the last few models
+    (by the bytes of ``φ`` and of the rows): a frozen model asks for the same ``φ`` at every
+    step it plans or recognises (the instruction evaluation, thousands of times), and the EM
+    costs milliseconds where the look-up costs microseconds. The result is read-only."""
+    phi = np.ascontiguousarray(phi, dtype=np.float64)
+    nominal = np.ascontiguousarray(nominal, dtype=np.float64)
+    return _remembered_shares(phi.tobytes(), phi.shape, nominal.tobytes(), nominal.shape)
+
+
+@lru_cache(maxsize=16)
+def _remembered_shares(
+    phi: bytes, phi_shape: tuple[int, ...], rows: bytes, rows_shape: tuple[int, ...]
+) -> np.ndarray:
+    """:func:`_category_shares` of the arrays given by their bytes and shapes (the key)."""
+    shares = mixture_shares(
+        np.frombuffer(phi).reshape(phi_shape), np.frombuffer(rows).reshape(rows_shape)
+    )
+    shares.setflags(write=False)
+    return shares
 
 
 def mixture_shares(
