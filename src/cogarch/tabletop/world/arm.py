@@ -35,6 +35,7 @@ _TOOL_OFFSET = 0.255  # flange -> point between the finger tips, along the flang
 _LEFT_FINGER, _RIGHT_FINGER = 8, 11
 _LEFT_TIP, _RIGHT_TIP = 10, 13
 _FINGER_OPEN, _FINGER_HOLD, _FINGER_SQUEEZE = 0.30, 0.06, 0.0
+_MAX_SOLUTIONS = 4096  # IK solutions remembered by Arm.solve
 _LOWER = (-2.96, -2.09, -2.96, -2.09, -2.96, -2.09, -3.05)
 _UPPER = (2.96, 2.09, 2.96, 2.09, 2.96, 2.09, 3.05)
 #: Rest configuration (elbow up, wrist over the desk in front): the IK null-space target.
@@ -159,6 +160,7 @@ class Arm:
         self._held: tuple[int, Vec3, Quat] | None = None  # body, its pose relative to the tool
         self._gripper = _FINGER_OPEN
         self._path: list[np.ndarray] | None = None  # configurations set while recording
+        self._solutions: dict[tuple, np.ndarray] = {}  # :meth:`solve`'s, by pose and joints
         self.set_joints(np.asarray(REST))
         self.set_gripper(_FINGER_OPEN)
 
@@ -250,7 +252,27 @@ class Arm:
     # -- motion ------------------------------------------------------------------------------
 
     def solve(self, pose: Pose) -> np.ndarray:
-        """Joint angles (7,) putting the tool at ``pose``, from IK with limits and rest poses."""
+        """Joint angles (7,) putting the tool at ``pose``, from IK with limits and rest poses.
+
+        pybullet's IK is a deterministic function of the target and of the joints it starts
+        from, so a solution is remembered by the pose and every movable joint's angle (exact
+        floats): a desk laid out again the same way (the instruction evaluation's trials) asks
+        for the same motions from the same configuration, nine times in ten, and gets the same
+        angles without three IK solves. The memory holds at most ``_MAX_SOLUTIONS`` entries
+        (emptied when full)."""
+        states = p.getJointStates(self.body, self._movable, physicsClientId=self.client)
+        key = (tuple(pose.position), float(pose.yaw), tuple(s[0] for s in states))
+        known = self._solutions.get(key)
+        if known is not None:
+            return known.copy()
+        if len(self._solutions) >= _MAX_SOLUTIONS:
+            self._solutions.clear()
+        q = self._solve(pose)
+        self._solutions[key] = q.copy()
+        return q
+
+    def _solve(self, pose: Pose) -> np.ndarray:
+        """:meth:`solve` without the memory: three IK solves, each from the one before."""
         orn = p.getQuaternionFromEuler((0.0, -np.pi, pose.yaw))
         axis = np.asarray(p.getMatrixFromQuaternion(orn)).reshape(3, 3)[:, 2]
         flange = np.asarray(pose.position) - self.scale * _TOOL_OFFSET * axis
