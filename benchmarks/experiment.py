@@ -19,7 +19,7 @@ this tree's times to REF's are printed (below 1: faster). Before each timed run 
 two-step run fills that tree's numba cache, so neither pays for compiling.
 
     python benchmarks/experiment.py [--seed 0] [--out DIR] [--json] [--baseline REF]
-        [--episodes N --steps N]
+        [--episodes N --steps N --instruction-layouts N]
 """
 
 from __future__ import annotations
@@ -134,11 +134,15 @@ def main() -> None:
     parser.add_argument("--baseline", metavar="REF", help="also run release REF; print ratios")
     parser.add_argument("--episodes", type=int, default=None, help="(tests) fewer episodes")
     parser.add_argument("--steps", type=int, default=None, help="(tests) fewer steps")
+    parser.add_argument(
+        "--instruction-layouts", type=int, default=None, help="(tests) fewer instruction layouts"
+    )
     args = parser.parse_args()
-    protocol = {k: getattr(args, k) for k in ("episodes", "steps") if getattr(args, k)}
+    sizes = ("episodes", "steps", "instruction_layouts")
+    protocol = {k: getattr(args, k) for k in sizes if getattr(args, k)}
     if args.baseline:
         child = [Path(__file__), "--json", "--seed", str(args.seed)]
-        child += [a for k, v in protocol.items() for a in (f"--{k}", str(v))]
+        child += [a for k, v in protocol.items() for a in (f"--{k.replace('_', '-')}", str(v))]
         with checkout(args.baseline) as tree:
             before = run_json(tree, child)
         after = run_json(Path(__file__).resolve().parent.parent, child)

@@ -43,7 +43,9 @@ def test_datasets_benchmark_scores_a_shape():
 
 
 def test_experiment_benchmark_books_the_whole_run_to_its_phases():
-    figures = run_benchmark("experiment.py", "--episodes", "1", "--steps", "2")
+    figures = run_benchmark(
+        "experiment.py", "--episodes", "1", "--steps", "2", "--instruction-layouts", "1"
+    )
     phases = figures["phases_s"]
     assert set(phases) == {"world", "acting", "learning", "evaluation", "instructions", "report"}
     assert all(v >= 0 for v in phases.values())
