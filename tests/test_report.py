@@ -22,7 +22,7 @@ from matplotlib.image import imread
 from cogarch import persistence
 from cogarch.tabletop.experiment import figures, report
 from cogarch.tabletop.experiment.figures import FIGURES, draw_all
-from cogarch.tabletop.experiment.report import write_report
+from cogarch.tabletop.experiment.report import FIGURES_DIR, render_html, write_report
 from cogarch.tabletop.names import CATEGORIES, CONCEPTS, MOTIONS, REWARD_SIGNS
 from cogarch.tabletop.world.lexicon import table2_sentences
 
@@ -225,6 +225,12 @@ def rendered(results: dict[str, Any], tmp_path_factory: pytest.TempPathFactory) 
     return write_report(results, tmp_path_factory.mktemp("run"))
 
 
+def drawn(rendered: Path) -> dict[str, Path]:
+    """The figures :func:`rendered` drew (key → PNG), for pages of changed results whose
+    figures are not what a test looks at (the page embeds them all the same)."""
+    return {key: rendered.parent / FIGURES_DIR / name for key, (_, name, _) in FIGURES.items()}
+
+
 def test_every_figure_is_a_valid_png(rendered: Path) -> None:
     pngs = sorted((rendered.parent / "figures").glob("*.png"))
     assert [p.name for p in pngs] == sorted(f for _, f, _ in FIGURES.values())
@@ -313,14 +319,14 @@ def test_table2_marks_the_sentences_heard_in_training(
 
 
 def test_results_without_the_heard_marks_still_render(
-    results: dict[str, Any], tmp_path: Path
+    results: dict[str, Any], rendered: Path
 ) -> None:
     older = copy.deepcopy(results)
     for model in older["understanding"].values():
         del model["heard"], model["unheard"]
         for sentence in model["sentences"]:
             del sentence["heard"]
-    page = write_report(older, tmp_path).read_text(encoding="utf-8")
+    page = render_html(older, drawn(rendered))
     table2 = page.split('<section id="table2">')[1].split("</section>")[0]
     assert "never heard in training (" not in table2 and "<td>never</td>" not in table2
 
@@ -334,13 +340,13 @@ def test_sentences_from_the_data_are_escaped(rendered: Path) -> None:
     assert page.count(ESCAPED_EVIL) == 2  # the Table 2 row and the Fig. 10A example
 
 
-def test_every_text_from_the_results_is_escaped(results: dict[str, Any], tmp_path: Path) -> None:
+def test_every_text_from_the_results_is_escaped(results: dict[str, Any], rendered: Path) -> None:
     hostile = copy.deepcopy(results)
     hostile["seed"] = EVIL
     hostile["config"] = {EVIL: EVIL}
     hostile["generation"]["examples"][0]["observation"]["object"] = EVIL
     hostile["log_likelihood"]["model1"][EVIL] = [-3.0, -2.0]
-    page = write_report(hostile, tmp_path).read_text(encoding="utf-8")
+    page = render_html(hostile, drawn(rendered))
     checker = _TagChecker()
     checker.feed(page)
     checker.close()
