@@ -189,7 +189,7 @@ def test_progress_reports_episodes_steps_and_phases(small_run):
     assert sum(e == "step" for e, _ in events) == (cfg.episodes + 1) * cfg.steps
     phases = [d["name"] for e, d in events if e == "phase"]
     assert phases[0] == "world"
-    for name in ("test episode", "offline model1", "offline model2", "evaluation"):
+    for name in ("test episode", "offline models", "evaluation"):
         assert name in phases
 
 

@@ -15,7 +15,8 @@ so a resumed run ends with the same ``results.json`` as an uninterrupted one, bu
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
@@ -404,15 +405,11 @@ class Experiment:
             )
         sentences = table2_sentences(self.lexicon)
         heard = {u for log in logs for step in log.episode.utterances for u in step}
-        offline = {}
-        for key, language in (("model1", True), ("model2", False)):
-            progress("phase", name=f"offline {key}")
-            offline_agent = agent.with_changes({"language": {"enabled": language}})
-            m = IntegratedModel(self.vocabulary, offline_agent, random_state=cfg.seed + 1)
-            m.fit([log.episode for log in logs])
+        progress("phase", name="offline models")
+        offline = self._fit_offline(agent, [log.episode for log in logs])
+        for m in offline.values():
             posts = m.learnt_posteriors()
             evaluate.name_unlabelled(m, evaluate.concept_names(m, posts, train_truth))
-            offline[key] = m
         progress("phase", name="evaluation")
         model1 = offline["model1"]
         evaluations = {
@@ -442,6 +439,25 @@ class Experiment:
             "bhmm_graph": evaluate.bhmm_graph(model1.language_.bhmm, model1.vocabulary.words),
         }
         return evaluations, offline
+
+    def _fit_offline(
+        self, agent: AgentConfig, episodes: Sequence[Episode]
+    ) -> dict[str, IntegratedModel]:
+        """Models 1 and 2 (``agent`` with and without the BHMM) learnt from scratch on
+        ``episodes``, in two threads at once. Each starts from its own seed and shares nothing
+        it writes to (the vocabulary is only read), and the Gibbs kernels release the GIL, so
+        the models are those learnt one after the other, in about half the time on two
+        cores (the top concept and the BHMM of one model run while the other's lower concepts
+        sample)."""
+        seed = self.config.seed + 1
+
+        def fit(language: bool) -> IntegratedModel:
+            offline_agent = agent.with_changes({"language": {"enabled": language}})
+            return IntegratedModel(self.vocabulary, offline_agent, random_state=seed).fit(episodes)
+
+        with ThreadPoolExecutor(2, thread_name_prefix="cogarch-offline") as pool:
+            futures = {key: pool.submit(fit, key == "model1") for key in ("model1", "model2")}
+            return {key: future.result() for key, future in futures.items()}
 
     def _write(
         self,
