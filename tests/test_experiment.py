@@ -596,3 +596,18 @@ def test_evaluations_on_the_learnt_model(small_run):
     assert all(len(s.top_words) == 3 for s in graph.states)
     words = set(model.vocabulary.words)
     assert all(w in words for s in graph.states for w, _ in s.top_words)
+
+
+def test_models_1_and_2_learnt_together_are_those_learnt_alone(small_run):
+    """The protocol learns models 1 and 2 in two threads at once (Experiment._fit_offline);
+    each is the model its seed gives learnt alone, in this thread: the same log-likelihood at
+    every sweep of every module (the saved models' categories are renamed after learning, so
+    their posteriors' columns are permuted; the likelihoods are not)."""
+    vocabulary = IntegratedModel.load(small_run.out / "model").vocabulary
+    episodes = _training_episodes(small_run)
+    for key in ("model1", "model2"):
+        saved = IntegratedModel.load(small_run.out / key)
+        alone = IntegratedModel(vocabulary, saved.config, random_state=small_run.config.seed + 1)
+        alone.fit(episodes)
+        assert alone.log_likelihood_ == saved.log_likelihood_, key
+        assert small_run.results["log_likelihood"][key] == saved.log_likelihood_, key

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import cogarch.agent as agent_module
+import cogarch.inference.act as act
 from cogarch.agent import IntegratedModel
 from cogarch.agent_config import AgentConfig
 from cogarch.errors import ConfigError, InputError
@@ -197,3 +198,21 @@ def test_each_episodes_sensed_motions_are_read_once(monkeypatch) -> None:
     for seed in (7, 8, 9):
         m.learn_episode(episode(seed, n=20)[0])
     assert solved == [19, 19, 19]
+
+
+def test_a_concepts_shares_are_remembered_read_only_and_exact(monkeypatch) -> None:
+    """label_distribution's shares of a frozen concept are solved once: the same φ and rows
+    (equal arrays, not the same objects) give the remembered, read-only result."""
+    rng = np.random.default_rng(7)
+    phi = rng.dirichlet(np.ones(6), size=3)
+    rows = rng.integers(0, 4, size=(4, 6)).astype(float) + np.eye(4, 6)
+    calls = []
+    monkeypatch.setattr(act, "mixture_shares", lambda p, r: calls.append(1) or mixture_shares(p, r))
+    first = act._category_shares(phi, rows)
+    again = act._category_shares(phi.copy(), rows.copy())
+    assert len(calls) == 1 and again is first and not first.flags.writeable
+    assert np.array_equal(first, mixture_shares(phi, rows))
+    changed = phi.copy()
+    changed[0] = changed[0][::-1]
+    act._category_shares(changed, rows)
+    assert len(calls) == 2

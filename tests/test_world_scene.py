@@ -8,7 +8,9 @@ import numpy as np
 import pybullet as p
 import pytest
 
+import cogarch.tabletop.world.arm as arm_module
 from cogarch.tabletop.names import CATEGORIES, GROUPS, MOTIONS
+from cogarch.tabletop.world.arm import Pose
 from cogarch.tabletop.world.camera import CameraConfig
 from cogarch.tabletop.world.objects import outline, support, toy
 from cogarch.tabletop.world.scene import TABLE_TOP, Scene
@@ -241,3 +243,31 @@ def test_rejitter_comes_close_to_a_fresh_render(scene: Scene, segmenter) -> None
     assert np.median(np.abs(moved.depth - fresh.depth)) < 0.001
     found = [scene.nearest_on_desk(c.centroid) for c in segmenter.segment(moved)]
     assert found == [scene.nearest_on_desk(c.centroid) for c in segmenter.segment(fresh)]
+
+
+def test_ik_solutions_are_remembered_exactly(scene: Scene, monkeypatch) -> None:
+    """Arm.solve remembers a solution by the pose and the joints it starts from: the same
+    angles as solving afresh, without pybullet's IK the second time; other joints, a new solve."""
+    arm = scene.arm
+    start = arm.joints
+    position, _ = arm.tool_pose()
+    pose = Pose(tuple((position + np.array([0.047, -0.031, -0.052])).tolist()), 0.21)
+    fresh = arm._solve(pose)
+    assert np.array_equal(arm.joints, start)  # solving moves nothing
+    calls = []
+    real = p.calculateInverseKinematics
+    monkeypatch.setattr(
+        arm_module.p,
+        "calculateInverseKinematics",
+        lambda *args, **kwargs: calls.append(1) or real(*args, **kwargs),
+    )
+    first = arm.solve(pose)
+    assert len(calls) == 3 and np.array_equal(first, fresh)  # three solves, each from the last
+    first[0] += 1.0  # the caller's copy: the memory keeps its own
+    assert np.array_equal(arm.solve(pose), fresh) and len(calls) == 3
+    arm.set_joints(start + 0.01)
+    try:
+        arm.solve(pose)
+        assert len(calls) == 6
+    finally:
+        arm.set_joints(start)

@@ -75,7 +75,10 @@ def save_directory(
     tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
     try:
         document = {"format_version": FORMAT_VERSION, "kind": kind, **meta}
-        (tmp / _META).write_text(json.dumps(document, indent=1, sort_keys=True))
+        # In the order given, not sorted: a configuration's concepts are an ordered mapping
+        # (the order of the schedule and of the random streams spawned for them), so that a
+        # model learnt anew from a loaded model's configuration is the model it was.
+        (tmp / _META).write_text(json.dumps(document, indent=1))
         with open(tmp / _ARRAYS, "wb") as handle:
             np.savez(handle, **arrays)
         _fsync_file(tmp / _META)
