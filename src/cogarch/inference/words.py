@@ -84,7 +84,12 @@ def word_information_by_concept(
 ) -> dict[str, np.ndarray]:
     """Per concept, every vocabulary word's information about its category, ``(V,)``, from
     :func:`word_category_counts` (module docstring)."""
-    counts = word_category_counts(language, posteriors)
+    return _information(word_category_counts(language, posteriors))
+
+
+def _information(counts: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """Every word's information about each concept's category, from its word–category counts
+    (:func:`word_category_counts`)."""
     return {concept: word_information([n])[:, 0] for concept, n in counts.items()}
 
 
@@ -130,7 +135,7 @@ def word_links(
             raise InputError(f"the robot does not know the word(s) {', '.join(unknown)}")
         ids = [vocabulary.word_id(w) for w in words]
     counts = word_category_counts(language, posteriors)
-    information = {concept: word_information([n])[:, 0] for concept, n in counts.items()}
+    information = _information(counts)
     bhmm = language.bhmm
     emission = None
     if bhmm is not None and bhmm.is_fitted:
