@@ -9,8 +9,7 @@ run's progress events:
 - ``world``: building the world (desk, camera, codebook) and the model;
 - ``acting``: the training and test episodes' steps (perception, decisions, the partner);
 - ``learning``: online learning after each episode (Algorithm 1);
-- ``evaluation``: offline models 1 and 2 and every evaluation of the paper (since they are
-  learnt beside the instructions, what is left of them after the instructions);
+- ``evaluation``: offline models 1 and 2 and every evaluation of the paper;
 - ``instructions``: instruction following (§6, beyond the paper);
 - ``report``: writing the model, results.json and the report.
 
@@ -58,24 +57,19 @@ class PhaseClock:
         self.seconds = dict.fromkeys(PHASES, 0.0)
         self.phase = "world"
         self.last = time.perf_counter()
-        self.reported = False  # whether the run announced its report (releases after 94f26eb)
 
     def __call__(self, kind: str, **fields: Any) -> None:
         now = time.perf_counter()
         self.seconds[self.phase] += now - self.last
         self.phase, self.last = _phase_of(kind, str(fields.get("name", ""))), now
-        self.reported |= self.phase == "report"
 
     def finish(self, instructions_s: float) -> dict[str, float]:
-        """The phases, once the run has returned. A release whose run does not announce its
-        report ends on the instructions, whose time is then results.json's own figure, and books
-        what follows them to the report."""
-        reported = self.reported
+        """The phases, once the run has returned: the last phase's time is the instructions'
+        (results.json's own figure) and, after them, the report's."""
         self(kind="phase", name="report")
-        if not reported:
-            tail = self.seconds["instructions"] + self.seconds["report"]
-            self.seconds["instructions"] = instructions_s
-            self.seconds["report"] = tail - instructions_s
+        tail = self.seconds["instructions"] + self.seconds["report"]
+        self.seconds["instructions"] = instructions_s
+        self.seconds["report"] = tail - instructions_s
         return {k: round(v, 2) for k, v in self.seconds.items()}
 
 

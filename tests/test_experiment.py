@@ -189,7 +189,7 @@ def test_progress_reports_episodes_steps_and_phases(small_run):
     assert sum(e == "step" for e, _ in events) == (cfg.episodes + 1) * cfg.steps
     phases = [d["name"] for e, d in events if e == "phase"]
     assert phases[0] == "world"
-    for name in ("test episode", "evaluation", "offline models", "report"):
+    for name in ("test episode", "offline models", "evaluation"):
         assert name in phases
 
 
@@ -320,27 +320,6 @@ def test_resume_after_a_kill_gives_identical_results(small_run, tmp_path):
         "episode_001",
         "episode_002",
     ]
-
-
-def test_a_run_killed_while_models_1_and_2_learn_resumes_to_the_same_results(small_run, tmp_path):
-    """Models 1 and 2 learn in a background thread beside the robot's own evaluation and the
-    instructions (cogarch.tabletop.experiment.offline): a run killed then leaves them, writes
-    nothing but its checkpoints, and resumes to the uninterrupted run's results."""
-    cfg = small_run.config
-    out = tmp_path / "killed"
-
-    def kill_at_the_evaluation(event: str, **details: Any) -> None:
-        if event == "phase" and details["name"] == "evaluation":
-            raise Killed
-
-    with pytest.raises(Killed):
-        Experiment(out, cfg).run(progress=kill_at_the_evaluation)
-    assert sorted(p.name for p in out.iterdir()) == ["checkpoints"]
-    Experiment(out, cfg).run(resume=True)
-    written = json.loads((out / "results.json").read_text())
-    assert {k: v for k, v in written.items() if k != "timing"} == {
-        k: v for k, v in _results(small_run).items() if k != "timing"
-    }
 
 
 def test_a_finished_run_is_not_overwritten(small_run):
@@ -620,9 +599,9 @@ def test_evaluations_on_the_learnt_model(small_run):
 
 
 def test_models_1_and_2_learnt_together_are_those_learnt_alone(small_run):
-    """The protocol learns models 1 and 2 in two threads at once, beside the instructions
-    (cogarch.tabletop.experiment.offline); each is the model its seed gives learnt alone, in
-    this thread: the same log-likelihood at every sweep of every module (the saved models' categories are renamed after learning, so
+    """The protocol learns models 1 and 2 in two threads at once (Experiment._fit_offline);
+    each is the model its seed gives learnt alone, in this thread: the same log-likelihood at
+    every sweep of every module (the saved models' categories are renamed after learning, so
     their posteriors' columns are permuted; the likelihoods are not)."""
     vocabulary = IntegratedModel.load(small_run.out / "model").vocabulary
     episodes = _training_episodes(small_run)

@@ -4,9 +4,8 @@
    episode the robot learns it (Algorithm 1, online rule) and a checkpoint is written.
 2. An extra episode on the test group with the learnt model, action selection only.
 3. Models 1 and 2 (with and without the BHMM) learnt offline on all training steps, for the
-   evaluations of Table 2, Figs. 10–13, in a background thread
-   (:mod:`cogarch.tabletop.experiment.offline`) while the robot's own model is evaluated and
-4. follows instructions on the test toys by planning (§6), against the policy alone.
+   evaluations of Table 2, Figs. 10–13.
+4. Instruction following on the test toys by planning (§6), against the policy alone.
 
 A killed run resumes from its last checkpoint: the model is loaded and the world is brought back
 to the same state by replaying the recorded actions (the world is deterministic given its seed),
@@ -16,7 +15,8 @@ so a resumed run ends with the same ``results.json`` as an uninterrupted one, bu
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
@@ -31,7 +31,7 @@ from cogarch.experience import Episode
 from cogarch.persistence import load_directory, save_directory
 from cogarch.results_schema import write_results
 from cogarch.tabletop.agent import AGENT, onto_agent, reading
-from cogarch.tabletop.experiment import evaluate, offline
+from cogarch.tabletop.experiment import evaluate
 from cogarch.tabletop.experiment.instructions import evaluate_instructions
 from cogarch.tabletop.experiment.report import write_report
 from cogarch.tabletop.experiment.results import (
@@ -331,43 +331,18 @@ class Experiment:
         progress("phase", name="test episode")
         obs, _ = env.reset(options={"group": "test"})
         test_log, _ = run_episode(env, model, cfg.steps, obs, progress)
-        train_truth = {c: [label for log in logs for label in log.truth[c]] for c in logs[0].truth}
-        sentences = table2_sentences(self.lexicon)
-        heard = {u for log in logs for step in log.episode.utterances for u in step}
-        offline_run = offline.start(
-            self.vocabulary,
-            agent,
-            [log.episode for log in logs],
-            cfg.seed + 1,
-            train_truth=train_truth,
-            test_episode=test_log.episode,
-            test_truth=test_log.truth,
-            sentences=sentences,
-            heard=heard,
-            parse=partial(parse, lexicon=self.lexicon),
-        )
-        try:
-            progress("phase", name="evaluation")
-            online = self._evaluate_online(model, agent, logs, train_truth, test_log)
-            online_understanding = evaluate.understanding(model, sentences, heard)
-            instructions_start = time.perf_counter()
-            instructions = None
-            if cfg.instruction_layouts:  # after the evaluation, which names the categories
-                progress("phase", name="instructions")
-                instructions = evaluate_instructions(
-                    env,
-                    model,
-                    range(cfg.instruction_layouts),
-                    cfg.instruction_steps,
-                    instruction_sentences(self.lexicon),
-                )
-            instructions_s = time.perf_counter() - instructions_start
-        except BaseException:
-            offline_run.cancel()
-            raise
+        evaluations, offline = self._evaluate(model, agent, logs, test_log, progress)
+        instructions_start = time.perf_counter()
+        instructions = None
+        if cfg.instruction_layouts:  # after _evaluate, which names the object categories
+            progress("phase", name="instructions")
+            layouts = range(cfg.instruction_layouts)
+            sentences = instruction_sentences(self.lexicon)
+            instructions = evaluate_instructions(
+                env, model, layouts, cfg.instruction_steps, sentences
+            )
+        instructions_s = time.perf_counter() - instructions_start
         env.close()
-        progress("phase", name="offline models")
-        done = offline_run.result()
         timing = ExperimentTiming(
             total_s=time.perf_counter() - t0,
             learn_s_per_episode=learn_s,
@@ -376,31 +351,22 @@ class Experiment:
             ),
             instructions_s=instructions_s,
         )
-        results = ExperimentResults(
-            **online,
-            understanding=UnderstandingByModel(**done.understanding, online=online_understanding),
-            generation=done.generation,
-            log_likelihood=LogLikelihoodByModel(**done.log_likelihood),
-            concept_space=ConceptSpaceByModel(**done.concept_space),
-            bhmm_graph=done.bhmm_graph,
-            instructions=instructions,
-            timing=timing,
-        )
-        progress("phase", name="report")
-        return self._write(model, done.models, test_log, results)
+        results = ExperimentResults(**evaluations, instructions=instructions, timing=timing)
+        return self._write(model, offline, test_log, results)
 
-    def _evaluate_online(
+    def _evaluate(
         self,
         model: IntegratedModel,
         agent: AgentConfig,
         logs: list[EpisodeLog],
-        train_truth: dict[str, list[str]],
         test_log: EpisodeLog,
-    ) -> dict[str, Any]:
-        """Table 1, Fig. 8 and the categories in use, of the robot's own model, as fields of
-        :class:`ExperimentResults` (``agent``: the robot's configuration); names the model's
-        categories after the truth of the training steps (Table 1)."""
+        progress: Progress,
+    ) -> tuple[dict[str, Any], dict[str, IntegratedModel]]:
+        """Every evaluation of the paper, as the fields of :class:`ExperimentResults` but for the
+        instructions and the timing; also returns the offline models 1 and 2 (``agent``: the
+        robot's configuration, with and without the BHMM)."""
         cfg = self.config
+        train_truth = {c: [label for log in logs for label in log.truth[c]] for c in logs[0].truth}
         test_truth = test_log.truth
         test_post = model.categorize(test_log.episode)
         table1, names = evaluate.table1(
@@ -437,7 +403,16 @@ class Experiment:
             motion_accuracy = evaluate.motion_accuracy(
                 motion_splits, names["motion"], agent.action.take_motion
             )
-        return {
+        sentences = table2_sentences(self.lexicon)
+        heard = {u for log in logs for step in log.episode.utterances for u in step}
+        progress("phase", name="offline models")
+        offline = self._fit_offline(agent, [log.episode for log in logs])
+        for m in offline.values():
+            posts = m.learnt_posteriors()
+            evaluate.name_unlabelled(m, evaluate.concept_names(m, posts, train_truth))
+        progress("phase", name="evaluation")
+        model1 = offline["model1"]
+        evaluations = {
             "seed": cfg.seed,
             "config": cfg.to_dict(),
             "concept_accuracy": table1,
@@ -446,7 +421,43 @@ class Experiment:
             "n_categories_in_use": model.concepts_.n_categories_in_use_,
             "episode_rewards": [float(log.episode.reward.sum()) for log in logs],
             "test_episode_reward": float(test_log.episode.reward.sum()),
+            "understanding": UnderstandingByModel(
+                **{
+                    k: evaluate.understanding(m, sentences, heard)
+                    for k, m in {**offline, "online": model}.items()
+                }
+            ),
+            "generation": evaluate.generation(
+                model1, test_log.episode, test_log.truth, partial(parse, lexicon=self.lexicon)
+            ),
+            "log_likelihood": LogLikelihoodByModel(
+                **{k: m.log_likelihood_ for k, m in offline.items()}
+            ),
+            "concept_space": ConceptSpaceByModel(
+                **{k: evaluate.concept_space(m, sentences) for k, m in offline.items()}
+            ),
+            "bhmm_graph": evaluate.bhmm_graph(model1.language_.bhmm, model1.vocabulary.words),
         }
+        return evaluations, offline
+
+    def _fit_offline(
+        self, agent: AgentConfig, episodes: Sequence[Episode]
+    ) -> dict[str, IntegratedModel]:
+        """Models 1 and 2 (``agent`` with and without the BHMM) learnt from scratch on
+        ``episodes``, in two threads at once. Each starts from its own seed and shares nothing
+        it writes to (the vocabulary is only read), and the Gibbs kernels release the GIL, so
+        the models are those learnt one after the other, in about half the time on two
+        cores (the top concept and the BHMM of one model run while the other's lower concepts
+        sample)."""
+        seed = self.config.seed + 1
+
+        def fit(language: bool) -> IntegratedModel:
+            offline_agent = agent.with_changes({"language": {"enabled": language}})
+            return IntegratedModel(self.vocabulary, offline_agent, random_state=seed).fit(episodes)
+
+        with ThreadPoolExecutor(2, thread_name_prefix="cogarch-offline") as pool:
+            futures = {key: pool.submit(fit, key == "model1") for key in ("model1", "model2")}
+            return {key: future.result() for key, future in futures.items()}
 
     def _write(
         self,
