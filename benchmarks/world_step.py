@@ -4,7 +4,9 @@
 worst case) that did not change since its last look: the environment's look at the desk
 (``TabletopEnv._observe``, what ``env.step`` does after every motion: in the release 94f26eb
 a jittered render, segmentation and features; now the last render seen from a new jittered
-view, its segmentation and features kept) and the partner's reaction. ``fresh_ms`` is the
+view, its segmentation and features kept, that view's image made only when something asks for
+``env.frame``, as the teaching page does) and the partner's reaction; ``seen_step_ms`` the same
+with the image asked for. ``fresh_ms`` is the
 look after the desk changed (render, segmentation, features), with its ``parts``.
 ``motion_ms`` is the mean cost of executing one motion (pick-up, grasp, shake, clean-up)
 kinematically, and of sensing it: timing the commanded path with execution noise and its
@@ -75,6 +77,7 @@ def measure(repeats: int) -> dict[str, object]:
     parts["partner"] = median_ms(lambda: partner.react(category, "grasp", True, ()), repeats)
     env._observe()
     step_ms = median_ms(look_and_react, repeats)
+    seen_ms = median_ms(lambda: (look_and_react(), env.frame), repeats)
 
     motion_times: dict[str, list[float]] = {m: [] for m in MOTIONS}
     sensor = env.sensors["motion"]
@@ -104,6 +107,7 @@ def measure(repeats: int) -> dict[str, object]:
     env.close()
     return {
         "step_ms": round(step_ms, 2),
+        "seen_step_ms": round(seen_ms, 2),
         "fresh_ms": round(parts["render"] + parts["segment"] + parts["features"], 2),
         "motion_ms": round(statistics.mean(per_motion.values()), 2),
         "env_step_ms": round(statistics.median(full), 2),
@@ -167,6 +171,9 @@ def main() -> None:
     before = baseline(args.baseline, args.repeats) if args.baseline else None
     now = measure(args.repeats)
     keys = ("step_ms", "fresh_ms", "motion_ms", "env_step_ms")
+    if before is not None:  # a release without the lazy image made it at every look
+        before.setdefault("seen_step_ms", before["step_ms"])
+        keys = ("step_ms", "seen_step_ms", "fresh_ms", "motion_ms", "env_step_ms")
     if args.json:
         result = {**now}
         if before is not None:
@@ -181,6 +188,7 @@ def main() -> None:
             print(f"{k:<12} {b:>8.1f} ms {n:>7.1f} ms {n / b:>7.3f}")
         return
     print(f"world step without motion (full desk, unchanged): {now['step_ms']:.1f} ms")
+    print(f"same, its image made (env.frame): {now['seen_step_ms']:.1f} ms")
     print(f"look after the desk changed: {now['fresh_ms']:.1f} ms")
     print("  " + ", ".join(f"{k} {v:.1f} ms" for k, v in now["parts"].items()))  # type: ignore[union-attr]
     print(f"motion execution and sensing: {now['motion_ms']:.1f} ms mean")

@@ -204,6 +204,33 @@ def test_an_unchanged_desk_is_seen_anew_without_a_render(env: TabletopEnv, monke
     assert len(renders) == 3
 
 
+def test_the_image_of_an_unchanged_desk_is_made_only_when_asked_for(
+    env: TabletopEnv, monkeypatch
+) -> None:
+    """A look at an unchanged desk draws its view at once but makes its image (the last render
+    re-jittered to that view) only at the first ``env.frame`` after it, once."""
+    made = []
+    rejitter = env.scene.camera.rejitter
+
+    def counted(frame, view):
+        made.append(view)
+        return rejitter(frame, view)
+
+    monkeypatch.setattr(env.scene.camera, "rejitter", counted)
+    env.reset(seed=4)
+    env.step(act(0, PICK))
+    env.step(act(0, GRASP))
+    env.step(act(0, GRASP))
+    assert made == []
+    frame = env.frame
+    assert frame is not None and env.frame is frame and len(made) == 1
+    render = env.sensed_frame
+    assert render is not None and frame.view != render.view
+    expected = rejitter(render, frame.view)
+    np.testing.assert_array_equal(frame.rgb, expected.rgb)
+    np.testing.assert_array_equal(env.render(), expected.rgb)
+
+
 def test_an_unknown_sensor_fails_before_the_world_is_built(monkeypatch) -> None:
     def no_scene(*args, **kwargs):
         raise AssertionError("the world was built")

@@ -177,6 +177,10 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         self._partner: Partner | None = None
         self._group = "data1"
         self._frame: Frame | None = None
+        #: The view of the latest look at an unchanged desk, whose frame (a re-jittered view of
+        #: the last render) is made only when asked for (:attr:`frame`): the robot's senses
+        #: read the render's candidates and features, not that image.
+        self._unseen_view: View | None = None
         self._look: _Look | None = None
         #: The looks of changed desks, by desk and view, the oldest forgotten first: the same
         #: desk seen from the same view (a reset with the same seed, the same step from the same
@@ -277,9 +281,10 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
 
     def render(self) -> np.ndarray | None:  # type: ignore[override]
         """The head camera's last RGB image (H, W, 3) in ``rgb_array`` mode, else None."""
-        if self.render_mode != "rgb_array" or self._frame is None:
+        frame = self.frame
+        if self.render_mode != "rgb_array" or frame is None:
             return None
-        return self._frame.rgb.copy()
+        return frame.rgb.copy()
 
     def close(self) -> None:
         """Shut the simulator down (idempotent)."""
@@ -300,7 +305,11 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
     @property
     def frame(self) -> Frame | None:
         """The head camera's last image (colour and depth), or None before the first ``reset``:
-        on an unchanged desk a new jittered view of the last render (:meth:`_observe`)."""
+        on an unchanged desk a new jittered view of the last render (:meth:`_observe`), made
+        at the first call after that look."""
+        if self._unseen_view is not None and self._look is not None:
+            self._frame = self.scene.camera.rejitter(self._look.frame, self._unseen_view)
+            self._unseen_view = None
         return self._frame
 
     @property
@@ -395,7 +404,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
         view = self.scene.camera.config.draw(self.np_random)
         key = self.scene.view_key()
         if self._look is not None and self._look.key == key:
-            self._frame = self.scene.camera.rejitter(self._look.frame, view)
+            self._frame, self._unseen_view = None, view  # made when asked for (:attr:`frame`)
             return
         look = self._looks.pop((key, view), None)
         if look is None:
@@ -403,7 +412,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             if len(self._looks) >= _LOOKS_KEPT:
                 del self._looks[next(iter(self._looks))]
         self._looks[key, view] = look
-        self._look, self._frame = look, look.frame
+        self._look, self._frame, self._unseen_view = look, look.frame, None
 
     def _perceive(self, key: tuple[object, ...], view: View) -> _Look:
         """Render the desk from ``view``, segment it, compute every candidate's features.
