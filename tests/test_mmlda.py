@@ -10,10 +10,10 @@ import pytest
 
 from cogarch.agent_config import SamplerConfig, TopConfig
 from cogarch.concepts import ConceptSpec, MultilayerMLDA
-from cogarch.concepts.modules import LowerConceptModule, TopConceptModule
+from cogarch.concepts.modules import LowerConceptModule, TopConceptModule, n_docs
 from cogarch.concepts.tokens import scale_counts
 from cogarch.errors import ConfigError, InternalError
-from cogarch.graph import Graph, Module, Port
+from cogarch.graph import Graph, Module, Phase, Port
 from cogarch.matching import hungarian_accuracy, hungarian_matching
 from planted import (
     JOINT,
@@ -128,12 +128,33 @@ def test_top_modalities_are_the_lower_posteriors() -> None:
         np.testing.assert_array_equal(counts.argmax(axis=1), theta.argmax(axis=1))
 
 
+def test_recognising_few_rows_runs_the_lower_mldas_without_threads(monkeypatch) -> None:
+    """Below ``_THREADED_ROWS`` rows the lower MLDAs recognise one after the other (threads cost
+    more than they save there); learning and large recognitions still use the thread pool, and
+    the posteriors are the same either way."""
+    mmlda, _ = fitted(0)
+    few = {m: block[:3] for m, block in multilayer_corpus(54, repeats=1).data.items()}
+    threaded = copy.deepcopy(mmlda).transform(few)
+
+    def no_threads(workers: int):
+        raise AssertionError("the thread pool was used")
+
+    monkeypatch.setattr("cogarch.graph._executor", no_threads)
+    alone = copy.deepcopy(mmlda).transform(few)
+    for name, posterior in threaded.items():
+        np.testing.assert_array_equal(alone[name], posterior)
+    many = multilayer_corpus(54, repeats=12).data
+    assert n_docs(many) >= 64
+    with pytest.raises(AssertionError, match="thread pool"):
+        mmlda.transform(many)
+
+
 def test_messages_on_the_graph_are_eqs_8_and_9() -> None:
     """P1C carries the lower posterior ẑ^C (Eq. 8); P2C carries Σ_z φ^{top,C}_{zk} θ^{top}_{jz}
     (Eq. 9), which the lower module uses as its prior in the next round (Eq. 10)."""
     mmlda, _ = fitted(0)
     test = multilayer_corpus(54, repeats=1)
-    graph, schedule, lower, top = mmlda._graph("recognize", ())
+    graph, schedule, lower, top = mmlda._graph(Phase.RECOGNIZE, (), n_docs(test.data))
     assert schedule == [LOWER, "top"]  # the lower MLDAs update together, then the top
     for module in lower.values():
         module.recognize(test.data)

@@ -30,7 +30,7 @@ from cogarch.concepts.base import (
     registered_name,
     registry_factory,
 )
-from cogarch.concepts.modules import LowerConceptModule, Observations, TopConceptModule
+from cogarch.concepts.modules import LowerConceptModule, Observations, TopConceptModule, n_docs
 from cogarch.config import from_mapping, to_mapping
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.graph import Graph, Module, Phase
@@ -38,6 +38,10 @@ from cogarch.names import AUTO, TOP
 from cogarch.persistence import as_generator, load_directory, save_directory
 
 _KIND = "MultilayerMLDA"
+#: Recognition of fewer rows than this runs the lower MLDAs one after the other: their 20
+#: sweeps of a few rows cost less than handing them to threads (a step's recognition 4.6 ms
+#: alone against 6.3 ms threaded; even at 50 rows threads gain nothing, at 500 about 8 %).
+_THREADED_ROWS = 64
 
 
 class Coupling(Protocol):
@@ -171,12 +175,17 @@ class MultilayerMLDA:
         self._fitted = False  # the first learning call after a build learns from scratch
 
     def _graph(
-        self, phase: Phase, couplings: Sequence[Coupling]
+        self, phase: Phase, couplings: Sequence[Coupling], rows: int
     ) -> tuple[Graph, list, dict[str, LowerConceptModule], TopConceptModule | None]:
-        """The graph of Fig. 4A for ``phase``, its round schedule, and its lower and top
-        modules (no top module, and no P1 / P2 edge, without the top concept)."""
+        """The graph of Fig. 4A for ``phase`` on ``rows`` rows, its round schedule, and its
+        lower and top modules (no top module, and no P1 / P2 edge, without the top concept).
+        Its lower modules update in ``n_jobs`` threads, but for recognising few rows
+        (``_THREADED_ROWS``)."""
         specs = self.concept_specs_
-        graph = Graph(max_workers=self.n_jobs or os.cpu_count() or 1)
+        workers = self.n_jobs or os.cpu_count() or 1
+        if phase == Phase.RECOGNIZE and rows < _THREADED_ROWS:
+            workers = 1
+        graph = Graph(max_workers=workers)
         lower = {
             name: LowerConceptModule(name, spec, self.lower_[name], self.vocabulary_size_)
             for name, spec in specs.items()
@@ -257,7 +266,7 @@ class MultilayerMLDA:
         if not hasattr(self, "lower_"):
             self._build()
         self._check_words(data)
-        graph, schedule, lower, top = self._graph(Phase.LEARN, couplings)
+        graph, schedule, lower, top = self._graph(Phase.LEARN, couplings, n_docs(data))
         online = getattr(self, "_fitted", False)
         linked = {
             target.partition(".")[0]
@@ -300,7 +309,7 @@ class MultilayerMLDA:
         """
         self._check_fitted()
         self._check_words(data)
-        graph, schedule, lower, top = self._graph(Phase.RECOGNIZE, couplings)
+        graph, schedule, lower, top = self._graph(Phase.RECOGNIZE, couplings, n_docs(data))
         for module in lower.values():
             module.recognize(data)
         if top is not None:
