@@ -16,11 +16,12 @@ from planted import check_counts, planted_corpus
 
 
 class RecordingMLDA(MLDA):
-    """An MLDA that records the final log joint of every chain it runs."""
+    """An MLDA that records the final log joint of every chain it runs from scratch."""
 
-    def _sweep(self, n_sweeps: int) -> None:
-        super()._sweep(n_sweeps)
-        self.finals = [*getattr(self, "finals", []), self.log_likelihood_[-1]]
+    def _fixed_chains(self, n_docs: int, sweeps: int) -> list:
+        chains = super()._fixed_chains(n_docs, sweeps)
+        self.finals = [chain["log_likelihood_"][-1] for chain in chains]
+        return chains
 
 
 def test_n_init_keeps_the_most_probable_chain_and_consistent_counts() -> None:
@@ -31,6 +32,22 @@ def test_n_init_keeps_the_most_probable_chain_and_consistent_counts() -> None:
     assert model.log_likelihood_[-1] == max(model.finals)
     assert len(model.log_likelihood_) == 15  # the kept chain's curve only
     check_counts(model, np.full(60, 55))
+
+
+def test_the_chains_are_the_same_in_parallel_threads_or_one_after_the_other(monkeypatch) -> None:
+    """A fixed K's chains run in threads, their draws taken first in the sequential order."""
+    planted = planted_corpus(4)
+
+    def fit() -> RecordingMLDA:
+        model = RecordingMLDA(3, weights=[40.0, 15.0], n_iter=15, n_init=4, random_state=0)
+        return model.fit(planted.X)
+
+    threaded = fit()
+    monkeypatch.setattr("cogarch.concepts.mlda.os.cpu_count", lambda: 1)
+    alone = fit()
+    assert len(set(threaded.finals)) == 4 and threaded.finals == alone.finals
+    np.testing.assert_array_equal(threaded.assignments_()[1], alone.assignments_()[1])
+    np.testing.assert_array_equal(threaded.theta_, alone.theta_)
 
 
 def test_n_init_finds_the_planted_categories_where_single_chains_fail() -> None:

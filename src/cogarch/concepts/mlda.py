@@ -18,7 +18,8 @@ not support stay empty, and :attr:`MLDA.n_categories_in_use_` says how many are 
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 import numpy as np
@@ -239,18 +240,45 @@ class MLDA:
         self._first_active_doc = 0
         self._first_active_token = 0
         self._prior = self._check_prior(prior, n_docs)
-        best: tuple[float, dict[str, Any]] | None = None
         sweeps = self.n_iter if n_iter is None else n_iter
         if sweeps < 1:
             raise InputError(f"n_iter must be >= 1 to learn from scratch, got {sweeps}")
-        for _ in range(self.n_init):
+        chains = self._fixed_chains(n_docs, sweeps) if not self.auto else []
+        for _ in range(self.n_init if self.auto else 0):
             self._start(n_docs)
             self._sweep(sweeps)
-            if best is None or self.log_likelihood_[-1] > best[0]:
-                best = (self.log_likelihood_[-1], self._chain())
-        assert best is not None
-        self.__dict__.update(best[1])
+            chains.append(self._chain())
+        # The first of the most probable, as a sequential loop keeping a strictly better one.
+        best = max(chains, key=lambda chain: chain["log_likelihood_"][-1])
+        self.__dict__.update(best)
         return self
+
+    def _fixed_chains(self, n_docs: int, sweeps: int) -> list[dict[str, Any]]:
+        """The ``n_init`` chains of a fixed K, each from uniformly random assignments, in
+        parallel threads (the kernel releases the GIL).
+
+        Every chain's draws (its start, then a kernel seed per sweep) are taken from the
+        model's generator first, chain after chain, in the order a sequential loop takes them,
+        so the chains are those of that loop whatever the number of threads. Under ``"auto"``
+        the weights β are redrawn between sweeps from the same generator, so those chains
+        stay sequential (:meth:`fit`).
+        """
+        draws = []
+        for _ in range(self.n_init):
+            z = self._rng.integers(0, self.n_slots, size=self._tokens.size).astype(np.int32)
+            draws.append((z, [_kernel_seed(self._rng) for _ in range(sweeps)]))
+
+        def run(z: np.ndarray, seeds: list[np.ndarray]) -> dict[str, Any]:
+            chain = self._counted(z, n_docs) | {"_doc_prior": self._new_document_prior()}
+            chain["log_likelihood_"] = []
+            self._sweep_chain(chain, len(seeds), iter(seeds).__next__)
+            return chain
+
+        workers = min(self.n_init, os.cpu_count() or 1)
+        if workers == 1:
+            return [run(*d) for d in draws]
+        with ThreadPoolExecutor(workers, thread_name_prefix="cogarch-chain") as pool:
+            return list(pool.map(lambda d: run(*d), draws))
 
     def _set_dims(self, dims: Sequence[int]) -> None:
         """The modalities' dimensions and their offsets in the flat feature index."""
@@ -259,11 +287,16 @@ class MLDA:
 
     def _recount(self, n_docs: int) -> None:
         """``N_jk``, ``N_mkw``, ``N_mk`` from the tokens' assignments ``_z``."""
+        self.__dict__.update(self._counted(self._z, n_docs))
+
+    def _counted(self, z: np.ndarray, n_docs: int) -> dict[str, np.ndarray]:
+        """Assignments ``z`` of the tokens and their counts ``N_jk``, ``N_mkw``, ``N_mk``."""
         t, k = self._tokens, self.n_slots
-        self._n_dk = np.zeros((n_docs, k), dtype=np.int32)
-        self._n_wk = np.zeros((int(self.offsets_[-1]), k), dtype=np.int32)
-        self._n_mk = np.zeros((len(self.dims_), k), dtype=np.int32)
-        accumulate_counts(t.doc, t.feat, t.mod, self._z, self._n_dk, self._n_wk, self._n_mk, 1)
+        n_dk = np.zeros((n_docs, k), dtype=np.int32)
+        n_wk = np.zeros((int(self.offsets_[-1]), k), dtype=np.int32)
+        n_mk = np.zeros((len(self.dims_), k), dtype=np.int32)
+        accumulate_counts(t.doc, t.feat, t.mod, z, n_dk, n_wk, n_mk, 1)
+        return {"_z": z, "_n_dk": n_dk, "_n_wk": n_wk, "_n_mk": n_mk}
 
     def _new_document_prior(self) -> DocumentPrior:
         if self.auto:
@@ -271,16 +304,11 @@ class MLDA:
         return SymmetricPrior(self.n_slots, self.alpha)
 
     def _start(self, n_docs: int) -> None:
-        """The start of a chain: uniformly random assignments and their counts, or under
-        ``"auto"`` a uniformly random partition of the documents over the categories, each
-        document one block, which :meth:`_seat` then samples."""
+        """The start of a chain under ``"auto"``: a uniformly random partition of the documents
+        over the categories, each document one block, which :meth:`_seat` then samples (a
+        fixed K starts from uniformly random assignments, :meth:`_fixed_chains`)."""
         self._doc_prior = self._new_document_prior()
         self.log_likelihood_: list[float] = []
-        if not self.auto:
-            z = self._rng.integers(0, self.n_slots, size=self._tokens.size)
-            self._z = z.astype(np.int32)
-            self._recount(n_docs)
-            return
         blocks = self._rng.integers(0, self.n_slots, size=n_docs)
         self._z = blocks[self._tokens.doc].astype(np.int32)
         self._recount(n_docs)
@@ -503,19 +531,29 @@ class MLDA:
         ``Gamma(γ/K)``, often below 1e-30, and ``ln p(β)`` would rank chains by how small
         those happened to be.
         """
-        t, first, prior = self._tokens, int(self._first_active_doc), self._doc_prior
-        prior.start_call(self._n_dk, first)
+        self._sweep_chain(vars(self), n_sweeps, lambda: _kernel_seed(self._rng))
+
+    def _sweep_chain(
+        self, chain: dict[str, Any], n_sweeps: int, seed: Callable[[], np.ndarray]
+    ) -> None:
+        """``n_sweeps`` sweeps of the active tokens on the assignments and counts of ``chain``
+        (this model's own, or a chain of :meth:`_fixed_chains`), each recorded in its
+        ``log_likelihood_``; before each, the document prior's weights are redrawn (nothing to
+        draw for a fixed K), then ``seed()`` gives the kernel's seed."""
+        t, first, prior = self._tokens, int(self._first_active_doc), chain["_doc_prior"]
+        n_dk, n_wk, n_mk = chain["_n_dk"], chain["_n_wk"], chain["_n_mk"]
+        prior.start_call(n_dk, first)
         for _ in range(n_sweeps):
-            prior.resample(self._n_dk, first, self._rng)
+            prior.resample(n_dk, first, self._rng)
             gibbs_sweeps(
-                t.doc, t.feat, t.mod, self._z, self._first_active_token, t.size,
-                self._n_dk, self._n_wk, self._n_mk, self.dims_, self.beta_, prior.alpha,
-                self._prior, first, 1, True, prior.sparse, _kernel_seed(self._rng), 1, _NO_ACC,
+                t.doc, t.feat, t.mod, chain["_z"], self._first_active_token, t.size,
+                n_dk, n_wk, n_mk, self.dims_, self.beta_, prior.alpha,
+                self._prior, first, 1, True, prior.sparse, seed(), 1, _NO_ACC,
             )  # fmt: skip
-            self.log_likelihood_.append(
+            chain["log_likelihood_"].append(
                 log_joint(
-                    self._n_dk,
-                    self._n_wk,
+                    n_dk,
+                    n_wk,
                     self.offsets_,
                     self.beta_,
                     prior.alpha,
