@@ -672,12 +672,12 @@ def test_refit_doubling_relearns_the_concepts_at_each_doubling_of_the_batch_star
     assert [n for n in range(1, 81) if doubling._refits(n)] == [1, 2, 3, 4, 5, 10, 20, 40, 80]
 
 
-@pytest.mark.parametrize(("refit_sweeps", "sweeps"), [("full", 20), ("scaled", 10)])
+@pytest.mark.parametrize(("refit_sweeps", "sweeps"), [("full", 20), ("scaled", 10), ("warm", 10)])
 def test_a_scaled_refit_sweeps_in_proportion_to_the_new_steps(episodes, refit_sweeps, sweeps):
-    """``sampler.refit_sweeps``: re-learning two episodes of equal length, "scaled" gives every
-    chain and round of every concept model ``ceil(n_iter × 30 / 60)`` sweeps, "full" ``n_iter``
-    (the kept chain's log joint has one entry per sweep of its rounds); the first episode, learnt
-    from scratch on its own, has ``n_iter`` either way."""
+    """``sampler.refit_sweeps``: re-learning two episodes of equal length, "scaled" and "warm"
+    give every chain and round of every concept model ``ceil(n_iter × 30 / 60)`` sweeps, "full"
+    ``n_iter`` (the kept chain's log joint has one entry per sweep of its rounds); the first
+    episode, learnt from scratch on its own, has ``n_iter`` either way."""
     (first, _), (second, _) = episodes
     model = new_model(changes={"sampler": {"refit_episodes": 2, "refit_sweeps": refit_sweeps}})
     model.learn_episode(first)
@@ -685,6 +685,21 @@ def test_a_scaled_refit_sweeps_in_proportion_to_the_new_steps(episodes, refit_sw
     assert {len(v) for v in model.concepts_.log_likelihood_.values()} == {n_iter * rounds}
     model.learn_episode(second)
     assert {len(v) for v in model.concepts_.log_likelihood_.values()} == {sweeps * rounds}
+
+
+def test_a_warm_refit_starts_at_the_posteriors_learnt_before(episodes):
+    """``refit_sweeps = "warm"``: every concept re-learns from its posteriors of the earlier
+    steps, so those steps keep their categories (a relearning from random starts may name them
+    in any order); the episode's steps are learnt with them."""
+    (first, _), (second, _) = episodes
+    model = new_model(changes={"sampler": {"refit_episodes": 2, "refit_sweeps": "warm"}})
+    model.learn_episode(first)
+    before = {c: p.argmax(axis=1) for c, p in model.learnt_posteriors().items()}
+    model.learn_episode(second)
+    after = model.learnt_posteriors()
+    for concept, kept in before.items():
+        assert after[concept].shape[0] == len(first) + len(second)
+        assert np.mean(after[concept][: len(first)].argmax(axis=1) == kept) >= 0.9, concept
 
 
 def test_a_refit_relearns_the_policy_on_the_new_concepts(episodes):

@@ -227,6 +227,36 @@ def test_prior_message_sets_the_labels() -> None:
     np.testing.assert_array_equal(model.theta_.argmax(axis=1), wanted)
 
 
+@pytest.mark.parametrize("n_categories", [3, "auto"])
+def test_a_warm_start_is_one_chain_from_its_rows(n_categories) -> None:
+    """``fit(start=...)``: one chain (not ``n_init``) whose tokens (under "auto", whose
+    documents) start in categories drawn from their document's row: started at a relabelling of
+    the planted categories, a few sweeps keep it."""
+    planted = planted_corpus(3)
+    wanted = (planted.labels + 1) % 3
+    model = MLDA(n_categories, weights=list(WEIGHTS), n_iter=3, n_init=4, random_state=3)
+    width = model.n_slots
+    start = np.zeros((60, width))
+    start[np.arange(60), wanted] = 1.0
+    model.fit(planted.X, start=start)
+    assert len(model.log_likelihood_) == 3
+    np.testing.assert_array_equal(model.theta_.argmax(axis=1), wanted)
+    _, z = model.assignments_()
+    assert z.size and set(np.unique(z)) <= {0, 1, 2}
+
+
+def test_a_warm_start_is_checked() -> None:
+    planted = planted_corpus(3)
+    model = MLDA(3, weights=list(WEIGHTS), n_iter=3, random_state=3)
+    with pytest.raises(ValueError, match=r"start must have shape \(60, 3\)"):
+        model.fit(planted.X, start=np.ones((60, 4)))
+    with pytest.raises(ValueError, match="not all zero"):
+        model.fit(planted.X, start=np.zeros((60, 3)))
+    model.fit(planted.X)
+    with pytest.raises(ValueError, match="this MLDA is fitted"):
+        model.partial_fit([x[:5] for x in planted.X], start=np.ones((5, 3)))
+
+
 # ---------------------------------------------------------------------- seeds
 def test_same_seed_same_result() -> None:
     planted = planted_corpus(7)

@@ -187,6 +187,18 @@ def test_a_gaussian_mixture_joins_the_mlda_concepts_on_the_graph() -> None:
     assert np.all(size.min(axis=0) > 1.5) and np.all(size.max(axis=0) < 6.5)
 
 
+def test_a_warm_start_of_a_model_that_takes_none_is_a_config_error() -> None:
+    """``refit_sweeps = "warm"`` starts every concept at its posteriors; a plugged model whose
+    ``partial_fit`` has no ``start`` cannot be, and says so instead of starting at random."""
+    mmlda, _, data = _fit(0)
+    start = mmlda.posteriors()
+    with pytest.raises(ConfigError, match="GaussianMixtureConcept takes no warm start"):
+        mmlda.fit(data, start=start)
+    np.testing.assert_array_equal(mmlda.posteriors()["size"], start["size"])  # left as it was
+    with pytest.raises(ValueError, match=r"start has no rows for \['top'\]"):
+        mmlda.fit(data, start={k: v for k, v in start.items() if k != "top"})
+
+
 def test_the_plugged_model_is_saved_and_loaded_by_its_registered_name(tmp_path) -> None:
     mmlda, _, data = _fit(1)
     mmlda.save(tmp_path / "m")

@@ -18,8 +18,8 @@ from planted import check_counts, planted_corpus
 class RecordingMLDA(MLDA):
     """An MLDA that records the final log joint of every chain it runs from scratch."""
 
-    def _fixed_chains(self, n_docs: int, sweeps: int) -> list:
-        chains = super()._fixed_chains(n_docs, sweeps)
+    def _fixed_chains(self, n_docs: int, sweeps: int, n_chains: int, starts) -> list:
+        chains = super()._fixed_chains(n_docs, sweeps, n_chains, starts)
         self.finals = [chain["log_likelihood_"][-1] for chain in chains]
         return chains
 

@@ -237,7 +237,9 @@ class IntegratedModel:
         With ``sampler.refit_sweeps = "scaled"`` (:class:`~cogarch.agent_config.RefitSweeps`)
         every chain and round sweeps ``ceil(n_iter × s / S)`` times, ``s`` the episode's steps
         and ``S`` all steps so far, so that the re-learning costs what learning the first
-        episode did instead of growing with the steps.
+        episode did instead of growing with the steps; ``"warm"`` sweeps as many times one
+        chain per concept started at the posteriors learnt so far (uniform rows for the
+        episode's steps).
 
         The mMLDA's streams come from a seed drawn from the model's refit stream, which is
         saved with the model, so that a loaded model refits as the one saved would have.
@@ -249,10 +251,15 @@ class IntegratedModel:
         self.concepts_.random_state = int(self._refit_rng.integers(2**63))
         self.temporal_ = self._new_temporal()
         sampler = self.config.sampler
-        n_iter = None
-        if sampler.refit_sweeps is RefitSweeps.SCALED:
+        n_iter, start = None, None
+        if sampler.refit_sweeps is not RefitSweeps.FULL:
             n_iter = max(1, math.ceil(sampler.n_iter * len(episode) / len(everything)))
-        self.concepts_.fit(data, self._couplings([len(e) for e in episodes]), n_iter)
+        if sampler.refit_sweeps is RefitSweeps.WARM:
+            start = {
+                name: np.vstack([rows, np.ones((len(episode), rows.shape[1]))])
+                for name, rows in self.concepts_.posteriors().items()
+            }
+        self.concepts_.fit(data, self._couplings([len(e) for e in episodes]), n_iter, start)
         self.episodes_ = episodes
         self._learn_transitions(episodes)
         if self.policy_ is not None:

@@ -126,6 +126,8 @@ class RefitSweeps(StrEnum):
 
     FULL = "full"  #: ``n_iter`` per chain and round, as learning from scratch: its cost grows
     SCALED = "scaled"  #: ``n_iter`` × the episode's steps / the steps so far: a constant cost
+    #: as ``"scaled"``, from one chain started at the previous re-learning's posteriors
+    WARM = "warm"
 
 
 @dataclass(frozen=True)
@@ -152,10 +154,17 @@ class SamplerConfig:
     costs k times the first and several times an online episode; ``"scaled"`` gives each
     chain and round ``ceil(n_iter × s / S)`` sweeps, ``s`` the new episode's steps and ``S``
     all steps so far, so that every re-learning samples as many tokens as learning the first
-    episode did. ``"full"`` stays the default because on the tuning seeds 0–4 ``"scaled"`` cut
+    episode did; ``"warm"`` gives as many, to one chain started at the posteriors of the
+    re-learning before (each earlier step's tokens drawn from its posterior, the new episode's
+    uniformly; :meth:`cogarch.concepts.MLDA.fit`), so that its sweeps revise a seating instead
+    of finding one, with the words linked from the first round as online.
+    ``"full"`` stays the default because on the tuning seeds 0–4 ``"scaled"`` cut
     the dearest re-learning from 4.5 to 1.5 times the online episodes after it but left Table
     2's model 1 short on two seeds (reward 4 of 24, motion 16 of 24, where ``"full"`` has 24 of
-    24 on every seed) and the train object accuracy lower by about its sd (docs/tuning.md,
+    24 on every seed) and the train object accuracy lower by about its sd; ``"warm"`` costs
+    1.07 ± 0.04 times an online episode at its dearest (target 1.5) and keeps Table 2 at 24 of
+    24, but the planner's instruction following falls from 0.904 ± 0.096 to 0.781 ± 0.241
+    (seed 0 understands 8 of the 16 instructions), by more than its sd (docs/tuning.md,
     "Cost of the batch start").
     ``refit_doubling``: after the batch start, the mMLDA is also re-learnt from scratch each
     time the episodes learnt reach ``refit_episodes × 2^j`` (10, 20, 40, … with 5), so that the

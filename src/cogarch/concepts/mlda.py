@@ -223,11 +223,20 @@ class MLDA:
 
     # ------------------------------------------------------------------ learning
     def fit(
-        self, X: Sequence[np.ndarray], prior: np.ndarray | None = None, n_iter: int | None = None
+        self,
+        X: Sequence[np.ndarray],
+        prior: np.ndarray | None = None,
+        n_iter: int | None = None,
+        start: np.ndarray | None = None,
     ) -> MLDA:
         """Learn from scratch on ``X`` (list of ``(n_docs, dim_m)`` arrays) from a random start
         (under ``"auto"``, from documents seated one by one, :meth:`_seat`): ``n_init`` chains
-        of ``n_iter`` sweeps each (``self.n_iter`` by default), the most probable kept."""
+        of ``n_iter`` sweeps each (``self.n_iter`` by default), the most probable kept.
+
+        ``start`` (``(n_docs, K)`` non-negative rows, e.g. an earlier model's posteriors of the
+        same documents, uniform rows for new ones) is a warm start that replaces the random
+        restarts: one chain, whose tokens start in categories drawn from their document's row
+        (under ``"auto"``, each document as one block, then seated)."""
         X_checked, n_docs = check_histograms(X, None, allow_missing=False)
         self._check_params(len(X_checked))
         self._set_dims([b.shape[1] for b in X_checked])
@@ -240,12 +249,14 @@ class MLDA:
         self._first_active_doc = 0
         self._first_active_token = 0
         self._prior = self._check_prior(prior, n_docs)
+        starts = None if start is None else self._check_start(start, n_docs)
         sweeps = self.n_iter if n_iter is None else n_iter
         if sweeps < 1:
             raise InputError(f"n_iter must be >= 1 to learn from scratch, got {sweeps}")
-        chains = self._fixed_chains(n_docs, sweeps) if not self.auto else []
-        for _ in range(self.n_init if self.auto else 0):
-            self._start(n_docs)
+        n_chains = self.n_init if starts is None else 1
+        chains = [] if self.auto else self._fixed_chains(n_docs, sweeps, n_chains, starts)
+        for _ in range(n_chains if self.auto else 0):
+            self._start(n_docs, starts)
             self._sweep(sweeps)
             chains.append(self._chain())
         # The first of the most probable, as a sequential loop keeping a strictly better one.
@@ -253,8 +264,32 @@ class MLDA:
         self.__dict__.update(best)
         return self
 
-    def _fixed_chains(self, n_docs: int, sweeps: int) -> list[dict[str, Any]]:
-        """The ``n_init`` chains of a fixed K, each from uniformly random assignments, in
+    def _check_start(self, start: np.ndarray, n_docs: int) -> np.ndarray:
+        """A warm start's rows (:meth:`fit`) as a checked ``(n_docs, K)`` float array."""
+        rows = np.asarray(start, dtype=np.float64)
+        if rows.shape != (n_docs, self.n_slots):
+            raise InputError(
+                f"start must have shape {(n_docs, self.n_slots)} (documents, categories), "
+                f"got {rows.shape}"
+            )
+        if not np.all(np.isfinite(rows)) or np.any(rows < 0) or np.any(rows.sum(axis=1) <= 0):
+            raise InputError("start rows must be finite, non-negative and not all zero")
+        return rows
+
+    def _categories(self, docs: np.ndarray, starts: np.ndarray | None) -> np.ndarray:
+        """A category (int32) for each entry of ``docs``: uniformly random, or drawn from the
+        document's row of ``starts`` (by inverting its cumulative sum at a uniform draw)."""
+        if starts is None:
+            return self._rng.integers(0, self.n_slots, size=docs.size).astype(np.int32)
+        cumulative = np.cumsum(starts, axis=1)
+        u = self._rng.random(docs.size) * cumulative[docs, -1]
+        chosen = (cumulative[docs] <= u[:, None]).sum(axis=1)
+        return np.minimum(chosen, self.n_slots - 1).astype(np.int32)
+
+    def _fixed_chains(
+        self, n_docs: int, sweeps: int, n_chains: int, starts: np.ndarray | None
+    ) -> list[dict[str, Any]]:
+        """``n_chains`` chains of a fixed K from random assignments (:meth:`_categories`), in
         parallel threads (the kernel releases the GIL).
 
         Every chain's draws (its start, then a kernel seed per sweep) are taken from the
@@ -264,8 +299,8 @@ class MLDA:
         stay sequential (:meth:`fit`).
         """
         draws = []
-        for _ in range(self.n_init):
-            z = self._rng.integers(0, self.n_slots, size=self._tokens.size).astype(np.int32)
+        for _ in range(n_chains):
+            z = self._categories(self._tokens.doc, starts)
             draws.append((z, [_kernel_seed(self._rng) for _ in range(sweeps)]))
 
         def run(z: np.ndarray, seeds: list[np.ndarray]) -> dict[str, Any]:
@@ -274,7 +309,7 @@ class MLDA:
             self._sweep_chain(chain, len(seeds), iter(seeds).__next__)
             return chain
 
-        workers = min(self.n_init, os.cpu_count() or 1)
+        workers = min(n_chains, os.cpu_count() or 1)
         if workers == 1:
             return [run(*d) for d in draws]
         with ThreadPoolExecutor(workers, thread_name_prefix="cogarch-chain") as pool:
@@ -303,14 +338,15 @@ class MLDA:
             return WeakLimitPrior(self.n_slots, self.alpha, self.gamma)
         return SymmetricPrior(self.n_slots, self.alpha)
 
-    def _start(self, n_docs: int) -> None:
-        """The start of a chain under ``"auto"``: a uniformly random partition of the documents
-        over the categories, each document one block, which :meth:`_seat` then samples (a
-        fixed K starts from uniformly random assignments, :meth:`_fixed_chains`)."""
+    def _start(self, n_docs: int, starts: np.ndarray | None) -> None:
+        """The start of a chain under ``"auto"``: a random partition of the documents over the
+        categories (uniform, or from ``starts``, :meth:`_categories`), each document one
+        block, which :meth:`_seat` then samples (a fixed K starts from random assignments of
+        the tokens, :meth:`_fixed_chains`)."""
         self._doc_prior = self._new_document_prior()
         self.log_likelihood_: list[float] = []
-        blocks = self._rng.integers(0, self.n_slots, size=n_docs)
-        self._z = blocks[self._tokens.doc].astype(np.int32)
+        blocks = self._categories(np.arange(n_docs), starts)
+        self._z = blocks[self._tokens.doc]
         self._recount(n_docs)
         self._seat()
 
@@ -362,6 +398,7 @@ class MLDA:
         X_new: Sequence[np.ndarray],
         prior: np.ndarray | None = None,
         n_iter: int | None = None,
+        start: np.ndarray | None = None,
     ) -> MLDA:
         """Online step: freeze every document seen so far and learn the new ones.
 
@@ -371,9 +408,13 @@ class MLDA:
         each new document seated as a block, which opens a category for a document that none
         in use explains; ``n_iter = 0`` then leaves them seated, for :meth:`resample` to
         sample). ``theta_`` then covers every document; its earlier rows do not change.
+        The first call learns from scratch (:meth:`fit`, with the warm ``start`` if given; a
+        later call has no use for one).
         """
         if not hasattr(self, "_tokens"):
-            return self.fit(X_new, prior, n_iter)
+            return self.fit(X_new, prior, n_iter, start)
+        if start is not None:
+            raise InputError("start is a warm start of learning from scratch; this MLDA is fitted")
         X_checked, n_new = check_histograms(X_new, self.dims_, allow_missing=False)
         n_old = self._n_dk.shape[0]
         new = tokenize(self._counts(X_checked), self.offsets_, n_old)

@@ -30,7 +30,13 @@ from cogarch.concepts.base import (
     registered_name,
     registry_factory,
 )
-from cogarch.concepts.modules import LowerConceptModule, Observations, TopConceptModule, n_docs
+from cogarch.concepts.modules import (
+    LowerConceptModule,
+    Observations,
+    TopConceptModule,
+    n_docs,
+    warm_start,
+)
 from cogarch.config import from_mapping, to_mapping
 from cogarch.errors import ConfigError, InputError, ModelFileError, NotFittedError
 from cogarch.graph import Graph, Module, Phase
@@ -232,7 +238,11 @@ class MultilayerMLDA:
 
     # ------------------------------------------------------------------ learning
     def fit(
-        self, data: Observations, couplings: Sequence[Coupling] = (), n_iter: int | None = None
+        self,
+        data: Observations,
+        couplings: Sequence[Coupling] = (),
+        n_iter: int | None = None,
+        start: Mapping[str, np.ndarray] | None = None,
     ) -> MultilayerMLDA:
         """Learn from scratch: Algorithm 1's ``n_rounds`` rounds on ``data``.
 
@@ -243,9 +253,23 @@ class MultilayerMLDA:
         start gives fewer where it re-learns more steps
         (:attr:`~cogarch.agent_config.SamplerConfig.refit_sweeps`). A concept model whose
         ``partial_fit`` and ``resample`` take no ``n_iter`` keyword learns with its own.
+        ``start`` maps every concept and ``"top"`` to the rows of a warm start
+        (:meth:`~cogarch.concepts.MLDA.fit`: one chain from them instead of the random
+        restarts; the agent's batch start gives the posteriors of its previous re-learning);
+        with it, a concept with linked words learns with them from the first round, as
+        online, instead of learning again when the links change.
         """
+        if start is not None:
+            missing = sorted(
+                {*self.concept_specs_, *([TOP] if self.top_spec_ else [])} - set(start)
+            )
+            if missing:
+                raise InputError(f"start has no rows for {missing}")
+            if hasattr(self, "lower_"):  # a model that takes no start fails before the build
+                for name, model in self._models().items():
+                    warm_start(model, start[name])
         self._build()
-        return self._learn(data, couplings, n_iter)
+        return self._learn(data, couplings, n_iter, start)
 
     def partial_fit(self, data: Observations, couplings: Sequence[Coupling] = ()) -> MultilayerMLDA:
         """Online learning of one episode: earlier documents stay fixed in every MLDA.
@@ -257,12 +281,17 @@ class MultilayerMLDA:
         learns without its words and learns again from scratch, by a fresh model of its kind,
         whenever those links change (:meth:`LowerConceptModule.learn`).
         """
-        return self._learn(data, couplings, None)
+        return self._learn(data, couplings, None, None)
 
     def _learn(
-        self, data: Observations, couplings: Sequence[Coupling], n_iter: int | None
+        self,
+        data: Observations,
+        couplings: Sequence[Coupling],
+        n_iter: int | None,
+        start: Mapping[str, np.ndarray] | None,
     ) -> MultilayerMLDA:
-        """The learning call of :meth:`fit` and :meth:`partial_fit` (``n_iter``: :meth:`fit`)."""
+        """The learning call of :meth:`fit` and :meth:`partial_fit` (``n_iter``, ``start``:
+        :meth:`fit`)."""
         if not hasattr(self, "lower_"):
             self._build()
         self._check_words(data)
@@ -274,11 +303,13 @@ class MultilayerMLDA:
             for _, _, target in coupling.edges()
             if target.partition(".")[2] == "word_links"
         }
+        warm = {} if start is None else start
         for name, module in lower.items():
-            restart = None if online or name not in linked else self._restarter(name)
-            module.learn(data, online and module.spec.auto, restart, n_iter)
+            fresh = not online and start is None and name in linked
+            restart = self._restarter(name) if fresh else None
+            module.learn(data, online and module.spec.auto, restart, n_iter, warm.get(name))
         if top is not None:
-            top.learn(n_iter)
+            top.learn(n_iter, warm.get(TOP))
         graph.run(schedule, self.sampler.n_rounds)
         self.lower_.update({name: module.model for name, module in lower.items()})
         self._fitted = True

@@ -36,7 +36,7 @@ import numpy as np
 
 from cogarch.concepts.base import ConceptModel, ConceptSpec
 from cogarch.concepts.tokens import scale_counts
-from cogarch.errors import InputError, InternalError
+from cogarch.errors import ConfigError, InputError, InternalError
 from cogarch.graph import Message, Module, Port
 from cogarch.names import TOP
 
@@ -64,6 +64,20 @@ def sweeps(model: ConceptModel, n_iter: int | None) -> dict[str, Any]:
     return {"n_iter": n_iter}
 
 
+def warm_start(model: ConceptModel, start: np.ndarray | None) -> dict[str, Any]:
+    """The keyword that starts ``model``'s learning from scratch at ``start`` (the rows of
+    category probabilities of :meth:`~cogarch.concepts.MLDA.fit`): none without one; a
+    ConfigError for a model whose ``partial_fit`` takes no ``start``."""
+    if start is None:
+        return {}
+    if "start" not in inspect.signature(model.partial_fit).parameters:
+        raise ConfigError(
+            f"sampler.refit_sweeps: {type(model).__name__} takes no warm start (its partial_fit "
+            "has no start keyword); use 'full' or 'scaled'"
+        )
+    return {"start": start}
+
+
 class Task(StrEnum):
     """What a module does at its next update."""
 
@@ -83,12 +97,14 @@ class _Staged:
         n_docs: int,
         restart: Callable[[], ConceptModel] | None = None,
         n_iter: int | None = None,
+        start: np.ndarray | None = None,
     ) -> None:
         self.task = task
         self.data = data
         self.n_docs = n_docs
         self.restart = restart
         self.n_iter = n_iter  # the sweeps of each learning call, when not the model's own
+        self.start = start  # a warm start of learning from scratch (warm_start)
         self.links: np.ndarray | None = None  # the word links of the model's latest start
 
 
@@ -129,9 +145,11 @@ class LowerConceptModule(Module):
         seat_only: bool = False,
         restart: Callable[[], ConceptModel] | None = None,
         n_iter: int | None = None,
+        start: np.ndarray | None = None,
     ) -> None:
         """Stage an episode's observations: the next update learns them (partial_fit), and
-        every update samples ``n_iter`` sweeps where given (:func:`sweeps`).
+        every update samples ``n_iter`` sweeps where given (:func:`sweeps`); a model learning
+        from scratch starts at ``start`` where given (:func:`warm_start`).
 
         With ``seat_only`` (an online episode of a concept with ``n_categories = "auto"``),
         that update only seats the rows (:meth:`~cogarch.concepts.MLDA.partial_fit` with no
@@ -152,7 +170,7 @@ class LowerConceptModule(Module):
         """
         task = Task.SEAT if seat_only else Task.LEARN
         rows = self._select(data, allow_missing=False)
-        self._staged = _Staged(task, rows, n_docs(data), restart, n_iter)
+        self._staged = _Staged(task, rows, n_docs(data), restart, n_iter, start)
         self._applied_weights = None
 
     def recognize(self, data: Observations) -> None:
@@ -217,7 +235,8 @@ class LowerConceptModule(Module):
                 n_words = np.shape(staged.data[self.spec.word_index])[1]
                 staged.links, weights = np.zeros(n_words, dtype=np.bool_), np.zeros(n_words)
             data = self._weighted(staged.data, weights)
-            self.model.partial_fit(data, prior, **sweeps(self.model, staged.n_iter))
+            start = warm_start(self.model, staged.start)
+            self.model.partial_fit(data, prior, **sweeps(self.model, staged.n_iter), **start)
             staged.task = Task.RESAMPLE
         elif (
             staged.restart is not None
@@ -262,12 +281,15 @@ class TopConceptModule(Module):
         self.outputs["posterior"] = Port("posterior", "categorical", (None, k))
         self._task: Task | None = None
         self._n_iter: int | None = None
+        self._start: np.ndarray | None = None
 
-    def learn(self, n_iter: int | None = None) -> None:
+    def learn(self, n_iter: int | None = None, start: np.ndarray | None = None) -> None:
         """The next update learns the incoming posteriors as new documents (partial_fit), and
-        every update samples ``n_iter`` sweeps where given (:func:`sweeps`)."""
+        every update samples ``n_iter`` sweeps where given (:func:`sweeps`); a model learning
+        from scratch starts at ``start`` where given (:func:`warm_start`)."""
         self._task = Task.LEARN
         self._n_iter = n_iter
+        self._start = start
 
     def recognize(self) -> None:
         """The next updates recognise the incoming posteriors with frozen parameters."""
@@ -283,7 +305,8 @@ class TopConceptModule(Module):
         if self._task is Task.RECOGNIZE:
             theta = self.model.transform(data, prior)
         elif self._task is Task.LEARN:
-            self.model.partial_fit(data, prior, **sweeps(self.model, self._n_iter))
+            start = warm_start(self.model, self._start)
+            self.model.partial_fit(data, prior, **sweeps(self.model, self._n_iter), **start)
             self._task = Task.RESAMPLE
             theta = self.model.posterior(latest=True)
         else:
