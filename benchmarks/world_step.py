@@ -77,7 +77,9 @@ def measure(repeats: int) -> dict[str, object]:
     parts["partner"] = median_ms(lambda: partner.react(category, "grasp", True, ()), repeats)
     env._observe()
     step_ms = median_ms(look_and_react, repeats)
-    seen_ms = median_ms(lambda: (look_and_react(), env.frame), repeats)
+    # A release without env.frame made the image at every look (in _observe) already.
+    image = (lambda: env.frame) if hasattr(type(env), "frame") else (lambda: None)
+    seen_ms = median_ms(lambda: (look_and_react(), image()), repeats)
 
     motion_times: dict[str, list[float]] = {m: [] for m in MOTIONS}
     sensor = env.sensors["motion"]
