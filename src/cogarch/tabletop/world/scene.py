@@ -22,6 +22,7 @@ import math
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import cv2
@@ -290,13 +291,16 @@ class Scene:
                 turn = _rotation_matrix(roll, pitch, yaw)
                 turned = outline(t.id) @ turn.T
                 # First with the outline's lowest point on the table (it over-covers round
-                # parts a little), then with the toy's own lowest point.
-                rests = (-float(turned[:, 2].min()), support(t.id, -turn[2]))
-                candidates = (self._placement(turned, (x, y, TABLE_TOP + h)) for h in rests)
-                if all(self._fits(c, placed) for c in candidates):
-                    orientation = p.getQuaternionFromEuler((roll, pitch, yaw))
-                    poses[i] = ((x, y, TABLE_TOP + rests[1]), orientation)
-                    placed.append(self._placement(turned, poses[i][0]))
+                # parts a little), then with the toy's own lowest point (its support, the
+                # dearer one, found only for a pose that passed the first check).
+                low = -float(turned[:, 2].min())
+                if not self._fits(self._placement(turned, (x, y, TABLE_TOP + low)), placed):
+                    continue
+                position = (x, y, TABLE_TOP + support(t.id, -turn[2]))
+                resting = self._placement(turned, position)
+                if self._fits(resting, placed):
+                    poses[i] = (position, p.getQuaternionFromEuler((roll, pitch, yaw)))
+                    placed.append(resting)
                     break
             else:
                 return None
@@ -492,11 +496,23 @@ class _Placement:
     footprint: np.ndarray
     silhouette: np.ndarray
 
-    def __post_init__(self) -> None:
-        self.spaced = _hull(self.footprint, _GAP * _MM / 2)
-        self.deep = _hull(self.footprint, _DEPTH_GAP * _MM / 2)
-        self.margin = _hull(self.silhouette, _PIXEL_GAP / 2)
-        self.area = float(cv2.contourArea(self.silhouette))
+    # The grown copies are made when first needed: most poses tried leave the image or meet
+    # a neighbour's spacing first.
+    @cached_property
+    def spaced(self) -> np.ndarray:
+        return _hull(self.footprint, _GAP * _MM / 2)
+
+    @cached_property
+    def deep(self) -> np.ndarray:
+        return _hull(self.footprint, _DEPTH_GAP * _MM / 2)
+
+    @cached_property
+    def margin(self) -> np.ndarray:
+        return _hull(self.silhouette, _PIXEL_GAP / 2)
+
+    @cached_property
+    def area(self) -> float:
+        return float(cv2.contourArea(self.silhouette))
 
     def apart(self, other: _Placement) -> bool:
         """Whether two toys may stand so (see :meth:`Scene._sample_layout`)."""
