@@ -111,7 +111,8 @@ class MultilayerMLDA:
         an int, every :meth:`fit` starts from it (the same data give the same model).
     n_jobs:
         Threads for the lower MLDAs, which update concurrently (they are independent given the
-        top's message); ``None`` uses every core. Results do not depend on it.
+        top's message); ``None`` uses every core; a recognition of fewer than 64 rows uses one.
+        Results do not depend on it.
     lower_factory, top_factory:
         Build a concept's model, ``factory(name, spec, sampler, rng)``; by default the class
         registered under the spec's ``model`` name (:func:`~cogarch.concepts.registry_factory`).
