@@ -110,6 +110,8 @@ class _Look:
     frame: Frame
     candidates: tuple[Candidate, ...]
     features: np.ndarray
+    ids: tuple[str, ...]
+    """The toy under each candidate (ground truth: the nearest on that desk)."""
 
 
 class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
@@ -231,7 +233,7 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
                     f"{len(self._candidates)} candidates on the desk"
                 )
             motion = "pick_up"
-            object_id = self.scene.nearest_on_desk(self._candidates[index].centroid)
+            object_id = self._candidate_ids()[index]
             feedback = self._react(object_id, motion, was_holding)
             with self.scene.arm.recording() as path:
                 self.scene.pick_up(object_id)
@@ -433,10 +435,11 @@ class TabletopEnv(gym.Env[dict[str, Any], np.ndarray]):
             if crops
             else np.zeros((0, self.feature_dim), dtype=np.int64)
         )
-        return _Look(key, frame, tuple(candidates), features)
+        ids = tuple(self.scene.nearest_on_desk(c.centroid) for c in candidates)
+        return _Look(key, frame, tuple(candidates), features, ids)
 
     def _candidate_ids(self) -> tuple[str, ...]:
-        return tuple(self.scene.nearest_on_desk(c.centroid) for c in self._candidates)
+        return () if self._look is None else self._look.ids
 
     def _observation(self) -> dict[str, Any]:
         n, d = self.max_candidates, self.feature_dim
