@@ -154,7 +154,7 @@ def test_messages_on_the_graph_are_eqs_8_and_9() -> None:
     (Eq. 9), which the lower module uses as its prior in the next round (Eq. 10)."""
     mmlda, _ = fitted(0)
     test = multilayer_corpus(54, repeats=1)
-    graph, schedule, lower, top = mmlda._graph(Phase.RECOGNIZE, (), n_docs(test.data))
+    graph, schedule, lower, top = mmlda._graph(Phase.RECOGNIZE, ())
     assert schedule == [LOWER, "top"]  # the lower MLDAs update together, then the top
     for module in lower.values():
         module.recognize(test.data)

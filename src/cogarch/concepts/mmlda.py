@@ -182,17 +182,13 @@ class MultilayerMLDA:
         self._fitted = False  # the first learning call after a build learns from scratch
 
     def _graph(
-        self, phase: Phase, couplings: Sequence[Coupling], rows: int
+        self, phase: Phase, couplings: Sequence[Coupling], threaded: bool = True
     ) -> tuple[Graph, list, dict[str, LowerConceptModule], TopConceptModule | None]:
-        """The graph of Fig. 4A for ``phase`` on ``rows`` rows, its round schedule, and its
-        lower and top modules (no top module, and no P1 / P2 edge, without the top concept).
-        Its lower modules update in ``n_jobs`` threads, but for recognising few rows
-        (``_THREADED_ROWS``)."""
+        """The graph of Fig. 4A for ``phase``, its round schedule, and its lower and top
+        modules (no top module, and no P1 / P2 edge, without the top concept). Its lower
+        modules update in ``n_jobs`` threads, or in one without ``threaded``."""
         specs = self.concept_specs_
-        workers = self.n_jobs or os.cpu_count() or 1
-        if phase == Phase.RECOGNIZE and rows < _THREADED_ROWS:
-            workers = 1
-        graph = Graph(max_workers=workers)
+        graph = Graph(max_workers=(self.n_jobs or os.cpu_count() or 1) if threaded else 1)
         lower = {
             name: LowerConceptModule(name, spec, self.lower_[name], self.vocabulary_size_)
             for name, spec in specs.items()
@@ -296,7 +292,7 @@ class MultilayerMLDA:
         if not hasattr(self, "lower_"):
             self._build()
         self._check_words(data)
-        graph, schedule, lower, top = self._graph(Phase.LEARN, couplings, n_docs(data))
+        graph, schedule, lower, top = self._graph(Phase.LEARN, couplings)
         online = getattr(self, "_fitted", False)
         linked = {
             target.partition(".")[0]
@@ -341,7 +337,8 @@ class MultilayerMLDA:
         """
         self._check_fitted()
         self._check_words(data)
-        graph, schedule, lower, top = self._graph(Phase.RECOGNIZE, couplings, n_docs(data))
+        threaded = n_docs(data) >= _THREADED_ROWS
+        graph, schedule, lower, top = self._graph(Phase.RECOGNIZE, couplings, threaded)
         for module in lower.values():
             module.recognize(data)
         if top is not None:
